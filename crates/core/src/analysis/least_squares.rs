@@ -1,0 +1,105 @@
+//! Exact least squares for a linear morph with l2: min |C - sum x_i B_i| over
+//! weights summing to 1, i.e. x = G+ A^T (C - B0) with A = [B1 - B0 ...],
+//! from the Gram factor cached per space.
+
+use super::{Analysis, Method};
+use crate::error::Result;
+use crate::space::{weights_from_coordinates, Space};
+use crate::synthesis::BLOCK;
+
+/// Below this ratio of residual^2 to |C - B0|^2 the closed-form residual
+/// |C - B0|^2 - b.x loses more than about 1e-11 of relative accuracy to
+/// cancellation, so the residual is measured by a second pass instead.
+const CLOSED_FORM_RESIDUAL_MIN: f64 = 1e-4;
+
+impl Space {
+    /// Least-squares analysis: one pass over the bases for A^T (C - B0), a
+    /// small solve with the cached G+, and the residual in closed form (or a
+    /// second pass when the target lies almost in the space, see above).
+    pub fn analyze_least_squares(&self, target: &[f64]) -> Result<Analysis> {
+        self.resolve_method(Method::LeastSquares)?;
+        let factor = self.linear_factor();
+        let (b, c2) = project_differences(self.bases(), target);
+        let coordinates = factor.solve(&b);
+        let weights = weights_from_coordinates(&coordinates);
+        let bx: f64 = b.iter().zip(&coordinates).map(|(x, y)| x * y).sum();
+        let r2 = c2 - bx;
+        let full_rank = factor.rank() == self.dimension();
+        let distance = if full_rank && r2 >= CLOSED_FORM_RESIDUAL_MIN * c2 {
+            r2.sqrt()
+        } else {
+            residual_norm(self.bases(), &weights, target)
+        };
+        Ok(Analysis {
+            method: Method::LeastSquares,
+            weights,
+            coordinates,
+            distance,
+            morph_evaluations: 0,
+            distance_evaluations: 1,
+        })
+    }
+}
+
+/// b[i] = <C - B0, B(i+1) - B0> and |C - B0|^2, in one blocked pass.
+fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
+    let d = bases.len() - 1;
+    let mut b = vec![0.0; d];
+    let mut c2 = 0.0;
+    let mut cd = [0.0f64; BLOCK];
+    for start in (0..c.len()).step_by(BLOCK) {
+        let end = (start + BLOCK).min(c.len());
+        let w = end - start;
+        let b0 = &bases[0][start..end];
+        for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(b0) {
+            *x = y - z;
+        }
+        c2 += crate::distance::sum_pairs(&cd[..w], &cd[..w], |x, y| x * y);
+        for (bi, base) in b.iter_mut().zip(&bases[1..]) {
+            *bi += dot_difference(&cd[..w], &base[start..end], b0);
+        }
+    }
+    (b, c2)
+}
+
+/// sum_k c[k] * (x[k] - y[k]) with eight accumulators, so that it vectorises.
+fn dot_difference(c: &[f64], x: &[f64], y: &[f64]) -> f64 {
+    const LANES: usize = 8;
+    let mut acc = [0.0f64; LANES];
+    let (cc, cx, cy) = (
+        c.chunks_exact(LANES),
+        x.chunks_exact(LANES),
+        y.chunks_exact(LANES),
+    );
+    let tail: f64 = cc
+        .remainder()
+        .iter()
+        .zip(cx.remainder())
+        .zip(cy.remainder())
+        .map(|((c, x), y)| c * (x - y))
+        .sum();
+    for ((c, x), y) in cc.zip(cx).zip(cy) {
+        for l in 0..LANES {
+            acc[l] += c[l] * (x[l] - y[l]);
+        }
+    }
+    acc.iter().sum::<f64>() + tail
+}
+
+/// |C - sum_i w_i B_i|, blocked so that nothing of object size is allocated.
+fn residual_norm(bases: &[Vec<f64>], weights: &[f64], c: &[f64]) -> f64 {
+    let mut block = [0.0f64; BLOCK];
+    let mut sum = 0.0;
+    for start in (0..c.len()).step_by(BLOCK) {
+        let end = (start + BLOCK).min(c.len());
+        let w = end - start;
+        block[..w].copy_from_slice(&c[start..end]);
+        for (base, &wi) in bases.iter().zip(weights) {
+            for (x, &y) in block[..w].iter_mut().zip(&base[start..end]) {
+                *x -= wi * y;
+            }
+        }
+        sum += crate::distance::sum_pairs(&block[..w], &block[..w], |x, y| x * y);
+    }
+    sum.sqrt()
+}

@@ -1,0 +1,60 @@
+//! The morphing function m(A, B, t) of Definition 5.1, as a black box.
+
+mod linear;
+
+pub use linear::Linear;
+
+use std::fmt::Debug;
+
+use crate::error::Result;
+use crate::object::Shape;
+
+/// A two-object morphing technique: m(A, B, t) for every real t, with
+/// m(A, B, 0) = A (eq. 5.1) and m(A, B, 1) = B (eq. 5.2); t outside [0, 1]
+/// extrapolates.
+///
+/// Synthesis and analysis use a morph only through this trait, exactly as the
+/// seed treats morphing as a black box. Objects are passed as flat values of a
+/// shape that the caller has validated; `out` has the same length.
+pub trait Morph: Send + Sync + Debug {
+    /// The stable API name (`linear`, later `arap`, `intrinsic`).
+    fn name(&self) -> &'static str;
+
+    /// Whether this technique can morph objects of `shape` (error names why not).
+    fn supports(&self, shape: &Shape) -> Result<()>;
+
+    /// Writes m(a, b, t) into `out`.
+    fn morph_into(
+        &self,
+        shape: &Shape,
+        a: &[f64],
+        b: &[f64],
+        t: f64,
+        out: &mut [f64],
+    ) -> Result<()>;
+
+    /// True when m(A, B, t) = (1 - t) A + t B on the flat values. Such a morph
+    /// is neat (5.14), which lets synthesis use a weighted sum and analysis an
+    /// exact least-squares solve; tests prove both equal the black-box paths.
+    fn is_linear(&self) -> bool {
+        false
+    }
+
+    /// m(a, b, t) as a new vector.
+    fn morph(&self, shape: &Shape, a: &[f64], b: &[f64], t: f64) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; a.len()];
+        self.morph_into(shape, a, b, t, &mut out)?;
+        Ok(out)
+    }
+}
+
+/// The morph for an API name, if it is one this build knows.
+pub fn by_name(name: &str) -> Option<std::sync::Arc<dyn Morph>> {
+    match name {
+        "linear" => Some(std::sync::Arc::new(Linear)),
+        _ => None,
+    }
+}
+
+/// Names of all morphs this build knows, for error messages and the API.
+pub const NAMES: &[&str] = &["linear"];
