@@ -1,0 +1,250 @@
+//! Shared state, the router, and the request plumbing (JSON extractor, logs).
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, RwLock};
+use std::time::Instant;
+
+use axum::extract::rejection::JsonRejection;
+use axum::extract::{DefaultBodyLimit, FromRequest, Request, State};
+use axum::http::StatusCode;
+use axum::middleware::{self, Next};
+use axum::response::Response;
+use axum::routing::{get, post};
+use axum::Router;
+use morphspace_core::{Kind, Object, Space};
+use tokio::sync::Notify;
+
+use crate::codec::json::shape_from_json;
+use crate::config::Config;
+use crate::error::{ApiError, ApiResult};
+use crate::routes;
+use crate::store::{from_blob, SpaceRow, Store};
+
+/// A space loaded from the store, with its row.
+pub struct LoadedSpace {
+    pub row: SpaceRow,
+    pub space: Arc<Space>,
+    /// Whether the black-box M is on disk (it is built lazily by a job).
+    pub projection_saved: AtomicBool,
+}
+
+/// State shared by routes and workers.
+pub struct AppState {
+    pub store: Store,
+    pub config: Config,
+    spaces: RwLock<HashMap<String, Arc<LoadedSpace>>>,
+    /// Wakes idle workers when a job is enqueued.
+    pub wake: Notify,
+    /// Cancel flags of running jobs, by job id.
+    pub running: Mutex<HashMap<String, Arc<AtomicBool>>>,
+}
+
+impl AppState {
+    /// New state over an open store.
+    pub fn new(store: Store, config: Config) -> Self {
+        AppState {
+            store,
+            config,
+            spaces: RwLock::new(HashMap::new()),
+            wake: Notify::new(),
+            running: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// A space by id: from the cache, or loaded from the store with its
+    /// stored precomputation (Gram matrix, M), so nothing is recomputed.
+    pub async fn space(&self, id: &str) -> ApiResult<Arc<LoadedSpace>> {
+        if let Some(s) = self.spaces.read().expect("space cache lock").get(id) {
+            return Ok(s.clone());
+        }
+        let row = self
+            .store
+            .space(id)
+            .await?
+            .ok_or_else(|| ApiError::not_found("space", id))?;
+        let bases = self.store.bases(id).await?;
+        let loaded = Arc::new(build_loaded(row, bases)?);
+        self.spaces
+            .write()
+            .expect("space cache lock")
+            .insert(id.to_string(), loaded.clone());
+        Ok(loaded)
+    }
+
+    /// Caches a space just created.
+    pub fn cache_space(&self, loaded: LoadedSpace) -> Arc<LoadedSpace> {
+        let loaded = Arc::new(loaded);
+        self.spaces
+            .write()
+            .expect("space cache lock")
+            .insert(loaded.row.id.clone(), loaded.clone());
+        loaded
+    }
+
+    /// Drops a space from the cache.
+    pub fn forget_space(&self, id: &str) {
+        self.spaces.write().expect("space cache lock").remove(id);
+    }
+
+    /// Flags a running job to stop.
+    pub fn signal_cancel(&self, job_id: &str) {
+        if let Some(f) = self.running.lock().expect("running lock").get(job_id) {
+            f.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
+fn build_loaded(row: SpaceRow, bases: Vec<Vec<f64>>) -> ApiResult<LoadedSpace> {
+    let broken =
+        |what: &str| ApiError::Internal(format!("stored space {} has a bad {what}", row.id));
+    let kind = Kind::parse(&row.kind).ok_or_else(|| broken("kind"))?;
+    let shape_json: serde_json::Value =
+        serde_json::from_str(&row.shape).map_err(|_| broken("shape"))?;
+    let shape = shape_from_json(kind, &shape_json).ok_or_else(|| broken("shape"))?;
+    let morph = morphspace_core::morph::by_name(&row.morph).ok_or_else(|| broken("morph"))?;
+    let distance =
+        morphspace_core::distance::by_name(&row.distance).ok_or_else(|| broken("distance"))?;
+    let objects = bases
+        .into_iter()
+        .map(|b| Object::new(shape.clone(), b))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|_| broken("base"))?;
+    let space = Space::new(objects, morph, distance).map_err(|_| broken("basis"))?;
+    if let Some(g) = &row.gram {
+        space.restore_gram(&from_blob(g));
+    }
+    if let Some(p) = &row.projection {
+        space.restore_projection_matrix(
+            &from_blob(p),
+            row.projection_evaluations.unwrap_or(0) as u64,
+        );
+    }
+    Ok(LoadedSpace {
+        projection_saved: AtomicBool::new(row.projection.is_some()),
+        row,
+        space: Arc::new(space),
+    })
+}
+
+/// The whole HTTP surface.
+pub fn router(state: Arc<AppState>) -> Router {
+    let limit = state.config.max_body;
+    Router::new()
+        .route("/healthz", get(routes::health::healthz))
+        .route("/openapi.yaml", get(routes::health::openapi))
+        .route(
+            "/v1/spaces",
+            post(routes::spaces::create).get(routes::spaces::list),
+        )
+        .route(
+            "/v1/spaces/{id}",
+            get(routes::spaces::get).delete(routes::spaces::delete),
+        )
+        .route("/v1/spaces/{id}/bases/{index}", get(routes::spaces::base))
+        .route(
+            "/v1/spaces/{id}/synthesize",
+            post(routes::synthesis::synthesize),
+        )
+        .route("/v1/spaces/{id}/analyses", post(routes::analyses::submit))
+        .route("/v1/morph", post(routes::morph::morph))
+        .route("/v1/jobs", get(routes::jobs::list))
+        .route("/v1/jobs/{id}", get(routes::jobs::get))
+        .route("/v1/jobs/{id}/cancel", post(routes::jobs::cancel))
+        .fallback(not_found)
+        .method_not_allowed_fallback(method_not_allowed)
+        .layer(DefaultBodyLimit::max(limit))
+        .layer(middleware::from_fn(log_request))
+        .with_state(state)
+}
+
+async fn not_found() -> ApiError {
+    ApiError::client(StatusCode::NOT_FOUND, "route_not_found", "no such route")
+}
+
+async fn method_not_allowed() -> ApiError {
+    ApiError::client(
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method_not_allowed",
+        "this route does not accept that HTTP method",
+    )
+}
+
+/// One log line per request: method, path, status, latency.
+async fn log_request(req: Request, next: Next) -> Response {
+    let method = req.method().clone();
+    let path = req.uri().path().to_string();
+    let start = Instant::now();
+    let resp = next.run(req).await;
+    tracing::info!(
+        %method,
+        %path,
+        status = resp.status().as_u16(),
+        latency_ms = start.elapsed().as_secs_f64() * 1e3,
+        "request"
+    );
+    resp
+}
+
+/// `Json<T>` whose rejections are problem+json: 400 malformed, 415 wrong
+/// content type, 413 too large, 422 wrong shape (naming the path).
+pub struct ApiJson<T>(pub T);
+
+impl<S, T> FromRequest<S> for ApiJson<T>
+where
+    axum::Json<T>: FromRequest<S, Rejection = JsonRejection>,
+    S: Send + Sync,
+{
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+        match axum::Json::<T>::from_request(req, state).await {
+            Ok(axum::Json(v)) => Ok(ApiJson(v)),
+            Err(rej) => Err(match rej {
+                JsonRejection::JsonDataError(e) => ApiError::client(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "invalid_body",
+                    e.body_text().replace(
+                        "Failed to deserialize the JSON body into the target type: ",
+                        "",
+                    ),
+                ),
+                JsonRejection::JsonSyntaxError(e) => {
+                    ApiError::client(StatusCode::BAD_REQUEST, "malformed_json", e.body_text())
+                }
+                JsonRejection::MissingJsonContentType(_) => ApiError::client(
+                    StatusCode::UNSUPPORTED_MEDIA_TYPE,
+                    "unsupported_media_type",
+                    "send the body as `Content-Type: application/json`",
+                ),
+                other if other.status() == StatusCode::PAYLOAD_TOO_LARGE => ApiError::client(
+                    StatusCode::PAYLOAD_TOO_LARGE,
+                    "payload_too_large",
+                    "the body exceeds the configured size limit (see --max-body)".to_string(),
+                ),
+                other => {
+                    ApiError::client(StatusCode::BAD_REQUEST, "bad_request", other.body_text())
+                }
+            }),
+        }
+    }
+}
+
+/// State extractor alias for handlers.
+pub type AppS = State<Arc<AppState>>;
+
+/// Runs CPU work off the async runtime unless it is small enough that a
+/// thread hand-off would cost more than the work (about 64k scalar ops).
+pub async fn compute<T: Send + 'static>(
+    cost: usize,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> ApiResult<T> {
+    const INLINE_MAX: usize = 1 << 16;
+    if cost <= INLINE_MAX {
+        Ok(f())
+    } else {
+        tokio::task::spawn_blocking(f)
+            .await
+            .map_err(|e| ApiError::Internal(format!("computation panicked: {e}")))
+    }
+}

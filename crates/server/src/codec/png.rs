@@ -1,0 +1,50 @@
+//! PNG images to and from flat values in 0..1.
+
+use image::{DynamicImage, ImageFormat};
+use morphspace_core::{Object, Shape};
+
+/// Decodes a PNG: grey to 1 channel, grey+alpha and RGBA to 4, RGB to 3,
+/// scaled to 0..1 through 16 bits so that 8- and 16-bit files are exact.
+pub fn decode(bytes: &[u8]) -> Result<Object, String> {
+    let img = image::load_from_memory_with_format(bytes, ImageFormat::Png)
+        .map_err(|e| format!("not a PNG image: {e}"))?;
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let color = img.color();
+    let (channels, raw): (usize, Vec<u16>) = if color.has_alpha() {
+        (4, img.to_rgba16().into_raw())
+    } else if color.has_color() {
+        (3, img.to_rgb16().into_raw())
+    } else {
+        (1, img.to_luma16().into_raw())
+    };
+    let pixels = raw.into_iter().map(|x| x as f64 / 65535.0).collect();
+    Object::image(w, h, channels, pixels).map_err(|e| e.to_string())
+}
+
+/// Encodes flat values of an image shape as an 8-bit PNG, clamping to 0..1
+/// (extrapolated images may leave that range).
+pub fn encode(shape: &Shape, values: &[f64]) -> Result<Vec<u8>, String> {
+    let Shape::Image {
+        width,
+        height,
+        channels,
+    } = shape
+    else {
+        return Err("only image spaces have a PNG form".into());
+    };
+    let bytes: Vec<u8> = values
+        .iter()
+        .map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
+        .collect();
+    let (w, h) = (*width as u32, *height as u32);
+    let img = match channels {
+        1 => image::GrayImage::from_raw(w, h, bytes).map(DynamicImage::ImageLuma8),
+        3 => image::RgbImage::from_raw(w, h, bytes).map(DynamicImage::ImageRgb8),
+        _ => image::RgbaImage::from_raw(w, h, bytes).map(DynamicImage::ImageRgba8),
+    }
+    .ok_or("pixel count does not match the image size")?;
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, ImageFormat::Png)
+        .map_err(|e| e.to_string())?;
+    Ok(out.into_inner())
+}

@@ -1,0 +1,76 @@
+//! One typed configuration, from flags and `MORPHSPACE_*` variables.
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+/// Command line of the `morphspace` binary.
+#[derive(Debug, Parser)]
+#[command(
+    name = "morphspace",
+    version,
+    about = "Spaces of shapes from morphing, over HTTP"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the HTTP service.
+    Serve(Config),
+}
+
+/// Log output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LogFormat {
+    Text,
+    Json,
+}
+
+/// Service configuration; every field has a default that runs out of the box.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Config {
+    /// Address to listen on; port 0 picks a free port (the log says which).
+    #[arg(long, env = "MORPHSPACE_BIND", default_value = "127.0.0.1:8080")]
+    pub bind: String,
+    /// SQLite database URL, created if missing.
+    #[arg(
+        long,
+        env = "MORPHSPACE_DATABASE",
+        default_value = "sqlite://morphspace.db"
+    )]
+    pub database: String,
+    /// Analysis workers (default: the number of cores).
+    #[arg(long, env = "MORPHSPACE_WORKERS")]
+    pub workers: Option<usize>,
+    /// Largest accepted request body in bytes (64 MiB admits large images and meshes).
+    #[arg(long, env = "MORPHSPACE_MAX_BODY", default_value_t = 64 * 1024 * 1024)]
+    pub max_body: usize,
+    /// Log format.
+    #[arg(long, env = "MORPHSPACE_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
+    pub log_format: LogFormat,
+}
+
+impl Config {
+    /// A configuration for tests and embedding: the given database, a free
+    /// port on 127.0.0.1, two workers.
+    pub fn for_database(database: impl Into<String>) -> Config {
+        Config {
+            bind: "127.0.0.1:0".into(),
+            database: database.into(),
+            workers: Some(2),
+            max_body: 64 * 1024 * 1024,
+            log_format: LogFormat::Text,
+        }
+    }
+
+    /// Workers to run, at least 0 (0 runs no jobs: an API-only process).
+    pub fn worker_count(&self) -> usize {
+        self.workers.unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(2)
+        })
+    }
+}

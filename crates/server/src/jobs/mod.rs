@@ -1,0 +1,3 @@
+//! The analysis job runner.
+
+pub mod worker;

@@ -1,0 +1,181 @@
+//! Workers: claim a job, run the core off the async runtime, write the result.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use morphspace_core::{Analysis, Control, CoreError, Method, Progress};
+use serde_json::{json, Value};
+use tokio::sync::watch;
+
+use crate::app::AppState;
+use crate::error::ApiError;
+use crate::store::from_blob;
+use crate::store::sqlite::ClaimedJob;
+
+/// How often a running job's progress is written (at most).
+const PROGRESS_EVERY: Duration = Duration::from_millis(500);
+/// How long an idle worker sleeps before looking again without a wake-up.
+const IDLE_POLL: Duration = Duration::from_millis(500);
+
+/// One worker's loop, until `stop` turns true.
+pub async fn run(state: Arc<AppState>, index: usize, mut stop: watch::Receiver<bool>) {
+    loop {
+        if *stop.borrow() {
+            return;
+        }
+        match state.store.claim().await {
+            Ok(Some(job)) => {
+                let id = job.id.clone();
+                if let Err(e) = run_job(&state, job).await {
+                    tracing::warn!(worker = index, job = %id, error = %e, "could not record the job's outcome; it will be retried");
+                }
+            }
+            Ok(None) => {
+                tokio::select! {
+                    _ = state.wake.notified() => {}
+                    _ = tokio::time::sleep(IDLE_POLL) => {}
+                    _ = stop.changed() => {}
+                }
+            }
+            Err(e) => {
+                tracing::warn!(worker = index, error = %e, "could not claim a job");
+                tokio::time::sleep(IDLE_POLL).await;
+            }
+        }
+    }
+}
+
+fn progress_json(p: &Progress) -> Value {
+    json!({
+        "evaluations": { "morph": p.morph_evaluations, "distance": p.distance_evaluations },
+        "best_distance": if p.best_distance.is_finite() { Some(p.best_distance) } else { None },
+        "step": p.step,
+    })
+}
+
+/// The stored result of a succeeded analysis.
+fn result_json(a: &Analysis) -> Value {
+    json!({
+        "weights": a.weights,
+        "coordinates": a.coordinates,
+        "distance": a.distance,
+        "evaluations": { "morph": a.morph_evaluations, "distance": a.distance_evaluations },
+        "method": a.method.as_str(),
+    })
+}
+
+async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Error> {
+    let loaded = match state.space(&job.space_id).await {
+        Ok(l) => l,
+        Err(e) => {
+            let p = match e {
+                ApiError::Client { .. } => ApiError::client(
+                    axum::http::StatusCode::CONFLICT,
+                    "space_deleted",
+                    format!("space `{}` no longer exists", job.space_id),
+                ),
+                other => other,
+            };
+            let err = serde_json::to_string(&p.problem()).unwrap_or_default();
+            state
+                .store
+                .finish(&job.id, "failed", None, None, Some(&err))
+                .await?;
+            return Ok(());
+        }
+    };
+    let Some(method) = Method::parse(&job.method) else {
+        let err = ApiError::invalid("method", format!("unknown method `{}`", job.method));
+        let err = serde_json::to_string(&err.problem()).unwrap_or_default();
+        state
+            .store
+            .finish(&job.id, "failed", None, None, Some(&err))
+            .await?;
+        return Ok(());
+    };
+    let cancel = Arc::new(AtomicBool::new(false));
+    state
+        .running
+        .lock()
+        .expect("running lock")
+        .insert(job.id.clone(), cancel.clone());
+    let snapshot = Arc::new(Mutex::new(Progress::default()));
+    let snap = snapshot.clone();
+    let control = Control::with_flag(cancel.clone()).reporting(move |p| {
+        *snap.lock().expect("progress lock") = *p;
+    });
+    let space = loaded.space.clone();
+    let target = from_blob(&job.target);
+    let mut handle = tokio::task::spawn_blocking(move || space.analyze(&target, method, &control));
+    let mut ticker = tokio::time::interval(PROGRESS_EVERY);
+    ticker.tick().await;
+    let mut last_written = Progress::default();
+    let outcome = loop {
+        tokio::select! {
+            r = &mut handle => break r,
+            _ = ticker.tick() => {
+                let p = *snapshot.lock().expect("progress lock");
+                if p != last_written {
+                    last_written = p;
+                    let _ = state.store.set_progress(&job.id, &progress_json(&p).to_string()).await;
+                }
+            }
+        }
+    };
+    state.running.lock().expect("running lock").remove(&job.id);
+    let progress = progress_json(&snapshot.lock().expect("progress lock")).to_string();
+    match outcome {
+        Ok(Ok(analysis)) => {
+            let progress = progress_json(&Progress {
+                morph_evaluations: analysis.morph_evaluations,
+                distance_evaluations: analysis.distance_evaluations,
+                best_distance: analysis.distance,
+                step: snapshot.lock().expect("progress lock").step,
+            })
+            .to_string();
+            let result = result_json(&analysis).to_string();
+            state
+                .store
+                .finish(&job.id, "succeeded", Some(&progress), Some(&result), None)
+                .await?;
+            persist_projection(state, &loaded).await;
+        }
+        // The cancel route already marked the job canceled.
+        Ok(Err(CoreError::Canceled)) => {}
+        Ok(Err(e)) => {
+            let err = serde_json::to_string(&ApiError::from(e).problem()).unwrap_or_default();
+            state
+                .store
+                .finish(&job.id, "failed", Some(&progress), None, Some(&err))
+                .await?;
+        }
+        Err(join) => {
+            tracing::error!(job = %job.id, error = %join, "analysis panicked");
+            let err = serde_json::to_string(&ApiError::Internal(String::new()).problem())
+                .unwrap_or_default();
+            state
+                .store
+                .finish(&job.id, "failed", Some(&progress), None, Some(&err))
+                .await?;
+        }
+    }
+    Ok(())
+}
+
+/// Stores M the first time a job built it, so a restart does not rebuild it.
+async fn persist_projection(state: &AppState, loaded: &crate::app::LoadedSpace) {
+    if loaded.projection_saved.load(Ordering::Relaxed) {
+        return;
+    }
+    if let Some(pm) = loaded.space.cached_projection_matrix() {
+        match state
+            .store
+            .set_projection(&loaded.row.id, &pm.entries(), pm.evaluations)
+            .await
+        {
+            Ok(()) => loaded.projection_saved.store(true, Ordering::Relaxed),
+            Err(e) => tracing::warn!(space = %loaded.row.id, error = %e, "could not store M"),
+        }
+    }
+}

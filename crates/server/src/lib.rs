@@ -1,0 +1,111 @@
+//! morphspace-server: the HTTP face of morphspace-core, with state in SQLite.
+//!
+//! Data flows one way: routes decode with `codec`, call the core, persist
+//! with `store`; workers take jobs from `store`, run the core, write back.
+
+pub mod app;
+pub mod codec;
+pub mod config;
+pub mod error;
+pub mod jobs;
+pub mod routes;
+pub mod store;
+
+use std::net::SocketAddr;
+use std::sync::Arc;
+
+use tokio::sync::watch;
+use tokio::task::JoinHandle;
+
+pub use app::AppState;
+pub use config::Config;
+
+/// A running service: its address and the means to stop it.
+pub struct Server {
+    /// The bound address (useful with port 0).
+    pub addr: SocketAddr,
+    /// Shared state (tests use its store).
+    pub state: Arc<AppState>,
+    stop: watch::Sender<bool>,
+    http: JoinHandle<()>,
+    workers: Vec<JoinHandle<()>>,
+}
+
+/// Opens the database, runs migrations, requeues abandoned jobs, binds and
+/// starts serving and working. Returns once the socket is listening.
+pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error + Send + Sync>> {
+    let store = store::Store::open(&config.database).await?;
+    let requeued = store.requeue_abandoned().await?;
+    if requeued > 0 {
+        tracing::info!(
+            requeued,
+            "jobs left processing by a previous run are enqueued again"
+        );
+    }
+    let listener = tokio::net::TcpListener::bind(&config.bind).await?;
+    let addr = listener.local_addr()?;
+    let (stop, stopped) = watch::channel(false);
+    let state = Arc::new(AppState::new(store, config.clone()));
+    let workers = (0..config.worker_count())
+        .map(|i| tokio::spawn(jobs::worker::run(state.clone(), i, stopped.clone())))
+        .collect();
+    let router = app::router(state.clone());
+    let mut http_stop = stopped.clone();
+    let http = tokio::spawn(async move {
+        let shutdown = async move {
+            let _ = http_stop.wait_for(|s| *s).await;
+        };
+        if let Err(e) = axum::serve(listener, router)
+            .with_graceful_shutdown(shutdown)
+            .await
+        {
+            tracing::error!(error = %e, "server error");
+        }
+    });
+    tracing::info!(%addr, database = %config.database, workers = config.worker_count(), "morphspace listening on http://{addr}");
+    Ok(Server {
+        addr,
+        state,
+        stop,
+        http,
+        workers,
+    })
+}
+
+impl Server {
+    /// Base URL, such as `http://127.0.0.1:41234`.
+    pub fn url(&self) -> String {
+        format!("http://{}", self.addr)
+    }
+
+    /// Stops intake, lets in-flight requests finish, and stops the workers.
+    /// A job still running is abandoned; the next start enqueues it again.
+    pub async fn shutdown(self) {
+        let _ = self.stop.send(true);
+        let _ = self.http.await;
+        for w in self.workers {
+            w.abort();
+            let _ = w.await;
+        }
+        self.state.store.pool().close().await;
+    }
+
+    /// Serves until SIGTERM or Ctrl-C, then shuts down gracefully.
+    pub async fn run_until_signal(self) {
+        let ctrl_c = tokio::signal::ctrl_c();
+        #[cfg(unix)]
+        {
+            let mut term =
+                tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
+                    .expect("install SIGTERM handler");
+            tokio::select! {
+                _ = ctrl_c => {},
+                _ = term.recv() => {},
+            }
+        }
+        #[cfg(not(unix))]
+        let _ = ctrl_c.await;
+        tracing::info!("shutting down");
+        self.shutdown().await;
+    }
+}

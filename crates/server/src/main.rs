@@ -1,0 +1,23 @@
+use clap::Parser;
+use morphspace_server::config::{Cli, Command, LogFormat};
+
+#[tokio::main]
+async fn main() {
+    let cli = Cli::parse();
+    let Command::Serve(config) = cli.command;
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info,sqlx=warn"));
+    let builder = tracing_subscriber::fmt().with_env_filter(filter);
+    match config.log_format {
+        LogFormat::Json => builder.json().init(),
+        LogFormat::Text => builder.init(),
+    }
+    let server = match morphspace_server::start(config).await {
+        Ok(s) => s,
+        Err(e) => {
+            tracing::error!(error = %e, "could not start");
+            std::process::exit(1);
+        }
+    };
+    server.run_until_signal().await;
+}

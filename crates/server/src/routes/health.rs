@@ -1,0 +1,24 @@
+//! Liveness and the API description.
+
+use axum::extract::State;
+use axum::http::header;
+use axum::response::IntoResponse;
+use axum::Json;
+use serde_json::json;
+
+use crate::app::AppS;
+use crate::error::ApiResult;
+
+/// The committed spec, served byte for byte.
+pub const OPENAPI_YAML: &str = include_str!("../../../../openapi.yaml");
+
+/// `GET /healthz`: the database answers.
+pub async fn healthz(State(state): AppS) -> ApiResult<Json<serde_json::Value>> {
+    sqlx::query("SELECT 1").execute(state.store.pool()).await?;
+    Ok(Json(json!({ "status": "ok" })))
+}
+
+/// `GET /openapi.yaml`.
+pub async fn openapi() -> impl IntoResponse {
+    ([(header::CONTENT_TYPE, "application/yaml")], OPENAPI_YAML)
+}

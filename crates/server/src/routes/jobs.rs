@@ -1,0 +1,107 @@
+//! Jobs: read, list, cancel.
+
+use std::collections::HashMap;
+
+use axum::extract::{Path, Query, State};
+use axum::http::StatusCode;
+use axum::response::{IntoResponse, Response};
+use axum::Json;
+use serde_json::{json, Value};
+
+use crate::app::AppS;
+use crate::error::{ApiError, ApiResult};
+use crate::routes::{only_params, page, paging};
+use crate::store::sqlite::JobFilter;
+use crate::store::JobRow;
+
+/// Job statuses, in the order a job moves through them.
+pub const STATUSES: &[&str] = &["enqueued", "processing", "succeeded", "failed", "canceled"];
+
+fn parse_json(s: &Option<String>) -> Value {
+    s.as_deref()
+        .and_then(|s| serde_json::from_str(s).ok())
+        .unwrap_or(Value::Null)
+}
+
+/// The Job view of a stored row.
+pub fn job_json(row: &JobRow) -> Value {
+    json!({
+        "id": row.id,
+        "type": "analysis",
+        "space_id": row.space_id,
+        "status": row.status,
+        "method": row.method,
+        "progress": parse_json(&row.progress),
+        "result": if row.status == "succeeded" { parse_json(&row.result) } else { Value::Null },
+        "error": parse_json(&row.error),
+        "attempts": row.attempts,
+        "enqueued_at": row.enqueued_at,
+        "started_at": row.started_at,
+        "finished_at": row.finished_at,
+    })
+}
+
+/// `GET /v1/jobs/{id}`.
+pub async fn get(State(state): AppS, Path(id): Path<String>) -> ApiResult<Json<Value>> {
+    let row = state
+        .store
+        .job(&id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("job", &id))?;
+    Ok(Json(job_json(&row)))
+}
+
+/// `GET /v1/jobs?status=&space_id=&limit=&from=`.
+pub async fn list(
+    State(state): AppS,
+    Query(q): Query<HashMap<String, String>>,
+) -> ApiResult<Json<Value>> {
+    only_params(&q, &["status", "space_id", "limit", "from"])?;
+    let (limit, from) = paging(&q)?;
+    if let Some(s) = q.get("status") {
+        if !STATUSES.contains(&s.as_str()) {
+            return Err(ApiError::invalid(
+                "status",
+                format!(
+                    "unknown status `{s}`; expected one of {}",
+                    STATUSES.join(", ")
+                ),
+            ));
+        }
+    }
+    let filter = JobFilter {
+        status: q.get("status").cloned(),
+        space_id: q.get("space_id").cloned(),
+    };
+    let (rows, total) = state.store.jobs(&filter, from, limit + 1).await?;
+    let seqs: Vec<i64> = rows.iter().map(|r| r.seq).collect();
+    Ok(Json(page(
+        rows.iter().map(job_json).collect(),
+        &seqs,
+        total,
+        limit,
+        from,
+    )))
+}
+
+/// `POST /v1/jobs/{id}/cancel`: 202 with the canceled job; 409 if it had
+/// already finished.
+pub async fn cancel(State(state): AppS, Path(id): Path<String>) -> ApiResult<Response> {
+    let (row, changed) = state
+        .store
+        .cancel(&id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("job", &id))?;
+    if !changed {
+        return Err(ApiError::client(
+            StatusCode::CONFLICT,
+            "job_finished",
+            format!(
+                "job `{id}` has already finished with status `{}`",
+                row.status
+            ),
+        ));
+    }
+    state.signal_cancel(&id);
+    Ok((StatusCode::ACCEPTED, Json(job_json(&row))).into_response())
+}

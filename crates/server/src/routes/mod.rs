@@ -1,0 +1,62 @@
+//! HTTP handlers, one module per resource.
+
+pub mod analyses;
+pub mod health;
+pub mod jobs;
+pub mod morph;
+pub mod spaces;
+pub mod synthesis;
+
+use std::collections::HashMap;
+
+use serde_json::{json, Value};
+
+use crate::error::{ApiError, ApiResult};
+
+/// Default and largest page size of lists.
+pub const DEFAULT_LIMIT: i64 = 20;
+pub const MAX_LIMIT: i64 = 1000;
+
+/// `limit` and `from` of a list query, checked.
+pub fn paging(q: &HashMap<String, String>) -> ApiResult<(i64, i64)> {
+    let int = |k: &str, default: i64, lo: i64, hi: i64| -> ApiResult<i64> {
+        match q.get(k) {
+            None => Ok(default),
+            Some(v) => v
+                .parse::<i64>()
+                .ok()
+                .filter(|x| (lo..=hi).contains(x))
+                .ok_or_else(|| {
+                    ApiError::invalid(k, format!("expected an integer in {lo}..={hi}, got `{v}`"))
+                }),
+        }
+    };
+    Ok((
+        int("limit", DEFAULT_LIMIT, 1, MAX_LIMIT)?,
+        int("from", 0, 0, i64::MAX)?,
+    ))
+}
+
+/// Rejects query parameters other than `allowed`.
+pub fn only_params(q: &HashMap<String, String>, allowed: &[&str]) -> ApiResult<()> {
+    match q.keys().find(|k| !allowed.contains(&k.as_str())) {
+        Some(k) => Err(ApiError::invalid(
+            k.as_str(),
+            format!("unknown query parameter; expected {}", allowed.join(", ")),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The list envelope `{results, total, limit, from, next}`; rows carry their
+/// sequence number, the cursor of `from` and `next`.
+pub fn page(results: Vec<Value>, seqs: &[i64], total: i64, limit: i64, from: i64) -> Value {
+    // One more row than the page was fetched; its seq is the next cursor.
+    let next = if seqs.len() as i64 > limit {
+        Some(seqs[limit as usize])
+    } else {
+        None
+    };
+    let results: Vec<Value> = results.into_iter().take(limit as usize).collect();
+    json!({ "results": results, "total": total, "limit": limit, "from": from, "next": next })
+}

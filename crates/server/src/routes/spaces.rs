@@ -1,0 +1,216 @@
+//! Spaces: register, list, read, read a base, delete.
+
+use std::collections::HashMap;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use axum::extract::{Path, Query, State};
+use axum::http::{header, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::Json;
+use morphspace_core::{Control, Kind, Space};
+use serde::Deserialize;
+use serde_json::{json, Value};
+
+use crate::app::{compute, ApiJson, AppS, LoadedSpace};
+use crate::codec::json::{decode, encode, shape_to_json};
+use crate::error::{ApiError, ApiResult};
+use crate::routes::{only_params, page, paging};
+use crate::store::{sqlite::now, to_blob, SpaceRow};
+
+/// Body of `POST /v1/spaces`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CreateSpace {
+    name: Option<String>,
+    kind: String,
+    morph: Option<String>,
+    distance: Option<String>,
+    bases: Vec<Value>,
+}
+
+/// Longest accepted space name.
+const MAX_NAME: usize = 200;
+
+/// `POST /v1/spaces`: validates, computes the per-space precomputation
+/// (Gram matrix, quality, M where needed) once, stores, answers 201.
+pub async fn create(
+    State(state): AppS,
+    ApiJson(body): ApiJson<CreateSpace>,
+) -> ApiResult<Response> {
+    let kind = Kind::parse(&body.kind).ok_or_else(|| {
+        ApiError::invalid(
+            "kind",
+            format!(
+                "unknown kind `{}`; expected vector, image, polygon or mesh",
+                body.kind
+            ),
+        )
+    })?;
+    let morph_name = body.morph.unwrap_or_else(|| "linear".into());
+    let morph = morphspace_core::morph::by_name(&morph_name).ok_or_else(|| {
+        ApiError::invalid(
+            "morph",
+            format!(
+                "unknown morph `{morph_name}`; expected one of {}",
+                morphspace_core::morph::NAMES.join(", ")
+            ),
+        )
+    })?;
+    let distance_name = body.distance.unwrap_or_else(|| "l2".into());
+    let distance = morphspace_core::distance::by_name(&distance_name).ok_or_else(|| {
+        ApiError::invalid(
+            "distance",
+            format!(
+                "unknown distance `{distance_name}`; expected one of {}",
+                morphspace_core::distance::NAMES.join(", ")
+            ),
+        )
+    })?;
+    if let Some(n) = &body.name {
+        if n.chars().count() > MAX_NAME {
+            return Err(ApiError::invalid(
+                "name",
+                format!("at most {MAX_NAME} characters"),
+            ));
+        }
+    }
+    if body.bases.len() > morphspace_core::space::MAX_BASES {
+        return Err(ApiError::invalid(
+            "bases",
+            format!(
+                "a space holds at most {} bases, got {}",
+                morphspace_core::space::MAX_BASES,
+                body.bases.len()
+            ),
+        ));
+    }
+    let objects = body
+        .bases
+        .iter()
+        .enumerate()
+        .map(|(i, v)| decode(kind, v, &format!("bases[{i}]")))
+        .collect::<ApiResult<Vec<_>>>()?;
+    let space = Space::new(objects, morph, distance)?;
+    let cost = space.base_count() * space.base_count() * space.shape().len();
+    let space = Arc::new(space);
+    let s = space.clone();
+    // Registration-time work, done once: quality (and so the Gram matrix for
+    // linear l2 spaces, or the black-box M otherwise).
+    let quality = compute(cost, move || s.quality(&Control::none())).await??;
+    let gram = (space.is_linear() && space.distance().is_l2())
+        .then(|| to_blob(&space.linear_factor().entries()));
+    let pm = space.cached_projection_matrix();
+    let row = SpaceRow {
+        seq: 0,
+        id: uuid::Uuid::new_v4().to_string(),
+        name: body.name,
+        kind: kind.as_str().into(),
+        morph: morph_name,
+        distance: distance_name,
+        base_count: space.base_count() as i64,
+        object_size: space.shape().len() as i64,
+        shape: shape_to_json(space.shape()).to_string(),
+        quality: json!({
+            "singular_values": quality.singular_values,
+            "condition_ratio": quality.condition_ratio,
+            "rank": quality.rank,
+            "independent": quality.independent,
+        })
+        .to_string(),
+        gram,
+        projection: pm.map(|p| to_blob(&p.entries())),
+        projection_evaluations: pm.map(|p| p.evaluations as i64),
+        created_at: now(),
+    };
+    state.store.insert_space(&row, space.bases()).await?;
+    let loaded = state.cache_space(LoadedSpace {
+        projection_saved: AtomicBool::new(row.projection.is_some()),
+        row,
+        space,
+    });
+    let location = format!("/v1/spaces/{}", loaded.row.id);
+    Ok((
+        StatusCode::CREATED,
+        [(header::LOCATION, location)],
+        Json(space_json(&loaded.row)),
+    )
+        .into_response())
+}
+
+/// The Space view of a stored row.
+pub fn space_json(row: &SpaceRow) -> Value {
+    let quality: Value = serde_json::from_str(&row.quality).unwrap_or(Value::Null);
+    json!({
+        "id": row.id,
+        "name": row.name,
+        "kind": row.kind,
+        "morph": row.morph,
+        "distance": row.distance,
+        "base_count": row.base_count,
+        "dimension": row.base_count - 1,
+        "object_size": row.object_size,
+        "linear": morphspace_core::morph::by_name(&row.morph).is_some_and(|m| m.is_linear()),
+        "quality": quality,
+        "created_at": row.created_at,
+    })
+}
+
+/// `GET /v1/spaces`.
+pub async fn list(
+    State(state): AppS,
+    Query(q): Query<HashMap<String, String>>,
+) -> ApiResult<Json<Value>> {
+    only_params(&q, &["limit", "from"])?;
+    let (limit, from) = paging(&q)?;
+    let (rows, total) = state.store.spaces(from, limit + 1).await?;
+    let seqs: Vec<i64> = rows.iter().map(|r| r.seq).collect();
+    Ok(Json(page(
+        rows.iter().map(space_json).collect(),
+        &seqs,
+        total,
+        limit,
+        from,
+    )))
+}
+
+/// `GET /v1/spaces/{id}`.
+pub async fn get(State(state): AppS, Path(id): Path<String>) -> ApiResult<Json<Value>> {
+    let row = state
+        .store
+        .space(&id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("space", &id))?;
+    Ok(Json(space_json(&row)))
+}
+
+/// `GET /v1/spaces/{id}/bases/{index}`: the base as an object of the space's kind.
+pub async fn base(
+    State(state): AppS,
+    Path((id, index)): Path<(String, String)>,
+) -> ApiResult<Json<Value>> {
+    let loaded = state.space(&id).await?;
+    let n = loaded.space.base_count();
+    let i: usize = index.parse().ok().filter(|&i| i < n).ok_or_else(|| {
+        ApiError::client(
+            StatusCode::NOT_FOUND,
+            "not_found",
+            format!("space `{id}` has bases 0..{}, not `{index}`", n - 1),
+        )
+    })?;
+    Ok(Json(encode(loaded.space.shape(), loaded.space.base(i))))
+}
+
+/// `DELETE /v1/spaces/{id}`: 204; its unfinished jobs are canceled.
+pub async fn delete(State(state): AppS, Path(id): Path<String>) -> ApiResult<StatusCode> {
+    let canceled = state
+        .store
+        .delete_space(&id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("space", &id))?;
+    state.forget_space(&id);
+    for job in canceled {
+        state.signal_cancel(&job);
+    }
+    Ok(StatusCode::NO_CONTENT)
+}

@@ -1,0 +1,106 @@
+//! `POST /v1/spaces/{id}/synthesize`: the object at given weights (eq. 5.31).
+
+use std::collections::HashMap;
+
+use axum::extract::{Path, Query, State};
+use axum::http::header;
+use axum::response::{IntoResponse, Response};
+use axum::Json;
+use morphspace_core::Shape;
+use serde::Deserialize;
+use serde_json::json;
+
+use crate::app::{compute, ApiJson, AppS};
+use crate::codec::{json::encode, obj, png, svg};
+use crate::error::{ApiError, ApiResult};
+use crate::routes::only_params;
+
+/// Body: exactly one of `weights` (n) or `coordinates` (n - 1).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SynthesizeBody {
+    weights: Option<Vec<f64>>,
+    coordinates: Option<Vec<f64>>,
+}
+
+/// Handler; `?format=png|obj|svg` answers that media type for image, mesh
+/// and polygon spaces.
+pub async fn synthesize(
+    State(state): AppS,
+    Path(id): Path<String>,
+    Query(q): Query<HashMap<String, String>>,
+    ApiJson(body): ApiJson<SynthesizeBody>,
+) -> ApiResult<Response> {
+    only_params(&q, &["format"])?;
+    let loaded = state.space(&id).await?;
+    let space = loaded.space.clone();
+    let format = q.get("format").map(String::as_str).unwrap_or("json");
+    let kind_ok = match (format, space.shape()) {
+        ("json", _) => true,
+        ("png", Shape::Image { .. })
+        | ("obj", Shape::Mesh { .. })
+        | ("svg", Shape::Polygon { .. }) => true,
+        ("png" | "obj" | "svg", _) => false,
+        _ => {
+            return Err(ApiError::invalid(
+                "format",
+                format!("unknown format `{format}`; expected json, png, obj or svg"),
+            ))
+        }
+    };
+    if !kind_ok {
+        return Err(ApiError::invalid(
+            "format",
+            format!(
+                "format `{format}` is not available for {} spaces",
+                space.shape().kind()
+            ),
+        ));
+    }
+    let weights = match (body.weights, body.coordinates) {
+        (Some(w), None) => {
+            space.check_weights(&w)?;
+            w
+        }
+        (None, Some(c)) => space.weights_from_coordinates(&c)?,
+        _ => {
+            return Err(ApiError::invalid(
+                "weights",
+                "give exactly one of `weights` or `coordinates`",
+            ))
+        }
+    };
+    let cost = space.base_count() * space.shape().len();
+    let s = space.clone();
+    let w = weights.clone();
+    let synth = compute(cost, move || s.synthesize(&w)).await??;
+    let shape = space.shape();
+    Ok(match format {
+        "png" => {
+            let bytes = png::encode(shape, &synth.values).map_err(ApiError::Internal)?;
+            ([(header::CONTENT_TYPE, "image/png")], bytes).into_response()
+        }
+        "obj" => {
+            let Shape::Mesh { dim, faces, .. } = shape else {
+                unreachable!("checked above")
+            };
+            (
+                [(header::CONTENT_TYPE, "model/obj")],
+                obj::write(*dim, &synth.values, faces),
+            )
+                .into_response()
+        }
+        "svg" => (
+            [(header::CONTENT_TYPE, "image/svg+xml")],
+            svg::polygon(&synth.values),
+        )
+            .into_response(),
+        _ => Json(json!({
+            "object": encode(shape, &synth.values),
+            "coordinates": weights[1..],
+            "weights": weights,
+            "morph_calls": synth.morph_calls,
+        }))
+        .into_response(),
+    })
+}

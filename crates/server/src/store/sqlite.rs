@@ -1,0 +1,367 @@
+//! SQLite through sqlx: WAL, a busy timeout, migrations at start.
+
+use std::str::FromStr;
+use std::time::Duration;
+
+use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
+use sqlx::{QueryBuilder, Sqlite, SqlitePool};
+
+use super::to_blob;
+
+/// A stored space (without its bases).
+#[derive(Debug, Clone, sqlx::FromRow)]
+pub struct SpaceRow {
+    pub seq: i64,
+    pub id: String,
+    pub name: Option<String>,
+    pub kind: String,
+    pub morph: String,
+    pub distance: String,
+    pub base_count: i64,
+    pub object_size: i64,
+    pub shape: String,
+    pub quality: String,
+    pub gram: Option<Vec<u8>>,
+    pub projection: Option<Vec<u8>>,
+    pub projection_evaluations: Option<i64>,
+    pub created_at: String,
+}
+
+/// A stored job (without its target object).
+#[derive(Debug, Clone, sqlx::FromRow)]
+pub struct JobRow {
+    pub seq: i64,
+    pub id: String,
+    pub space_id: String,
+    pub status: String,
+    pub method: String,
+    pub options: String,
+    pub progress: Option<String>,
+    pub result: Option<String>,
+    pub error: Option<String>,
+    pub attempts: i64,
+    pub enqueued_at: String,
+    pub started_at: Option<String>,
+    pub finished_at: Option<String>,
+}
+
+/// A job claimed by a worker, with what it needs to run.
+#[derive(Debug, Clone)]
+pub struct ClaimedJob {
+    pub id: String,
+    pub space_id: String,
+    pub method: String,
+    pub options: String,
+    pub target: Vec<u8>,
+}
+
+const JOB_COLUMNS: &str = "seq, id, space_id, status, method, options, progress, result, error, attempts, enqueued_at, started_at, finished_at";
+const SPACE_COLUMNS: &str = "seq, id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, created_at";
+
+/// Filters of the job list.
+#[derive(Debug, Default, Clone)]
+pub struct JobFilter {
+    pub status: Option<String>,
+    pub space_id: Option<String>,
+}
+
+/// The database handle.
+#[derive(Debug, Clone)]
+pub struct Store {
+    pool: SqlitePool,
+}
+
+/// RFC 3339 UTC timestamp with milliseconds.
+pub fn now() -> String {
+    let t = time::OffsetDateTime::now_utc();
+    let t = t
+        .replace_nanosecond(t.millisecond() as u32 * 1_000_000)
+        .unwrap_or(t);
+    t.format(&time::format_description::well_known::Rfc3339)
+        .unwrap_or_default()
+}
+
+impl Store {
+    /// Opens (creating if missing) the database and runs the migrations.
+    ///
+    /// `synchronous = FULL`: a 202 promises the job is on disk, and in WAL
+    /// mode NORMAL may lose the last commits on power loss.
+    pub async fn open(url: &str) -> Result<Store, sqlx::Error> {
+        let opts = SqliteConnectOptions::from_str(url)?
+            .create_if_missing(true)
+            .journal_mode(SqliteJournalMode::Wal)
+            .synchronous(SqliteSynchronous::Full)
+            .busy_timeout(Duration::from_secs(10))
+            .foreign_keys(true);
+        let pool = SqlitePoolOptions::new()
+            .max_connections(8)
+            .acquire_timeout(Duration::from_secs(15))
+            .connect_with(opts)
+            .await?;
+        sqlx::migrate!("../../migrations").run(&pool).await?;
+        Ok(Store { pool })
+    }
+
+    /// The pool (for tests and health checks).
+    pub fn pool(&self) -> &SqlitePool {
+        &self.pool
+    }
+
+    /// Stores a space and its bases in one transaction.
+    pub async fn insert_space(
+        &self,
+        row: &SpaceRow,
+        bases: &[Vec<f64>],
+    ) -> Result<(), sqlx::Error> {
+        let mut tx = self.pool.begin().await?;
+        sqlx::query(
+            "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, created_at)
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        )
+        .bind(&row.id)
+        .bind(&row.name)
+        .bind(&row.kind)
+        .bind(&row.morph)
+        .bind(&row.distance)
+        .bind(row.base_count)
+        .bind(row.object_size)
+        .bind(&row.shape)
+        .bind(&row.quality)
+        .bind(&row.gram)
+        .bind(&row.projection)
+        .bind(row.projection_evaluations)
+        .bind(&row.created_at)
+        .execute(&mut *tx)
+        .await?;
+        for (i, b) in bases.iter().enumerate() {
+            sqlx::query("INSERT INTO bases (space_id, idx, data) VALUES (?, ?, ?)")
+                .bind(&row.id)
+                .bind(i as i64)
+                .bind(to_blob(b))
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await
+    }
+
+    /// One space by id.
+    pub async fn space(&self, id: &str) -> Result<Option<SpaceRow>, sqlx::Error> {
+        sqlx::query_as(&format!("SELECT {SPACE_COLUMNS} FROM spaces WHERE id = ?"))
+            .bind(id)
+            .fetch_optional(&self.pool)
+            .await
+    }
+
+    /// A page of spaces from sequence number `from`, and the total count.
+    pub async fn spaces(&self, from: i64, limit: i64) -> Result<(Vec<SpaceRow>, i64), sqlx::Error> {
+        let rows = sqlx::query_as(&format!(
+            "SELECT {SPACE_COLUMNS} FROM spaces WHERE seq >= ? ORDER BY seq LIMIT ?"
+        ))
+        .bind(from)
+        .bind(limit)
+        .fetch_all(&self.pool)
+        .await?;
+        let total: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM spaces")
+            .fetch_one(&self.pool)
+            .await?;
+        Ok((rows, total))
+    }
+
+    /// All bases of a space, in order.
+    pub async fn bases(&self, id: &str) -> Result<Vec<Vec<f64>>, sqlx::Error> {
+        let rows: Vec<(Vec<u8>,)> =
+            sqlx::query_as("SELECT data FROM bases WHERE space_id = ? ORDER BY idx")
+                .bind(id)
+                .fetch_all(&self.pool)
+                .await?;
+        Ok(rows.into_iter().map(|(b,)| super::from_blob(&b)).collect())
+    }
+
+    /// Stores the black-box M once it has been built.
+    pub async fn set_projection(
+        &self,
+        id: &str,
+        entries: &[f64],
+        evaluations: u64,
+    ) -> Result<(), sqlx::Error> {
+        sqlx::query("UPDATE spaces SET projection = ?, projection_evaluations = ? WHERE id = ?")
+            .bind(to_blob(entries))
+            .bind(evaluations as i64)
+            .bind(id)
+            .execute(&self.pool)
+            .await
+            .map(|_| ())
+    }
+
+    /// Deletes a space and cancels its unfinished jobs; returns the ids of
+    /// the canceled jobs, or `None` if there was no such space.
+    pub async fn delete_space(&self, id: &str) -> Result<Option<Vec<String>>, sqlx::Error> {
+        let mut tx = self.pool.begin().await?;
+        let gone = sqlx::query("DELETE FROM spaces WHERE id = ?")
+            .bind(id)
+            .execute(&mut *tx)
+            .await?
+            .rows_affected();
+        if gone == 0 {
+            return Ok(None);
+        }
+        let canceled: Vec<(String,)> = sqlx::query_as(
+            "UPDATE jobs SET status = 'canceled', finished_at = ?,
+                 error = json_object('type', 'urn:morphspace:problem:space_deleted', 'title', 'Canceled', 'status', 409,
+                                     'detail', 'the space was deleted', 'code', 'space_deleted')
+             WHERE space_id = ? AND status IN ('enqueued', 'processing') RETURNING id",
+        )
+        .bind(now())
+        .bind(id)
+        .fetch_all(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(Some(canceled.into_iter().map(|(i,)| i).collect()))
+    }
+
+    /// Enqueues a job.
+    pub async fn insert_job(
+        &self,
+        id: &str,
+        space_id: &str,
+        method: &str,
+        options: &str,
+        target: &[f64],
+    ) -> Result<JobRow, sqlx::Error> {
+        sqlx::query_as(&format!(
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at)
+             VALUES (?, ?, 'enqueued', ?, ?, ?, ?) RETURNING {JOB_COLUMNS}"
+        ))
+        .bind(id)
+        .bind(space_id)
+        .bind(method)
+        .bind(options)
+        .bind(to_blob(target))
+        .bind(now())
+        .fetch_one(&self.pool)
+        .await
+    }
+
+    /// One job by id.
+    pub async fn job(&self, id: &str) -> Result<Option<JobRow>, sqlx::Error> {
+        sqlx::query_as(&format!("SELECT {JOB_COLUMNS} FROM jobs WHERE id = ?"))
+            .bind(id)
+            .fetch_optional(&self.pool)
+            .await
+    }
+
+    /// A page of jobs matching `filter` from sequence number `from`, and the
+    /// number of all matching jobs.
+    pub async fn jobs(
+        &self,
+        filter: &JobFilter,
+        from: i64,
+        limit: i64,
+    ) -> Result<(Vec<JobRow>, i64), sqlx::Error> {
+        fn filtered<'a>(q: &mut QueryBuilder<'a, Sqlite>, f: &'a JobFilter) {
+            if let Some(s) = &f.status {
+                q.push(" AND status = ").push_bind(s);
+            }
+            if let Some(s) = &f.space_id {
+                q.push(" AND space_id = ").push_bind(s);
+            }
+        }
+        let mut q = QueryBuilder::new(format!("SELECT {JOB_COLUMNS} FROM jobs WHERE seq >= "));
+        q.push_bind(from);
+        filtered(&mut q, filter);
+        q.push(" ORDER BY seq LIMIT ").push_bind(limit);
+        let rows = q.build_query_as().fetch_all(&self.pool).await?;
+        let mut c = QueryBuilder::new("SELECT COUNT(*) FROM jobs WHERE 1 = 1");
+        filtered(&mut c, filter);
+        let total: i64 = c.build_query_scalar().fetch_one(&self.pool).await?;
+        Ok((rows, total))
+    }
+
+    /// Takes the oldest enqueued job and marks it processing.
+    pub async fn claim(&self) -> Result<Option<ClaimedJob>, sqlx::Error> {
+        let row: Option<(String, String, String, String, Vec<u8>)> = sqlx::query_as(
+            "UPDATE jobs SET status = 'processing', started_at = ?, attempts = attempts + 1
+             WHERE seq = (SELECT seq FROM jobs WHERE status = 'enqueued' ORDER BY seq LIMIT 1)
+             RETURNING id, space_id, method, options, target",
+        )
+        .bind(now())
+        .fetch_optional(&self.pool)
+        .await?;
+        Ok(
+            row.map(|(id, space_id, method, options, target)| ClaimedJob {
+                id,
+                space_id,
+                method,
+                options,
+                target,
+            }),
+        )
+    }
+
+    /// Writes a processing job's progress snapshot.
+    pub async fn set_progress(&self, id: &str, progress: &str) -> Result<(), sqlx::Error> {
+        sqlx::query("UPDATE jobs SET progress = ? WHERE id = ? AND status = 'processing'")
+            .bind(progress)
+            .bind(id)
+            .execute(&self.pool)
+            .await
+            .map(|_| ())
+    }
+
+    /// Ends a processing job as succeeded (with `result`) or failed (with
+    /// `error`). Only a job still `processing` is changed, so a job canceled
+    /// meanwhile keeps its state; returns whether this write took effect.
+    pub async fn finish(
+        &self,
+        id: &str,
+        status: &str,
+        progress: Option<&str>,
+        result: Option<&str>,
+        error: Option<&str>,
+    ) -> Result<bool, sqlx::Error> {
+        let n = sqlx::query(
+            "UPDATE jobs SET status = ?, progress = COALESCE(?, progress), result = ?, error = ?, finished_at = ?
+             WHERE id = ? AND status = 'processing'",
+        )
+        .bind(status)
+        .bind(progress)
+        .bind(result)
+        .bind(error)
+        .bind(now())
+        .bind(id)
+        .execute(&self.pool)
+        .await?
+        .rows_affected();
+        Ok(n == 1)
+    }
+
+    /// Cancels an enqueued or processing job. Returns the job after the
+    /// change, and whether it changed (false: it had already finished).
+    pub async fn cancel(&self, id: &str) -> Result<Option<(JobRow, bool)>, sqlx::Error> {
+        let changed: Option<JobRow> = sqlx::query_as(&format!(
+            "UPDATE jobs SET status = 'canceled', finished_at = ?,
+                 error = json_object('type', 'urn:morphspace:problem:canceled', 'title', 'Canceled', 'status', 409,
+                                     'detail', 'the job was canceled on request', 'code', 'canceled')
+             WHERE id = ? AND status IN ('enqueued', 'processing') RETURNING {JOB_COLUMNS}"
+        ))
+        .bind(now())
+        .bind(id)
+        .fetch_optional(&self.pool)
+        .await?;
+        match changed {
+            Some(row) => Ok(Some((row, true))),
+            None => Ok(self.job(id).await?.map(|r| (r, false))),
+        }
+    }
+
+    /// Hands jobs left `processing` by a previous process back to the queue.
+    /// One process owns the database, so at start none of them is running.
+    pub async fn requeue_abandoned(&self) -> Result<u64, sqlx::Error> {
+        sqlx::query(
+            "UPDATE jobs SET status = 'enqueued', started_at = NULL WHERE status = 'processing'",
+        )
+        .execute(&self.pool)
+        .await
+        .map(|r| r.rows_affected())
+    }
+}
