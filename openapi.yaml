@@ -1,0 +1,469 @@
+openapi: 3.0.3
+info:
+  title: morphspace
+  version: 0.1.0
+  description: |
+    Spaces of shapes from morphing (Alexa, chapter 5). Register n base objects
+    and a two-object morph; synthesise any object of the space from its
+    weights (eq. 5.31) and find the weights of a given object with
+    asynchronous analysis jobs (5.5). Errors are RFC 9457 problem+json with a
+    stable `code`.
+paths:
+  /healthz:
+    get:
+      operationId: healthz
+      summary: Liveness; the database answers.
+      responses:
+        '200':
+          description: Healthy.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [status]
+                properties:
+                  status: { type: string, enum: [ok] }
+        '503': { $ref: '#/components/responses/Problem' }
+  /openapi.yaml:
+    get:
+      operationId: openapi
+      summary: This document, byte for byte.
+      responses:
+        '200':
+          description: The OpenAPI document.
+          content:
+            application/yaml:
+              schema: { type: string }
+  /v1/spaces:
+    post:
+      operationId: createSpace
+      summary: Register a space from its bases.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/CreateSpace' }
+      responses:
+        '201':
+          description: Created; the precomputation (Gram matrix, M, quality) is done.
+          headers:
+            Location:
+              schema: { type: string }
+              description: /v1/spaces/{id}
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Space' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+    get:
+      operationId: listSpaces
+      summary: Spaces, oldest first, paged.
+      parameters:
+        - $ref: '#/components/parameters/limit'
+        - $ref: '#/components/parameters/from'
+      responses:
+        '200':
+          description: A page of spaces.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SpaceList' }
+        '422': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: getSpace
+      responses:
+        '200':
+          description: The space.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Space' }
+        '404': { $ref: '#/components/responses/Problem' }
+    delete:
+      operationId: deleteSpace
+      summary: Delete a space; its unfinished jobs are canceled.
+      responses:
+        '204': { description: Deleted. }
+        '404': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/bases/{index}:
+    parameters:
+      - $ref: '#/components/parameters/id'
+      - name: index
+        in: path
+        required: true
+        schema: { type: integer, minimum: 0 }
+    get:
+      operationId: getBase
+      responses:
+        '200':
+          description: Base `index` as an object of the space's kind.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Object' }
+        '404': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/synthesize:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: synthesize
+      summary: The object of the space at given weights or coordinates.
+      parameters:
+        - name: format
+          in: query
+          required: false
+          schema: { type: string, enum: [json, png, obj, svg], default: json }
+          description: png for image spaces, obj for mesh spaces, svg for polygon spaces.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SynthesizeRequest' }
+      responses:
+        '200':
+          description: The synthesised object.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Synthesis' }
+            image/png:
+              schema: { type: string, format: binary }
+            model/obj:
+              schema: { type: string }
+            image/svg+xml:
+              schema: { type: string }
+        '400': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+  /v1/morph:
+    post:
+      operationId: morph
+      summary: One two-object morph m(A, B, t), t any real number.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/MorphRequest' }
+      responses:
+        '200':
+          description: The in-between (or extrapolated) object.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [object]
+                properties:
+                  object: { $ref: '#/components/schemas/Object' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/analyses:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: submitAnalysis
+      summary: Enqueue an analysis job for an object of the space's kind.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnalysisRequest' }
+      responses:
+        '202':
+          description: Enqueued (on disk).
+          headers:
+            Location:
+              schema: { type: string }
+              description: /v1/jobs/{id}
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Job' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+  /v1/jobs:
+    get:
+      operationId: listJobs
+      summary: Jobs, oldest first, filtered and paged.
+      parameters:
+        - name: status
+          in: query
+          required: false
+          schema: { $ref: '#/components/schemas/JobStatus' }
+        - name: space_id
+          in: query
+          required: false
+          schema: { type: string }
+        - $ref: '#/components/parameters/limit'
+        - $ref: '#/components/parameters/from'
+      responses:
+        '200':
+          description: A page of jobs.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/JobList' }
+        '422': { $ref: '#/components/responses/Problem' }
+  /v1/jobs/{id}:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: getJob
+      responses:
+        '200':
+          description: The job.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Job' }
+        '404': { $ref: '#/components/responses/Problem' }
+  /v1/jobs/{id}/cancel:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: cancelJob
+      summary: Cancel an enqueued or processing job.
+      responses:
+        '202':
+          description: Canceled.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Job' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '409': { $ref: '#/components/responses/Problem' }
+components:
+  parameters:
+    id:
+      name: id
+      in: path
+      required: true
+      schema: { type: string }
+    limit:
+      name: limit
+      in: query
+      required: false
+      schema: { type: integer, minimum: 1, maximum: 1000, default: 20 }
+    from:
+      name: from
+      in: query
+      required: false
+      description: Cursor; the `next` of the previous page.
+      schema: { type: integer, minimum: 0, default: 0 }
+  responses:
+    Problem:
+      description: An RFC 9457 problem.
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+  schemas:
+    Problem:
+      type: object
+      required: [type, title, status, detail, code]
+      properties:
+        type: { type: string }
+        title: { type: string }
+        status: { type: integer }
+        detail: { type: string }
+        code: { type: string, description: 'Stable machine-readable error code.' }
+        field: { type: string, description: 'The offending input, such as bases[3].values.' }
+    Kind:
+      type: string
+      enum: [vector, image, polygon, mesh]
+    Object:
+      description: An object in the JSON form of its kind.
+      oneOf:
+        - $ref: '#/components/schemas/VectorObject'
+        - $ref: '#/components/schemas/ImageObject'
+        - $ref: '#/components/schemas/PngImage'
+        - $ref: '#/components/schemas/PolygonObject'
+        - $ref: '#/components/schemas/MeshObject'
+        - $ref: '#/components/schemas/ObjMesh'
+    VectorObject:
+      type: object
+      additionalProperties: false
+      required: [values]
+      properties:
+        values: { type: array, items: { type: number }, minItems: 1 }
+    ImageObject:
+      type: object
+      additionalProperties: false
+      required: [width, height, channels, pixels]
+      properties:
+        width: { type: integer, minimum: 1 }
+        height: { type: integer, minimum: 1 }
+        channels: { type: integer, enum: [1, 3, 4] }
+        pixels:
+          type: array
+          items: { type: number }
+          description: width x height x channels values, row-major, channels interleaved, nominally 0..1.
+    PngImage:
+      type: object
+      additionalProperties: false
+      required: [png]
+      properties:
+        png: { type: string, description: 'Base64 PNG; grey is 1 channel, RGB 3, with alpha 4.' }
+    PolygonObject:
+      type: object
+      additionalProperties: false
+      required: [points]
+      properties:
+        points:
+          type: array
+          minItems: 3
+          items: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
+    MeshObject:
+      type: object
+      additionalProperties: false
+      required: [vertices, faces]
+      properties:
+        vertices:
+          type: array
+          minItems: 3
+          items: { type: array, items: { type: number }, minItems: 2, maxItems: 3 }
+        faces:
+          type: array
+          minItems: 1
+          items: { type: array, items: { type: integer, minimum: 0 }, minItems: 3, maxItems: 3 }
+    ObjMesh:
+      type: object
+      additionalProperties: false
+      required: [obj]
+      properties:
+        obj: { type: string, description: 'Wavefront OBJ text (v and f lines).' }
+    CreateSpace:
+      type: object
+      additionalProperties: false
+      required: [kind, bases]
+      properties:
+        name: { type: string, maxLength: 200 }
+        kind: { $ref: '#/components/schemas/Kind' }
+        morph: { type: string, enum: [linear], default: linear }
+        distance: { type: string, enum: [l2, l1], default: l2 }
+        bases:
+          type: array
+          minItems: 2
+          maxItems: 1024
+          items: { $ref: '#/components/schemas/Object' }
+    Quality:
+      type: object
+      required: [singular_values, condition_ratio, rank, independent]
+      properties:
+        singular_values: { type: array, items: { type: number } }
+        condition_ratio: { type: number, minimum: 0, maximum: 1 }
+        rank: { type: integer, minimum: 0 }
+        independent: { type: boolean }
+    Space:
+      type: object
+      required: [id, name, kind, morph, distance, base_count, dimension, object_size, linear, quality, created_at]
+      properties:
+        id: { type: string }
+        name: { type: string, nullable: true }
+        kind: { $ref: '#/components/schemas/Kind' }
+        morph: { type: string }
+        distance: { type: string }
+        base_count: { type: integer, minimum: 2 }
+        dimension: { type: integer, minimum: 1 }
+        object_size: { type: integer, minimum: 1 }
+        linear: { type: boolean }
+        quality: { $ref: '#/components/schemas/Quality' }
+        created_at: { type: string, format: date-time }
+    SpaceList:
+      type: object
+      required: [results, total, limit, from, next]
+      properties:
+        results: { type: array, items: { $ref: '#/components/schemas/Space' } }
+        total: { type: integer }
+        limit: { type: integer }
+        from: { type: integer }
+        next: { type: integer, nullable: true }
+    SynthesizeRequest:
+      type: object
+      additionalProperties: false
+      description: Exactly one of weights (n, summing to 1) or coordinates (n - 1, B0 as zero).
+      properties:
+        weights: { type: array, items: { type: number } }
+        coordinates: { type: array, items: { type: number } }
+    Synthesis:
+      type: object
+      required: [object, weights, coordinates, morph_calls]
+      properties:
+        object: { $ref: '#/components/schemas/Object' }
+        weights: { type: array, items: { type: number } }
+        coordinates: { type: array, items: { type: number } }
+        morph_calls: { type: integer, minimum: 0, description: 'Black-box morphs used (0 for the linear weighted sum).' }
+    MorphRequest:
+      type: object
+      additionalProperties: false
+      required: [kind, a, b, t]
+      properties:
+        kind: { $ref: '#/components/schemas/Kind' }
+        morph: { type: string, enum: [linear], default: linear }
+        a: { $ref: '#/components/schemas/Object' }
+        b: { $ref: '#/components/schemas/Object' }
+        t: { type: number }
+    AnalysisRequest:
+      type: object
+      additionalProperties: false
+      required: [object]
+      properties:
+        object: { $ref: '#/components/schemas/Object' }
+        method: { type: string, enum: [auto, least_squares, projection], default: auto }
+        options: { type: object, description: 'Method options; the methods of this version take none.' }
+    JobStatus:
+      type: string
+      enum: [enqueued, processing, succeeded, failed, canceled]
+    Evaluations:
+      type: object
+      required: [morph, distance]
+      properties:
+        morph: { type: integer, minimum: 0 }
+        distance: { type: integer, minimum: 0 }
+    Progress:
+      type: object
+      nullable: true
+      required: [evaluations, best_distance, step]
+      properties:
+        evaluations: { $ref: '#/components/schemas/Evaluations' }
+        best_distance: { type: number, nullable: true }
+        step: { type: integer, minimum: 0 }
+    AnalysisResult:
+      type: object
+      nullable: true
+      required: [weights, coordinates, distance, evaluations, method]
+      properties:
+        weights: { type: array, items: { type: number } }
+        coordinates: { type: array, items: { type: number } }
+        distance: { type: number, minimum: 0, description: 'Distance from the object to the synthesis at `weights`.' }
+        evaluations: { $ref: '#/components/schemas/Evaluations' }
+        method: { type: string }
+    JobError:
+      allOf:
+        - $ref: '#/components/schemas/Problem'
+      nullable: true
+    Job:
+      type: object
+      required: [id, type, space_id, status, method, progress, result, error, attempts, enqueued_at, started_at, finished_at]
+      properties:
+        id: { type: string }
+        type: { type: string, enum: [analysis] }
+        space_id: { type: string }
+        status: { $ref: '#/components/schemas/JobStatus' }
+        method: { type: string, description: 'The method that runs (auto resolved at submission).' }
+        progress: { $ref: '#/components/schemas/Progress' }
+        result: { $ref: '#/components/schemas/AnalysisResult' }
+        error: { $ref: '#/components/schemas/JobError' }
+        attempts: { type: integer, minimum: 0 }
+        enqueued_at: { type: string, format: date-time }
+        started_at: { type: string, format: date-time, nullable: true }
+        finished_at: { type: string, format: date-time, nullable: true }
+    JobList:
+      type: object
+      required: [results, total, limit, from, next]
+      properties:
+        results: { type: array, items: { $ref: '#/components/schemas/Job' } }
+        total: { type: integer }
+        limit: { type: integer }
+        from: { type: integer }
+        next: { type: integer, nullable: true }

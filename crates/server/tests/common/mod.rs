@@ -1,0 +1,160 @@
+//! `spawn_app` and helpers: the real app on 127.0.0.1:0 with its own SQLite
+//! file, driven over HTTP; responses checked against openapi.yaml.
+#![allow(dead_code)]
+
+pub mod spec;
+
+use std::time::Duration;
+
+use morphspace_server::{Config, Server};
+use reqwest::{Client, Response, StatusCode};
+use serde_json::{json, Value};
+
+/// A running app, its client and its temp directory (kept alive).
+pub struct TestApp {
+    pub server: Option<Server>,
+    pub url: String,
+    pub client: Client,
+    pub dir: tempfile::TempDir,
+    pub database: String,
+    pub spec: spec::Spec,
+}
+
+/// Starts the app with `workers` workers on a fresh database.
+pub async fn spawn_app(workers: usize) -> TestApp {
+    let dir = tempfile::tempdir().unwrap();
+    let database = format!("sqlite://{}", dir.path().join("test.db").display());
+    spawn_on(dir, database, workers, None).await
+}
+
+/// Starts the app on the given database (for restarts).
+pub async fn spawn_on(
+    dir: tempfile::TempDir,
+    database: String,
+    workers: usize,
+    max_body: Option<usize>,
+) -> TestApp {
+    let mut config = Config::for_database(database.clone());
+    config.workers = Some(workers);
+    if let Some(m) = max_body {
+        config.max_body = m;
+    }
+    let server = morphspace_server::start(config).await.expect("app starts");
+    TestApp {
+        url: server.url(),
+        server: Some(server),
+        client: Client::new(),
+        dir,
+        database,
+        spec: spec::Spec::load(),
+    }
+}
+
+impl TestApp {
+    /// Stops the app and hands back its directory and database for a restart.
+    pub async fn stop(mut self) -> (tempfile::TempDir, String) {
+        if let Some(s) = self.server.take() {
+            s.shutdown().await;
+        }
+        (self.dir, self.database)
+    }
+
+    /// POSTs JSON and returns status and body (JSON or problem+json),
+    /// checked against the spec for `template`.
+    pub async fn post(&self, template: &str, path: &str, body: &Value) -> (StatusCode, Value) {
+        let r = self
+            .client
+            .post(format!("{}{path}", self.url))
+            .json(body)
+            .send()
+            .await
+            .unwrap();
+        self.checked("post", template, r).await
+    }
+
+    /// GETs and returns status and JSON body, checked against the spec.
+    pub async fn get(&self, template: &str, path: &str) -> (StatusCode, Value) {
+        let r = self
+            .client
+            .get(format!("{}{path}", self.url))
+            .send()
+            .await
+            .unwrap();
+        self.checked("get", template, r).await
+    }
+
+    /// Validates a JSON response against the spec and returns it.
+    pub async fn checked(&self, method: &str, template: &str, r: Response) -> (StatusCode, Value) {
+        let status = r.status();
+        let ctype = r
+            .headers()
+            .get("content-type")
+            .map(|v| v.to_str().unwrap().to_string())
+            .unwrap_or_default();
+        let body: Value = if status == StatusCode::NO_CONTENT {
+            Value::Null
+        } else {
+            let text = r.text().await.unwrap();
+            serde_json::from_str(&text)
+                .unwrap_or_else(|_| panic!("{method} {template}: not JSON ({status}): {text}"))
+        };
+        if status.is_client_error() || status.is_server_error() {
+            assert_eq!(
+                ctype, "application/problem+json",
+                "{method} {template} {status}"
+            );
+        }
+        self.spec
+            .check(method, template, status.as_u16(), &ctype, &body);
+        (status, body)
+    }
+
+    /// Registers a space and returns its JSON (asserting 201).
+    pub async fn create_space(&self, body: Value) -> Value {
+        let (s, v) = self.post("/v1/spaces", "/v1/spaces", &body).await;
+        assert_eq!(s, StatusCode::CREATED, "{v}");
+        v
+    }
+
+    /// Submits an analysis and returns the job (asserting 202).
+    pub async fn submit(&self, space_id: &str, body: Value) -> Value {
+        let (s, v) = self
+            .post(
+                "/v1/spaces/{id}/analyses",
+                &format!("/v1/spaces/{space_id}/analyses"),
+                &body,
+            )
+            .await;
+        assert_eq!(s, StatusCode::ACCEPTED, "{v}");
+        v
+    }
+
+    /// Polls a job until it leaves enqueued/processing (at most 30 s).
+    pub async fn wait_job(&self, job_id: &str) -> Value {
+        for _ in 0..600 {
+            let (s, j) = self
+                .get("/v1/jobs/{id}", &format!("/v1/jobs/{job_id}"))
+                .await;
+            assert_eq!(s, StatusCode::OK);
+            if !matches!(j["status"].as_str(), Some("enqueued" | "processing")) {
+                return j;
+            }
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+        panic!("job {job_id} did not finish in 30 s");
+    }
+}
+
+/// A vector object.
+pub fn vector(values: &[f64]) -> Value {
+    json!({ "values": values })
+}
+
+/// Values of a JSON number array.
+pub fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
