@@ -12,17 +12,23 @@ paths:
   /healthz:
     get:
       operationId: healthz
-      summary: Liveness; the database answers.
+      summary: Liveness; the process serves.
       responses:
         '200':
-          description: Healthy.
+          description: Alive.
           content:
             application/json:
-              schema:
-                type: object
-                required: [status]
-                properties:
-                  status: { type: string, enum: [ok] }
+              schema: { $ref: '#/components/schemas/Health' }
+  /readyz:
+    get:
+      operationId: readyz
+      summary: Readiness; the database answers.
+      responses:
+        '200':
+          description: Ready.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Health' }
         '503': { $ref: '#/components/responses/Problem' }
   /openapi.yaml:
     get:
@@ -258,6 +264,11 @@ components:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
   schemas:
+    Health:
+      type: object
+      required: [status]
+      properties:
+        status: { type: string, enum: [ok] }
     Problem:
       type: object
       required: [type, title, status, detail, code]

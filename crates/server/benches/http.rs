@@ -1,1 +1,80 @@
-fn main() {}
+//! Requests per second for synthesis on a small space (n = 8, d = 64) beside
+//! the trivial `/healthz` of the same server, in the same run. The load
+//! generator (keep-alive clients) shares the machine with the server, the
+//! same for both endpoints, so the ratio is what the figures are for.
+//!
+//! `cargo bench -p morphspace-server --bench http`
+
+use std::time::{Duration, Instant};
+
+use morphspace_server::Config;
+use serde_json::json;
+
+const CLIENTS: usize = 32;
+const SECONDS: f64 = 4.0;
+
+async fn load(url: String, body: Option<serde_json::Value>) -> f64 {
+    let client = reqwest::Client::new();
+    let deadline = Instant::now() + Duration::from_secs_f64(SECONDS);
+    let mut tasks = vec![];
+    for _ in 0..CLIENTS {
+        let (client, url, body) = (client.clone(), url.clone(), body.clone());
+        tasks.push(tokio::spawn(async move {
+            let mut n = 0u64;
+            while Instant::now() < deadline {
+                let r = match &body {
+                    Some(b) => client.post(&url).json(b).send().await,
+                    None => client.get(&url).send().await,
+                };
+                let r = r.expect("request");
+                assert!(r.status().is_success(), "{}", r.status());
+                r.bytes().await.expect("body");
+                n += 1;
+            }
+            n
+        }));
+    }
+    let mut total = 0;
+    for t in tasks {
+        total += t.await.unwrap();
+    }
+    total as f64 / SECONDS
+}
+
+fn main() {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    rt.block_on(async {
+        let dir = tempfile::tempdir().unwrap();
+        let mut config = Config::for_database(format!("sqlite://{}", dir.path().join("bench.db").display()));
+        config.workers = Some(0);
+        let server = morphspace_server::start(config).await.unwrap();
+        let url = server.url();
+        let bases: Vec<_> = (0..8)
+            .map(|i| json!({ "values": (0..64).map(|k| ((i * 64 + k) as f64 * 0.37).sin()).collect::<Vec<_>>() }))
+            .collect();
+        let client = reqwest::Client::new();
+        let space: serde_json::Value = client
+            .post(format!("{url}/v1/spaces"))
+            .json(&json!({ "kind": "vector", "bases": bases }))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        let id = space["id"].as_str().unwrap();
+        let body = json!({ "weights": [0.3, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1] });
+        // Warm up both paths, then measure each endpoint in turn.
+        load(format!("{url}/healthz"), None).await;
+        let trivial = load(format!("{url}/healthz"), None).await;
+        let synth = load(format!("{url}/v1/spaces/{id}/synthesize"), Some(body)).await;
+        println!("clients {CLIENTS}, {SECONDS} s each");
+        println!("GET /healthz                        {trivial:>10.0} req/s");
+        println!("POST /v1/spaces/{{id}}/synthesize     {synth:>10.0} req/s");
+        println!("ratio synthesize / trivial          {:>10.2}", synth / trivial);
+        server.shutdown().await;
+    });
+}

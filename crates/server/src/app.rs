@@ -132,6 +132,7 @@ pub fn router(state: Arc<AppState>) -> Router {
     let limit = state.config.max_body;
     Router::new()
         .route("/healthz", get(routes::health::healthz))
+        .route("/readyz", get(routes::health::readyz))
         .route("/openapi.yaml", get(routes::health::openapi))
         .route(
             "/v1/spaces",

@@ -47,6 +47,8 @@ async fn served_spec_is_the_committed_file() {
     assert_eq!(served, file);
     let (s, h) = app.get("/healthz", "/healthz").await;
     assert_eq!((s, h), (StatusCode::OK, json!({"status": "ok"})));
+    let (s, h) = app.get("/readyz", "/readyz").await;
+    assert_eq!((s, h), (StatusCode::OK, json!({"status": "ok"})));
 }
 
 #[tokio::test]

@@ -12,8 +12,14 @@ use crate::error::ApiResult;
 /// The committed spec, served byte for byte.
 pub const OPENAPI_YAML: &str = include_str!("../../../../openapi.yaml");
 
-/// `GET /healthz`: the database answers.
-pub async fn healthz(State(state): AppS) -> ApiResult<Json<serde_json::Value>> {
+/// `GET /healthz`: liveness, the process serves (no I/O, so it stays cheap
+/// for probes and serves as the trivial baseline of the HTTP benchmark).
+pub async fn healthz() -> Json<serde_json::Value> {
+    Json(json!({ "status": "ok" }))
+}
+
+/// `GET /readyz`: readiness, the database answers.
+pub async fn readyz(State(state): AppS) -> ApiResult<Json<serde_json::Value>> {
     sqlx::query("SELECT 1").execute(state.store.pool()).await?;
     Ok(Json(json!({ "status": "ok" })))
 }
