@@ -713,3 +713,24 @@ async fn concurrent_submissions_are_all_accounted_for() {
     assert_eq!(list["total"], 200);
     assert_eq!(list["results"].as_array().unwrap().len(), 200);
 }
+
+#[tokio::test]
+async fn registration_work_is_bounded() {
+    let app = spawn_app(0).await;
+    let bases: Vec<Value> = (0..600)
+        .map(|i| vector(&vec![i as f64 * 1e-3; 500]))
+        .collect();
+    let (s, p) = app
+        .post(
+            "/v1/spaces",
+            "/v1/spaces",
+            &json!({"kind": "vector", "distance": "l1", "bases": bases}),
+        )
+        .await;
+    assert_eq!(
+        (s.as_u16(), p["field"].as_str()),
+        (422, Some("bases")),
+        "{p}"
+    );
+    assert!(p["detail"].as_str().unwrap().contains("scalar operations"));
+}

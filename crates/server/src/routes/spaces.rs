@@ -29,6 +29,22 @@ pub struct CreateSpace {
     bases: Vec<Value>,
 }
 
+/// Registration-time work we accept (scalar operations), so that no request
+/// runs for minutes: about 2 s of Gram matrix on this class of machine.
+const MAX_PRECOMPUTE: f64 = 8e9;
+
+/// Estimated scalar operations of the precomputation: the Gram matrix for a
+/// linear l2 space, else (n-1)^2 line searches of about 15 evaluations each.
+fn precompute_cost(space: &Space) -> f64 {
+    let d = space.dimension() as f64;
+    let size = space.shape().len() as f64;
+    if space.is_linear() && space.distance().is_l2() {
+        d * d * size
+    } else {
+        d * d * size * 15.0 * 3.0
+    }
+}
+
 /// Longest accepted space name.
 const MAX_NAME: usize = 200;
 
@@ -92,7 +108,17 @@ pub async fn create(
         .map(|(i, v)| decode(kind, v, &format!("bases[{i}]")))
         .collect::<ApiResult<Vec<_>>>()?;
     let space = Space::new(objects, morph, distance)?;
-    let cost = space.base_count() * space.base_count() * space.shape().len();
+    let cost = precompute_cost(&space);
+    if cost > MAX_PRECOMPUTE {
+        return Err(ApiError::invalid(
+            "bases",
+            format!(
+                "registering this space needs about {cost:.1e} scalar operations (n^2 x size{}), more than the limit {MAX_PRECOMPUTE:.1e}; use fewer or smaller bases",
+                if space.is_linear() && space.distance().is_l2() { "" } else { " x line-search evaluations" }
+            ),
+        ));
+    }
+    let cost = cost as usize;
     let space = Arc::new(space);
     let s = space.clone();
     // Registration-time work, done once: quality (and so the Gram matrix for
