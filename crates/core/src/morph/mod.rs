@@ -1,7 +1,11 @@
 //! The morphing function m(A, B, t) of Definition 5.1, as a black box.
 
+mod arap;
+mod intrinsic;
 mod linear;
 
+pub use arap::{triangulate, Arap, ArapFactor, ArapPolygon};
+pub use intrinsic::Intrinsic;
 pub use linear::Linear;
 
 use std::fmt::Debug;
@@ -40,6 +44,12 @@ pub trait Morph: Send + Sync + Debug {
         false
     }
 
+    /// Specialises the morph for a space whose first base is `b0` (the polygon
+    /// `arap` triangulates it once for all bases); `None` keeps this morph.
+    fn prepare(&self, _shape: &Shape, _b0: &[f64]) -> Result<Option<std::sync::Arc<dyn Morph>>> {
+        Ok(None)
+    }
+
     /// m(a, b, t) as a new vector.
     fn morph(&self, shape: &Shape, a: &[f64], b: &[f64], t: f64) -> Result<Vec<f64>> {
         let mut out = vec![0.0; a.len()];
@@ -52,9 +62,11 @@ pub trait Morph: Send + Sync + Debug {
 pub fn by_name(name: &str) -> Option<std::sync::Arc<dyn Morph>> {
     match name {
         "linear" => Some(std::sync::Arc::new(Linear)),
+        "arap" => Some(std::sync::Arc::new(Arap::new())),
+        "intrinsic" => Some(std::sync::Arc::new(Intrinsic)),
         _ => None,
     }
 }
 
 /// Names of all morphs this build knows, for error messages and the API.
-pub const NAMES: &[&str] = &["linear"];
+pub const NAMES: &[&str] = &["linear", "arap", "intrinsic"];
