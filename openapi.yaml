@@ -291,6 +291,7 @@ components:
         - $ref: '#/components/schemas/PolygonObject'
         - $ref: '#/components/schemas/MeshObject'
         - $ref: '#/components/schemas/ObjMesh'
+        - $ref: '#/components/schemas/PlyMesh'
     VectorObject:
       type: object
       additionalProperties: false
@@ -343,6 +344,19 @@ components:
       required: [obj]
       properties:
         obj: { type: string, description: 'Wavefront OBJ text (v and f lines).' }
+    PlyMesh:
+      type: object
+      additionalProperties: false
+      required: [ply]
+      properties:
+        ply: { type: string, description: 'ASCII PLY text, or a binary PLY as base64 (vertex x, y, z; face vertex_indices).' }
+    Alignment:
+      type: object
+      required: [rotation, translation]
+      description: 'The rigid transform applied to a base: aligned = rotation p + translation.'
+      properties:
+        rotation: { type: array, items: { type: array, items: { type: number } } }
+        translation: { type: array, items: { type: number } }
     CreateSpace:
       type: object
       additionalProperties: false
@@ -350,8 +364,9 @@ components:
       properties:
         name: { type: string, maxLength: 200 }
         kind: { $ref: '#/components/schemas/Kind' }
-        morph: { type: string, enum: [linear], default: linear }
+        morph: { type: string, enum: [linear, arap, intrinsic], default: linear }
         distance: { type: string, enum: [l2, l1], default: l2 }
+        align: { type: string, enum: [none, pca], default: none, description: 'pca moves each polygon or mesh base to its centroid and principal axes (seed 5.6).' }
         bases:
           type: array
           minItems: 2
@@ -367,7 +382,7 @@ components:
         independent: { type: boolean }
     Space:
       type: object
-      required: [id, name, kind, morph, distance, base_count, dimension, object_size, linear, quality, created_at]
+      required: [id, name, kind, morph, distance, base_count, dimension, object_size, linear, quality, align, alignment, created_at]
       properties:
         id: { type: string }
         name: { type: string, nullable: true }
@@ -379,6 +394,11 @@ components:
         object_size: { type: integer, minimum: 1 }
         linear: { type: boolean }
         quality: { $ref: '#/components/schemas/Quality' }
+        align: { type: string, enum: [none, pca] }
+        alignment:
+          type: array
+          nullable: true
+          items: { $ref: '#/components/schemas/Alignment' }
         created_at: { type: string, format: date-time }
     SpaceList:
       type: object
@@ -410,7 +430,7 @@ components:
       required: [kind, a, b, t]
       properties:
         kind: { $ref: '#/components/schemas/Kind' }
-        morph: { type: string, enum: [linear], default: linear }
+        morph: { type: string, enum: [linear, arap, intrinsic], default: linear }
         a: { $ref: '#/components/schemas/Object' }
         b: { $ref: '#/components/schemas/Object' }
         t: { type: number }

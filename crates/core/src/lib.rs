@@ -8,6 +8,7 @@
 #![forbid(unsafe_code)]
 
 pub mod algebra;
+pub mod align;
 pub mod analysis;
 pub mod control;
 pub mod distance;

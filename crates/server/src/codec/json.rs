@@ -60,6 +60,28 @@ pub fn decode(kind: Kind, v: &Value, field: &str) -> ApiResult<Object> {
                     super::obj::parse(text).map_err(|r| ApiError::invalid(at("obj"), r))?;
                 return Object::mesh(3, coords, faces.into()).map_err(core);
             }
+            if let Some(text) = obj.get("ply") {
+                only(obj, &["ply"], field)?;
+                let text = text
+                    .as_str()
+                    .ok_or_else(|| ApiError::invalid(at("ply"), "expected PLY text or base64"))?;
+                // ASCII PLY as it is; binary PLY as base64.
+                let bytes = if text.starts_with("ply") {
+                    text.as_bytes().to_vec()
+                } else {
+                    base64::engine::general_purpose::STANDARD
+                        .decode(text.trim())
+                        .map_err(|e| {
+                            ApiError::invalid(
+                                at("ply"),
+                                format!("neither PLY text nor base64: {e}"),
+                            )
+                        })?
+                };
+                let (coords, faces) =
+                    super::ply::parse(&bytes).map_err(|r| ApiError::invalid(at("ply"), r))?;
+                return Object::mesh(3, coords, faces.into()).map_err(core);
+            }
             only(obj, &["vertices", "faces"], field)?;
             let (dim, flat) = points(req(obj, "vertices", field)?, &at("vertices"), &[2, 3])?;
             let faces = faces(req(obj, "faces", field)?, &at("faces"))?;

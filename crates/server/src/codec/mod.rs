@@ -2,5 +2,6 @@
 
 pub mod json;
 pub mod obj;
+pub mod ply;
 pub mod png;
 pub mod svg;

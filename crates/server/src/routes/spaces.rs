@@ -8,6 +8,7 @@ use axum::extract::{Path, Query, State};
 use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
+use morphspace_core::align::pca_align;
 use morphspace_core::{Control, Kind, Space};
 use serde::Deserialize;
 use serde_json::{json, Value};
@@ -26,6 +27,7 @@ pub struct CreateSpace {
     kind: String,
     morph: Option<String>,
     distance: Option<String>,
+    align: Option<String>,
     bases: Vec<Value>,
 }
 
@@ -34,14 +36,17 @@ pub struct CreateSpace {
 const MAX_PRECOMPUTE: f64 = 8e9;
 
 /// Estimated scalar operations of the precomputation: the Gram matrix for a
-/// linear l2 space, else (n-1)^2 line searches of about 15 evaluations each.
+/// linear l2 space, else (n-1)^2 line searches of about 15 evaluations each,
+/// an evaluation costing a few operations a scalar for the linear morph and
+/// some tens (right-hand sides and triangular solves) for non-linear ones.
 fn precompute_cost(space: &Space) -> f64 {
     let d = space.dimension() as f64;
     let size = space.shape().len() as f64;
     if space.is_linear() && space.distance().is_l2() {
         d * d * size
     } else {
-        d * d * size * 15.0 * 3.0
+        let per_scalar = if space.is_linear() { 3.0 } else { 60.0 };
+        d * d * size * 15.0 * per_scalar
     }
 }
 
@@ -101,12 +106,31 @@ pub async fn create(
             ),
         ));
     }
-    let objects = body
+    let mut objects = body
         .bases
         .iter()
         .enumerate()
         .map(|(i, v)| decode(kind, v, &format!("bases[{i}]")))
         .collect::<ApiResult<Vec<_>>>()?;
+    let align = body.align.unwrap_or_else(|| "none".into());
+    let alignment = match align.as_str() {
+        "none" => None,
+        "pca" => {
+            let mut transforms = Vec::with_capacity(objects.len());
+            for o in objects.iter_mut() {
+                let (aligned, t) = pca_align(o)?;
+                *o = aligned;
+                transforms.push(json!({ "rotation": t.rotation, "translation": t.translation }));
+            }
+            Some(Value::Array(transforms).to_string())
+        }
+        other => {
+            return Err(ApiError::invalid(
+                "align",
+                format!("unknown alignment `{other}`; expected none or pca"),
+            ))
+        }
+    };
     let space = Space::new(objects, morph, distance)?;
     let cost = precompute_cost(&space);
     if cost > MAX_PRECOMPUTE {
@@ -147,6 +171,8 @@ pub async fn create(
         gram,
         projection: pm.map(|p| to_blob(&p.entries())),
         projection_evaluations: pm.map(|p| p.evaluations as i64),
+        align,
+        alignment,
         created_at: now(),
     };
     state.store.insert_space(&row, space.bases()).await?;
@@ -178,6 +204,8 @@ pub fn space_json(row: &SpaceRow) -> Value {
         "object_size": row.object_size,
         "linear": morphspace_core::morph::by_name(&row.morph).is_some_and(|m| m.is_linear()),
         "quality": quality,
+        "align": row.align,
+        "alignment": row.alignment.as_deref().and_then(|a| serde_json::from_str::<Value>(a).ok()),
         "created_at": row.created_at,
     })
 }

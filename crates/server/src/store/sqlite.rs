@@ -24,6 +24,8 @@ pub struct SpaceRow {
     pub gram: Option<Vec<u8>>,
     pub projection: Option<Vec<u8>>,
     pub projection_evaluations: Option<i64>,
+    pub align: String,
+    pub alignment: Option<String>,
     pub created_at: String,
 }
 
@@ -56,7 +58,7 @@ pub struct ClaimedJob {
 }
 
 const JOB_COLUMNS: &str = "seq, id, space_id, status, method, options, progress, result, error, attempts, enqueued_at, started_at, finished_at";
-const SPACE_COLUMNS: &str = "seq, id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, created_at";
+const SPACE_COLUMNS: &str = "seq, id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, created_at";
 
 /// Filters of the job list.
 #[derive(Debug, Default, Clone)]
@@ -115,8 +117,8 @@ impl Store {
     ) -> Result<(), sqlx::Error> {
         let mut tx = self.pool.begin().await?;
         sqlx::query(
-            "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, created_at)
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, created_at)
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
         )
         .bind(&row.id)
         .bind(&row.name)
@@ -130,6 +132,8 @@ impl Store {
         .bind(&row.gram)
         .bind(&row.projection)
         .bind(row.projection_evaluations)
+        .bind(&row.align)
+        .bind(&row.alignment)
         .bind(&row.created_at)
         .execute(&mut *tx)
         .await?;
