@@ -24,7 +24,7 @@ use std::sync::{Arc, Mutex};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Llt;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Side};
+use faer::{Mat, MatMut, Side};
 use nalgebra::{Matrix2, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use super::Morph;
@@ -44,34 +44,35 @@ pub struct Arap {
     cache: Mutex<Vec<Arc<ArapFactor>>>,
 }
 
-/// Per-face source data.
-#[derive(Debug, Clone)]
-struct Face {
-    v: [usize; 3],
-    /// area weight
-    w: f64,
-    /// source edges, column-major dim x 2 (at most 3 x 2)
-    d: [[f64; 3]; 2],
-    /// (D^T D)^-1
-    g: [[f64; 2]; 2],
-    /// 2-D: D^-1; 3-D: the inverse of Sumner's frame [e1 e2 n]
-    inv: Matrix3<f64>,
-}
-
 /// Everything about a source shape that does not depend on the target or t.
+/// Per-face data is kept as flat arrays (structure of arrays): a cached morph
+/// streams them once, so their size is what it pays for in memory traffic.
 pub struct ArapFactor {
     dim: usize,
     source: Vec<f64>,
     faces_all: Arc<[[u32; 3]]>,
-    faces: Vec<Face>,
+    /// The non-degenerate faces.
+    faces: Vec<[u32; 3]>,
+    /// Area weights.
+    w: Vec<f64>,
+    /// w G D^T per face, 2 x dim row-major: the right-hand side of a face is
+    /// C^T (P a_c) for each row a_c of A(t).
+    p: Vec<f64>,
+    /// Per face, dim x dim row-major: D^-1 in 2-D, the inverse of Sumner's
+    /// frame [e1 e2 n] in 3-D.
+    inv: Vec<f64>,
     /// Faces in breadth-first order with their parent (2-D angle unwrapping).
-    order: Vec<(usize, Option<usize>)>,
-    unknown: Vec<Option<usize>>,
+    order: Vec<(u32, u32)>,
+    /// Vertex to unknown index, `NONE` for pinned and isolated vertices.
+    unknown: Vec<u32>,
     components: Vec<Vec<usize>>,
     isolated: Vec<usize>,
     llt: Llt<usize, f64>,
     n_unknown: usize,
 }
+
+/// No unknown / no parent.
+const NONE: u32 = u32::MAX;
 
 impl std::fmt::Debug for ArapFactor {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -118,6 +119,10 @@ impl ArapFactor {
             x
         };
         let mut faces = Vec::with_capacity(faces_all.len());
+        let mut ws = Vec::with_capacity(faces_all.len());
+        let mut ps = Vec::with_capacity(faces_all.len() * 2 * dim);
+        let mut invs = Vec::with_capacity(faces_all.len() * dim * dim);
+        let mut gs = Vec::with_capacity(faces_all.len());
         for f in faces_all.iter() {
             let v = [f[0] as usize, f[1] as usize, f[2] as usize];
             let (p0, p1, p2) = (p(v[0]), p(v[1]), p(v[2]));
@@ -130,36 +135,35 @@ impl ArapFactor {
             if det <= DEGENERATE_SIN2 * g11 * g22 {
                 continue;
             }
-            let inv = if dim == 2 {
+            if dim == 2 {
                 let m = Matrix2::new(e1[0], e2[0], e1[1], e2[1]);
                 let i = m
                     .try_inverse()
                     .ok_or_else(|| fail("degenerate source triangle"))?;
-                Matrix3::new(
-                    i[(0, 0)],
-                    i[(0, 1)],
-                    0.0,
-                    i[(1, 0)],
-                    i[(1, 1)],
-                    0.0,
-                    0.0,
-                    0.0,
-                    1.0,
-                )
+                invs.extend_from_slice(&[i[(0, 0)], i[(0, 1)], i[(1, 0)], i[(1, 1)]]);
             } else {
                 let (a, b) = (Vector3::from(e1), Vector3::from(e2));
                 let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
-                frame
+                let i = frame
                     .try_inverse()
-                    .ok_or_else(|| fail("degenerate source triangle"))?
-            };
-            faces.push(Face {
-                v,
-                w: 0.5 * det.sqrt(),
-                d: [e1, e2],
-                g: [[g22 / det, -g12 / det], [-g12 / det, g11 / det]],
-                inv,
-            });
+                    .ok_or_else(|| fail("degenerate source triangle"))?;
+                for r in 0..3 {
+                    for c in 0..3 {
+                        invs.push(i[(r, c)]);
+                    }
+                }
+            }
+            let w = 0.5 * det.sqrt();
+            let g = [[g22 / det, -g12 / det], [-g12 / det, g11 / det]];
+            // P = w G D^T, D = [e1 e2] (dim x 2).
+            for row in &g {
+                for k in 0..dim {
+                    ps.push(w * (row[0] * e1[k] + row[1] * e2[k]));
+                }
+            }
+            faces.push([v[0] as u32, v[1] as u32, v[2] as u32]);
+            ws.push(w);
+            gs.push(g);
         }
         // Components over the faces that count; their first vertex is pinned.
         let mut parent: Vec<usize> = (0..nv).collect();
@@ -172,19 +176,19 @@ impl ArapFactor {
         }
         let mut used = vec![false; nv];
         for f in &faces {
-            for &v in &f.v {
-                used[v] = true;
+            for &v in f {
+                used[v as usize] = true;
             }
-            let r0 = root(&mut parent, f.v[0]);
-            for &v in &f.v[1..] {
-                let r = root(&mut parent, v);
+            let r0 = root(&mut parent, f[0] as usize);
+            for &v in &f[1..] {
+                let r = root(&mut parent, v as usize);
                 parent[r] = r0;
             }
         }
         let mut comp_of_root: HashMap<usize, usize> = HashMap::new();
         let mut components: Vec<Vec<usize>> = Vec::new();
         let mut isolated = Vec::new();
-        let mut unknown = vec![None; nv];
+        let mut unknown = vec![NONE; nv];
         let mut n_unknown = 0;
         for v in 0..nv {
             if !used[v] {
@@ -195,7 +199,7 @@ impl ArapFactor {
             match comp_of_root.get(&r) {
                 Some(&c) => {
                     components[c].push(v);
-                    unknown[v] = Some(n_unknown);
+                    unknown[v] = n_unknown as u32;
                     n_unknown += 1;
                 }
                 None => {
@@ -207,14 +211,13 @@ impl ArapFactor {
         }
         // Reduced Laplacian, lower triangle, duplicates merged.
         let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(faces.len() * 6);
-        for f in &faces {
-            let k = stiffness(&f.g, f.w);
+        for ((f, g), &w) in faces.iter().zip(&gs).zip(&ws) {
+            let k = stiffness(g, w);
             for a in 0..3 {
                 for b in 0..3 {
-                    if let (Some(ua), Some(ub)) = (unknown[f.v[a]], unknown[f.v[b]]) {
-                        if ua >= ub {
-                            entries.push((ua, ub, k[a][b]));
-                        }
+                    let (ua, ub) = (unknown[f[a] as usize], unknown[f[b] as usize]);
+                    if ua != NONE && ub != NONE && ua >= ub {
+                        entries.push((ua as usize, ub as usize, k[a][b]));
                     }
                 }
             }
@@ -267,6 +270,9 @@ impl ArapFactor {
             source: source.to_vec(),
             faces_all: faces_all.clone(),
             faces,
+            w: ws,
+            p: ps,
+            inv: invs,
             order,
             unknown,
             components,
@@ -292,46 +298,35 @@ impl ArapFactor {
     /// m(source, target, t) into `out`.
     fn morph_into(&self, target: &[f64], t: f64, out: &mut [f64]) -> Result<()> {
         let dim = self.dim;
-        let maps = if dim == 2 {
-            self.interpolated_maps_2d(target, t)
+        let n = self.n_unknown;
+        let mut rhs = if dim == 2 {
+            self.rhs_2d(target, t)
         } else {
-            self.interpolated_maps_3d(target, t)
+            self.rhs_3d(target, t)
         };
-        let mut rhs = Mat::<f64>::zeros(self.n_unknown.max(1), dim);
-        for (f, a) in self.faces.iter().zip(&maps) {
-            // Target edges T = A(t) D, then C^T G T_c^T per coordinate c.
-            for c in 0..dim {
-                let t1: f64 = (0..dim).map(|k| a[(c, k)] * f.d[0][k]).sum();
-                let t2: f64 = (0..dim).map(|k| a[(c, k)] * f.d[1][k]).sum();
-                let h0 = f.w * (f.g[0][0] * t1 + f.g[0][1] * t2);
-                let h1 = f.w * (f.g[1][0] * t1 + f.g[1][1] * t2);
-                for (v, val) in f.v.iter().zip([-h0 - h1, h0, h1]) {
-                    if let Some(u) = self.unknown[*v] {
-                        rhs[(u, c)] += val;
-                    }
-                }
-            }
+        if n > 0 {
+            self.llt
+                .solve_in_place(MatMut::from_column_major_slice_mut(&mut rhs, n, dim));
         }
-        self.solve_in_place(&mut rhs);
         out.fill(0.0);
-        for (v, u) in self.unknown.iter().enumerate() {
-            if let Some(u) = u {
+        for (v, &u) in self.unknown.iter().enumerate() {
+            if u != NONE {
                 for c in 0..dim {
-                    out[v * dim + c] = rhs[(*u, c)];
+                    out[v * dim + c] = rhs[c * n + u as usize];
                 }
             }
         }
         // Each component's centroid moves linearly; isolated vertices too.
         let src = &self.source;
         for comp in &self.components {
-            let n = comp.len() as f64;
+            let len = comp.len() as f64;
             for c in 0..dim {
                 let mut shift = 0.0;
                 for &v in comp {
                     let i = v * dim + c;
                     shift += src[i] + t * (target[i] - src[i]) - out[i];
                 }
-                let shift = shift / n;
+                let shift = shift / len;
                 for &v in comp {
                     out[v * dim + c] += shift;
                 }
@@ -346,86 +341,189 @@ impl ArapFactor {
         Ok(())
     }
 
+    /// Adds face `f`'s share C^T (P a_c) for the rows a_c of A(t) to the
+    /// right-hand side (column-major, one column per coordinate).
+    #[inline]
+    fn scatter<const D: usize>(&self, f: usize, at: &[[f64; D]; D], rhs: &mut [f64]) {
+        let n = self.n_unknown;
+        let p = &self.p[f * 2 * D..f * 2 * D + 2 * D];
+        let v = self.faces[f];
+        for (c, row) in at.iter().enumerate() {
+            let mut h0 = 0.0;
+            let mut h1 = 0.0;
+            for k in 0..D {
+                h0 += p[k] * row[k];
+                h1 += p[D + k] * row[k];
+            }
+            for (vi, val) in v.iter().zip([-h0 - h1, h0, h1]) {
+                let u = self.unknown[*vi as usize];
+                if u != NONE {
+                    rhs[c * n + u as usize] += val;
+                }
+            }
+        }
+    }
+
     /// 2-D: A = R(theta) S per face, theta unwrapped along the face adjacency,
     /// then A(t) = R(t theta) ((1 - t) I + t S).
-    fn interpolated_maps_2d(&self, target: &[f64], t: f64) -> Vec<Matrix3<f64>> {
-        let n = self.faces.len();
-        let mut theta = vec![0.0; n];
-        let mut sym = vec![Matrix2::zeros(); n];
-        for (i, f) in self.faces.iter().enumerate() {
-            let q = |v: usize| [target[2 * v], target[2 * v + 1]];
-            let (q0, q1, q2) = (q(f.v[0]), q(f.v[1]), q(f.v[2]));
-            let e = Matrix2::new(q1[0] - q0[0], q2[0] - q0[0], q1[1] - q0[1], q2[1] - q0[1]);
-            let dinv = f.inv.fixed_view::<2, 2>(0, 0).into_owned();
-            let a = e * dinv;
-            // The rotation maximising tr(R^T A): R^T A is then symmetric for
-            // every A, including reflections (det A < 0), where S is
-            // indefinite rather than R improper. atan2(0, 0) = 0 keeps it finite.
-            let th = (a[(1, 0)] - a[(0, 1)]).atan2(a[(0, 0)] + a[(1, 1)]);
-            let r = rot2(-th) * a;
-            theta[i] = th;
-            sym[i] = (r + r.transpose()) * 0.5;
-        }
+    fn rhs_2d(&self, target: &[f64], t: f64) -> Vec<f64> {
+        let nf = self.faces.len();
+        let mut theta = vec![0.0; nf];
+        let mut sym = vec![[0.0f64; 3]; nf];
+        let chunk = nf.div_ceil(threads_for(nf)).max(1);
+        std::thread::scope(|scope| {
+            for (k, (th, sy)) in theta
+                .chunks_mut(chunk)
+                .zip(sym.chunks_mut(chunk))
+                .enumerate()
+            {
+                scope.spawn(move || self.rotations_2d(target, k * chunk, th, sy));
+            }
+        });
         // Unwrap: each face within pi of its parent's angle.
         for &(f, parent) in &self.order {
-            if let Some(p) = parent {
+            if parent != NONE {
+                let (f, p) = (f as usize, parent as usize);
                 theta[f] += 2.0 * PI * ((theta[p] - theta[f]) / (2.0 * PI)).round();
             }
         }
         // A global rotation takes the short way: the area-weighted mean angle
         // is brought into [-pi, pi] by whole turns.
-        let wsum: f64 = self.faces.iter().map(|f| f.w).sum();
-        let mean = self
-            .faces
-            .iter()
-            .zip(&theta)
-            .map(|(f, th)| f.w * th)
-            .sum::<f64>()
+        let wsum: f64 = self.w.iter().sum();
+        let mean = self.w.iter().zip(&theta).map(|(w, th)| w * th).sum::<f64>()
             / wsum.max(f64::MIN_POSITIVE);
-        let turns = (mean / (2.0 * PI)).round();
-        sym.iter()
-            .zip(&theta)
-            .map(|(s, th)| {
-                let at =
-                    rot2(t * (th - 2.0 * PI * turns)) * (Matrix2::identity() * (1.0 - t) + s * t);
-                Matrix3::new(
-                    at[(0, 0)],
-                    at[(0, 1)],
-                    0.0,
-                    at[(1, 0)],
-                    at[(1, 1)],
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                )
-            })
-            .collect()
+        let shift = 2.0 * PI * (mean / (2.0 * PI)).round();
+        self.parallel_rhs(2, |range, rhs| {
+            for i in range {
+                let (s, c) = (t * (theta[i] - shift)).sin_cos();
+                let [s11, s12, s22] = sym[i];
+                let (m11, m12, m22) = (1.0 - t + t * s11, t * s12, 1.0 - t + t * s22);
+                let at = [
+                    [c * m11 - s * m12, c * m12 - s * m22],
+                    [s * m11 + c * m12, s * m12 + c * m22],
+                ];
+                self.scatter::<2>(i, &at, rhs);
+            }
+        })
+    }
+
+    /// Per face from `first` on: the polar angle of A and its symmetric part.
+    fn rotations_2d(&self, target: &[f64], first: usize, theta: &mut [f64], sym: &mut [[f64; 3]]) {
+        for (k, (th_out, sym_out)) in theta.iter_mut().zip(sym.iter_mut()).enumerate() {
+            let i = first + k;
+            let f = &self.faces[i];
+            let q = |k: usize| (target[2 * f[k] as usize], target[2 * f[k] as usize + 1]);
+            let ((x0, y0), (x1, y1), (x2, y2)) = (q(0), q(1), q(2));
+            let (e11, e12, e21, e22) = (x1 - x0, x2 - x0, y1 - y0, y2 - y0);
+            let d = &self.inv[4 * i..4 * i + 4];
+            let a11 = e11 * d[0] + e12 * d[2];
+            let a12 = e11 * d[1] + e12 * d[3];
+            let a21 = e21 * d[0] + e22 * d[2];
+            let a22 = e21 * d[1] + e22 * d[3];
+            // The rotation maximising tr(R^T A): R^T A is then symmetric for
+            // every A, including reflections (det A < 0), where S is
+            // indefinite rather than R improper. atan2(0, 0) = 0 keeps it finite.
+            let (ys, xs) = (a21 - a12, a11 + a22);
+            let h = (ys * ys + xs * xs).sqrt();
+            let (s, c) = if h > 0.0 {
+                (ys / h, xs / h)
+            } else {
+                (0.0, 1.0)
+            };
+            *th_out = ys.atan2(xs);
+            let s11 = c * a11 + s * a21;
+            let s12 = 0.5 * ((c * a12 + s * a22) + (-s * a11 + c * a21));
+            let s22 = -s * a12 + c * a22;
+            *sym_out = [s11, s12, s22];
+        }
+    }
+
+    /// Runs `f` over ranges of faces on up to `threads_for` threads, each
+    /// into its own right-hand side, and sums them.
+    fn parallel_rhs(
+        &self,
+        dim: usize,
+        f: impl Fn(std::ops::Range<usize>, &mut [f64]) + Sync,
+    ) -> Vec<f64> {
+        let nf = self.faces.len();
+        let len = self.n_unknown.max(1) * dim;
+        let threads = threads_for(nf);
+        if threads == 1 {
+            let mut rhs = vec![0.0; len];
+            f(0..nf, &mut rhs);
+            return rhs;
+        }
+        let chunk = nf.div_ceil(threads);
+        let parts: Vec<Vec<f64>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..threads)
+                .map(|k| {
+                    let f = &f;
+                    scope.spawn(move || {
+                        let mut rhs = vec![0.0; len];
+                        f(k * chunk..((k + 1) * chunk).min(nf), &mut rhs);
+                        rhs
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("rhs thread"))
+                .collect()
+        });
+        let mut parts = parts.into_iter();
+        let mut rhs = parts.next().unwrap_or_else(|| vec![0.0; len]);
+        for p in parts {
+            for (a, b) in rhs.iter_mut().zip(&p) {
+                *a += b;
+            }
+        }
+        rhs
     }
 
     /// 3-D: Q = [e1' e2' n'] [e1 e2 n]^-1 (Sumner's fourth vertex), Q = R S,
     /// A(t) = slerp(I, R, t) ((1 - t) I + t S).
-    fn interpolated_maps_3d(&self, target: &[f64], t: f64) -> Vec<Matrix3<f64>> {
-        self.faces
-            .iter()
-            .map(|f| {
-                let q =
-                    |v: usize| Vector3::new(target[3 * v], target[3 * v + 1], target[3 * v + 2]);
-                let (a, b) = (q(f.v[1]) - q(f.v[0]), q(f.v[2]) - q(f.v[0]));
-                let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
-                let qm = frame * f.inv;
-                let (r, s) = polar3(&qm);
-                let mut rot =
-                    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-                if rot.w < 0.0 {
-                    // Same rotation; this sign makes the path from I the short one.
-                    rot = UnitQuaternion::new_unchecked(-rot.into_inner());
-                }
-                let rt = rot.powf(t).to_rotation_matrix().into_inner();
-                rt * (Matrix3::identity() * (1.0 - t) + s * t)
-            })
-            .collect()
+    fn rhs_3d(&self, target: &[f64], t: f64) -> Vec<f64> {
+        self.parallel_rhs(3, |range, rhs| self.rhs_3d_range(target, t, range, rhs))
     }
+
+    fn rhs_3d_range(&self, target: &[f64], t: f64, range: std::ops::Range<usize>, rhs: &mut [f64]) {
+        for i in range {
+            let f = &self.faces[i];
+            let q = |k: usize| {
+                let o = 3 * f[k] as usize;
+                Vector3::new(target[o], target[o + 1], target[o + 2])
+            };
+            let (a, b) = (q(1) - q(0), q(2) - q(0));
+            let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
+            let inv = Matrix3::from_row_slice(&self.inv[9 * i..9 * i + 9]);
+            let (r, s) = polar3(&(frame * inv));
+            let mut rot =
+                UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+            if rot.w < 0.0 {
+                // Same rotation; this sign makes the path from I the short one.
+                rot = UnitQuaternion::new_unchecked(-rot.into_inner());
+            }
+            let rt = rot.powf(t).to_rotation_matrix().into_inner();
+            let m = rt * (Matrix3::identity() * (1.0 - t) + s * t);
+            let at = [
+                [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+                [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+                [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+            ];
+            self.scatter::<3>(i, &at, rhs);
+        }
+    }
+}
+
+/// Threads for the per-face work of one morph: the face loops are
+/// independent, so large meshes split them over the cores (small ones would
+/// only pay for the threads).
+fn threads_for(faces: usize) -> usize {
+    const FACES_PER_THREAD: usize = 8192;
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    (faces / FACES_PER_THREAD).clamp(1, cores.min(4))
 }
 
 /// Sumner and Popovic's fourth vertex: the normal scaled by 1/sqrt(|cross|),
@@ -440,9 +538,75 @@ fn sumner_normal(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
     }
 }
 
-/// Polar decomposition Q = R S with R a rotation (det +1) and S symmetric;
-/// for a reflection S takes the negative eigenvalue.
+/// Polar decomposition Q = R S with R a rotation (det +1) and S symmetric.
+/// Scaled Newton iteration (Higham) for det Q > 0, which converges in a few
+/// steps; SVD for reflections and near-singular Q, where S takes the negative
+/// (or zero) eigenvalue.
 fn polar3(q: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
+    let norm = q.norm();
+    if q.determinant() > 1e-9 * norm * norm * norm {
+        // X^-T = cof(X) / det(X), so each step costs a cofactor matrix.
+        let mut x = [[0.0f64; 3]; 3];
+        for (r, row) in x.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = q[(r, c)];
+            }
+        }
+        let mut close = false;
+        for _ in 0..30 {
+            let cof = [
+                [
+                    x[1][1] * x[2][2] - x[1][2] * x[2][1],
+                    x[1][2] * x[2][0] - x[1][0] * x[2][2],
+                    x[1][0] * x[2][1] - x[1][1] * x[2][0],
+                ],
+                [
+                    x[0][2] * x[2][1] - x[0][1] * x[2][2],
+                    x[0][0] * x[2][2] - x[0][2] * x[2][0],
+                    x[0][1] * x[2][0] - x[0][0] * x[2][1],
+                ],
+                [
+                    x[0][1] * x[1][2] - x[0][2] * x[1][1],
+                    x[0][2] * x[1][0] - x[0][0] * x[1][2],
+                    x[0][0] * x[1][1] - x[0][1] * x[1][0],
+                ],
+            ];
+            let det = x[0][0] * cof[0][0] + x[0][1] * cof[0][1] + x[0][2] * cof[0][2];
+            if det.abs() < f64::MIN_POSITIVE {
+                break;
+            }
+            let fro = |m: &[[f64; 3]; 3]| m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+            // Scaling speeds up the first steps; near convergence it is 1.
+            let gamma = if close {
+                1.0
+            } else {
+                (fro(&cof) / det.abs() / fro(&x)).sqrt()
+            };
+            let (a, b) = (0.5 * gamma, 0.5 / (gamma * det));
+            let mut step = 0.0;
+            for r in 0..3 {
+                for c in 0..3 {
+                    let next = a * x[r][c] + b * cof[r][c];
+                    step += (next - x[r][c]) * (next - x[r][c]);
+                    x[r][c] = next;
+                }
+            }
+            if close {
+                // One unscaled step after a step below 1e-8: quadratic
+                // convergence takes it to rounding level.
+                let r = Matrix3::new(
+                    x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0], x[2][1], x[2][2],
+                );
+                let s = r.transpose() * q;
+                return (r, (s + s.transpose()) * 0.5);
+            }
+            close = step <= 1e-16;
+        }
+    }
+    polar3_svd(q)
+}
+
+fn polar3_svd(q: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
     let svd = q.svd(true, true);
     let mut u = svd.u.expect("u");
     let vt = svd.v_t.expect("v_t");
@@ -456,11 +620,6 @@ fn polar3(q: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
     let r = u * vt;
     let s = r.transpose() * q;
     (r, (s + s.transpose()) * 0.5)
-}
-
-fn rot2(th: f64) -> Matrix2<f64> {
-    let (s, c) = th.sin_cos();
-    Matrix2::new(c, -s, s, c)
 }
 
 /// area * C^T G C with C = [[-1, 1, 0], [-1, 0, 1]]: one face's share of the
@@ -484,13 +643,15 @@ fn stiffness(g: &[[f64; 2]; 2], w: f64) -> [[f64; 3]; 3] {
 
 /// Faces in breadth-first order over shared edges, each with the face it was
 /// reached from (None for the first face of each connected piece).
-fn bfs_order(faces: &[Face]) -> Vec<(usize, Option<usize>)> {
-    let mut by_edge: HashMap<(usize, usize), Vec<usize>> =
-        HashMap::with_capacity(faces.len() * 3 / 2);
+fn bfs_order(faces: &[[u32; 3]]) -> Vec<(u32, u32)> {
+    let mut by_edge: HashMap<(u32, u32), Vec<u32>> = HashMap::with_capacity(faces.len() * 3 / 2);
     for (i, f) in faces.iter().enumerate() {
         for k in 0..3 {
-            let (a, b) = (f.v[k], f.v[(k + 1) % 3]);
-            by_edge.entry((a.min(b), a.max(b))).or_default().push(i);
+            let (a, b) = (f[k], f[(k + 1) % 3]);
+            by_edge
+                .entry((a.min(b), a.max(b)))
+                .or_default()
+                .push(i as u32);
         }
     }
     let mut seen = vec![false; faces.len()];
@@ -501,16 +662,16 @@ fn bfs_order(faces: &[Face]) -> Vec<(usize, Option<usize>)> {
             continue;
         }
         seen[start] = true;
-        queue.push_back((start, None));
+        queue.push_back((start as u32, NONE));
         while let Some((f, parent)) = queue.pop_front() {
             order.push((f, parent));
-            let v = faces[f].v;
+            let v = faces[f as usize];
             for k in 0..3 {
                 let (a, b) = (v[k], v[(k + 1) % 3]);
                 for &g in &by_edge[&(a.min(b), a.max(b))] {
-                    if !seen[g] {
-                        seen[g] = true;
-                        queue.push_back((g, Some(f)));
+                    if !seen[g as usize] {
+                        seen[g as usize] = true;
+                        queue.push_back((g, f));
                     }
                 }
             }

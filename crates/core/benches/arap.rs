@@ -1,0 +1,92 @@
+//! One `arap` morph at a new t for 2-D and 3-D meshes of about 1k, 10k and
+//! 100k faces: the first call (factor and solve), a cached call, and the two
+//! triangular solves with the cached factor alone, in the same run.
+//!
+//! `cargo bench -p morphspace-core --bench arap`; `bench/arap_compare.sh`
+//! runs it beside the numpy/scipy implementation in `bench/arap_scipy.py`.
+
+use std::hint::black_box;
+use std::sync::Arc;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use faer::Mat;
+use morphspace_core::morph::Arap;
+use morphspace_core::{Morph, Object};
+
+/// The benchmark mesh: an n x n grid over [0, 4] x [0, 1], lifted by a height
+/// field in 3-D; the target is the same grid bent around a circle and turned.
+/// bench/arap_scipy.py builds the very same meshes.
+pub fn meshes(n: usize, dim: usize) -> (Object, Vec<f64>) {
+    let mut src = Vec::new();
+    let mut dst = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let (x, y) = (4.0 * i as f64 / (n - 1) as f64, j as f64 / (n - 1) as f64);
+            let z = 0.2 * (3.0 * x).sin() * (2.0 * y).cos();
+            let phi = x / 4.0 * 2.0; // bend by 2 rad along x
+            let r = 2.0 - (y - 0.5);
+            let (bx, by) = (r * phi.sin(), 2.0 - r * phi.cos());
+            let (s, c) = 0.7f64.sin_cos();
+            src.extend_from_slice(&[x, y]);
+            dst.extend_from_slice(&[c * bx - s * by, s * bx + c * by]);
+            if dim == 3 {
+                src.push(z);
+                dst.push(0.5 * z + 0.1 * x);
+            }
+        }
+    }
+    let mut faces = Vec::new();
+    for j in 0..n - 1 {
+        for i in 0..n - 1 {
+            let v = (j * n + i) as u32;
+            faces.push([v, v + 1, v + n as u32 + 1]);
+            faces.push([v, v + n as u32 + 1, v + n as u32]);
+        }
+    }
+    let faces: Arc<[[u32; 3]]> = faces.into();
+    (Object::mesh(dim, src, faces).unwrap(), dst)
+}
+
+#[allow(dead_code)]
+fn arap(c: &mut Criterion) {
+    for dim in [2, 3] {
+        for n in [23, 72, 225] {
+            let (a, b) = meshes(n, dim);
+            let faces = 2 * (n - 1) * (n - 1);
+            let mut g = c.benchmark_group(format!("arap_{dim}d_{faces}f"));
+            g.sample_size(10)
+                .warm_up_time(Duration::from_millis(500))
+                .measurement_time(Duration::from_secs(3));
+            g.bench_function("first_call", |bench| {
+                bench.iter_batched(
+                    Arap::new,
+                    |m| m.morph(a.shape(), a.values(), &b, 0.37).unwrap(),
+                    BatchSize::PerIteration,
+                )
+            });
+            let m = Arap::new();
+            m.morph(a.shape(), a.values(), &b, 0.5).unwrap();
+            let mut t = 0.0;
+            g.bench_function("cached_call", |bench| {
+                bench.iter(|| {
+                    t += 0.001;
+                    m.morph(a.shape(), a.values(), &b, black_box(t)).unwrap()
+                })
+            });
+            let factor = m.factor(a.shape(), a.values()).unwrap();
+            let rhs = Mat::<f64>::from_fn(factor.unknowns(), dim, |i, j| ((i * 7 + j) % 13) as f64);
+            g.bench_function("triangular_solves", |bench| {
+                bench.iter_batched_ref(
+                    || rhs.clone(),
+                    |r| factor.solve_in_place(r),
+                    BatchSize::LargeInput,
+                )
+            });
+            g.finish();
+        }
+    }
+}
+
+criterion_group!(benches, arap);
+criterion_main!(benches);
