@@ -7,6 +7,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use morphspace_core::analysis::Options;
 use morphspace_core::distance::L2;
 use morphspace_core::morph::Linear;
 use morphspace_core::{Control, Method, Object, Space};
@@ -71,14 +72,24 @@ fn linear(c: &mut Criterion) {
     // In the space: the residual is measured by a second pass (exactness).
     g.bench_function("least_squares_in_space", |b| {
         b.iter(|| {
-            s.analyze(black_box(&target), Method::LeastSquares, &Control::none())
-                .unwrap()
+            s.analyze(
+                black_box(&target),
+                Method::LeastSquares,
+                &Options::default(),
+                &Control::none(),
+            )
+            .unwrap()
         })
     });
     g.bench_function("least_squares_off_space", |b| {
         b.iter(|| {
-            s.analyze(black_box(&off), Method::LeastSquares, &Control::none())
-                .unwrap()
+            s.analyze(
+                black_box(&off),
+                Method::LeastSquares,
+                &Options::default(),
+                &Control::none(),
+            )
+            .unwrap()
         })
     });
     g.finish();
@@ -94,7 +105,12 @@ fn projection(c: &mut Criterion) {
         .values;
     let evals = s.projection_matrix(&Control::none()).unwrap().evaluations; // cached, outside
     let per_query = s
-        .analyze(&target, Method::Projection, &Control::none())
+        .analyze(
+            &target,
+            Method::Projection,
+            &Options::default(),
+            &Control::none(),
+        )
         .unwrap()
         .morph_evaluations;
     eprintln!(
@@ -110,14 +126,24 @@ fn projection(c: &mut Criterion) {
     });
     g.bench_function("projection", |b| {
         b.iter(|| {
-            s.analyze(black_box(&target), Method::Projection, &Control::none())
-                .unwrap()
+            s.analyze(
+                black_box(&target),
+                Method::Projection,
+                &Options::default(),
+                &Control::none(),
+            )
+            .unwrap()
         })
     });
     g.bench_function("least_squares", |b| {
         b.iter(|| {
-            s.analyze(black_box(&target), Method::LeastSquares, &Control::none())
-                .unwrap()
+            s.analyze(
+                black_box(&target),
+                Method::LeastSquares,
+                &Options::default(),
+                &Control::none(),
+            )
+            .unwrap()
         })
     });
     g.finish();

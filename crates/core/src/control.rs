@@ -9,25 +9,34 @@ use std::sync::Arc;
 use crate::error::{CoreError, Result};
 
 /// A snapshot of a running computation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Progress {
-    /// Morph evaluations so far.
+    /// The phase running: the method's name, or `refine`.
+    pub phase: &'static str,
+    /// Morph evaluations so far (all phases).
     pub morph_evaluations: u64,
-    /// Distance evaluations so far.
+    /// Distance evaluations so far (all phases).
     pub distance_evaluations: u64,
     /// The smallest distance to the target found so far (infinite before the first).
     pub best_distance: f64,
-    /// The step the method is in (axis, cycle or temperature step).
+    /// Weights of the best object so far (empty before the first).
+    pub best_weights: Vec<f64>,
+    /// The step the phase is in: axis, cycle, sweep or annealing step.
     pub step: u64,
+    /// Annealing's current temperature (NaN for other methods).
+    pub temperature: f64,
 }
 
 impl Default for Progress {
     fn default() -> Self {
         Progress {
+            phase: "",
             morph_evaluations: 0,
             distance_evaluations: 0,
             best_distance: f64::INFINITY,
+            best_weights: Vec::new(),
             step: 0,
+            temperature: f64::NAN,
         }
     }
 }

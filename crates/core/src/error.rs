@@ -17,6 +17,10 @@ pub enum CoreError {
     /// The caller asked the computation to stop.
     #[error("the computation was canceled")]
     Canceled,
+    /// An analysis used up its evaluation or time budget. Methods catch it and
+    /// return their best result with `stopped` set; callers never see it.
+    #[error("the analysis budget is exhausted")]
+    BudgetExhausted,
     /// A morph technique could not produce an in-between object.
     #[error("morph `{morph}` failed: {reason}")]
     Morph { morph: String, reason: String },

@@ -34,13 +34,24 @@ pub struct LineMin {
 
 /// Minimises `f` over all of R, starting from the guesses 0 and 1.
 /// `tol` is the relative tolerance on t (use about sqrt(eps) or more).
-pub fn minimize(mut f: impl FnMut(f64) -> Result<f64>, tol: f64) -> Result<LineMin> {
+pub fn minimize(f: impl FnMut(f64) -> Result<f64>, tol: f64) -> Result<LineMin> {
+    minimize_from(f, 0.0, 1.0, tol)
+}
+
+/// Minimises `f` over all of R, starting from the guesses `a` and `b`
+/// (their distance sets the first step; the bracket then grows as needed).
+pub fn minimize_from(
+    mut f: impl FnMut(f64) -> Result<f64>,
+    a: f64,
+    b: f64,
+    tol: f64,
+) -> Result<LineMin> {
     let mut evals = 0u64;
     let mut eval = |t: f64| -> Result<f64> {
         evals += 1;
         f(t)
     };
-    let (mut a, mut b) = (0.0, 1.0);
+    let (mut a, mut b) = (a, b);
     let (mut fa, mut fb) = (eval(a)?, eval(b)?);
     if fb > fa {
         std::mem::swap(&mut a, &mut b);

@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use morphspace_core::analysis::Options;
 use morphspace_core::distance::{L1, L2};
 use morphspace_core::morph::Linear;
 use morphspace_core::{Control, CoreError, Method, Object, Space};
@@ -226,9 +227,21 @@ fn least_squares_and_projection_match_an_independent_solve() {
         }
         let (x_ref, r_ref) = independent_lstsq(&s, &c);
         let ls = s
-            .analyze(&c, Method::LeastSquares, &Control::none())
+            .analyze(
+                &c,
+                Method::LeastSquares,
+                &Options::default(),
+                &Control::none(),
+            )
             .unwrap();
-        let pr = s.analyze(&c, Method::Projection, &Control::none()).unwrap();
+        let pr = s
+            .analyze(
+                &c,
+                Method::Projection,
+                &Options::default(),
+                &Control::none(),
+            )
+            .unwrap();
         let scale = 1.0 + max_abs(&x_ref);
         assert!(
             max_abs_diff(&ls.coordinates, &x_ref) / scale < 1e-9,
@@ -328,7 +341,9 @@ fn quality_of_orthogonal_dependent_and_repeated_bases() {
         let c: Vec<f64> = (0..9).map(|_| rng.gen_range(-1.0..1.0)).collect();
         let (_, r_ref) = independent_lstsq(s, &c);
         for method in [Method::LeastSquares, Method::Projection] {
-            let a = s.analyze(&c, method, &Control::none()).unwrap();
+            let a = s
+                .analyze(&c, method, &Options::default(), &Control::none())
+                .unwrap();
             assert!(
                 (a.distance - r_ref).abs() < 1e-6 * (1.0 + r_ref),
                 "{method}: {} vs {r_ref}",
@@ -392,9 +407,10 @@ fn a_bent_morph_is_reported_not_neat_and_refused_by_linear_methods() {
     assert!(r.identity < 1e-15, "the identities still hold");
     assert!(r.linearity > 1e-3);
     let c = s.base(1).to_vec();
-    for m in [Method::LeastSquares, Method::Projection, Method::Auto] {
+    assert_eq!(s.resolve_method(Method::Auto).unwrap(), Method::Cyclic);
+    for m in [Method::LeastSquares, Method::Projection] {
         assert!(matches!(
-            s.analyze(&c, m, &Control::none()),
+            s.analyze(&c, m, &Options::default(), &Control::none()),
             Err(CoreError::NotApplicable { .. })
         ));
     }
@@ -418,7 +434,9 @@ fn projection_is_cancelable_and_reports_progress() {
         seen2.store(p.morph_evaluations, Ordering::Relaxed);
     });
     let c = s.base(2).to_vec();
-    let a = s.analyze(&c, Method::Projection, &control).unwrap();
+    let a = s
+        .analyze(&c, Method::Projection, &Options::default(), &control)
+        .unwrap();
     assert!(seen.load(Ordering::Relaxed) > 0);
     assert!(a.distance < 1e-6, "{}", a.distance);
     let fresh = Space::new(
@@ -430,7 +448,9 @@ fn projection_is_cancelable_and_reports_progress() {
     let control = Control::none();
     control.cancel();
     assert_eq!(
-        fresh.analyze(&c, Method::Projection, &control).unwrap_err(),
+        fresh
+            .analyze(&c, Method::Projection, &Options::default(), &control)
+            .unwrap_err(),
         CoreError::Canceled
     );
 }
@@ -477,7 +497,7 @@ fn validation_names_the_base_and_field() {
         Object::vector(vec![0.0, 2.0]).unwrap(),
     ]);
     let e = s
-        .analyze(&[1.0], Method::Auto, &Control::none())
+        .analyze(&[1.0], Method::Auto, &Options::default(), &Control::none())
         .unwrap_err();
     assert!(
         matches!(e, CoreError::Invalid { ref field, .. } if field == "object.values"),
@@ -501,9 +521,21 @@ fn precomputation_is_cached_and_restorable() {
     restored.restore_gram(&g);
     restored.restore_projection_matrix(&pm.entries(), evals);
     let c = s.synthesize(&[0.1, 0.2, 0.3, 0.4]).unwrap().values;
-    let a = s.analyze(&c, Method::Projection, &Control::none()).unwrap();
+    let a = s
+        .analyze(
+            &c,
+            Method::Projection,
+            &Options::default(),
+            &Control::none(),
+        )
+        .unwrap();
     let b = restored
-        .analyze(&c, Method::Projection, &Control::none())
+        .analyze(
+            &c,
+            Method::Projection,
+            &Options::default(),
+            &Control::none(),
+        )
         .unwrap();
     assert_eq!(a.coordinates, b.coordinates);
     assert_eq!(restored.linear_factor().entries(), g);

@@ -2,7 +2,7 @@
 //! weights summing to 1, i.e. x = G+ A^T (C - B0) with A = [B1 - B0 ...],
 //! from the Gram factor cached per space.
 
-use super::{Analysis, Method};
+use super::{Analysis, Method, PhaseReport, Stop};
 use crate::error::Result;
 use crate::space::{weights_from_coordinates, Space};
 use crate::synthesis::BLOCK;
@@ -35,6 +35,15 @@ impl Space {
             weights,
             coordinates,
             distance,
+            method_distance: distance,
+            phases: vec![PhaseReport {
+                name: "least_squares",
+                morph_evaluations: 0,
+                distance_evaluations: 1,
+                distance,
+                steps: 1,
+            }],
+            stopped: Stop::Converged,
             morph_evaluations: 0,
             distance_evaluations: 1,
         })

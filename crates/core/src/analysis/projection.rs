@@ -2,7 +2,7 @@
 //! axis (B0, Bi) by line minimisation, then solve M x = a (eq. 5.32) with the
 //! pseudo-inverse of the cached M.
 
-use super::{Analysis, Method};
+use super::{Analysis, Method, PhaseReport, Stop};
 use crate::control::{Control, Progress};
 use crate::error::Result;
 use crate::space::{weights_from_coordinates, Space};
@@ -32,6 +32,15 @@ impl Space {
             weights,
             coordinates,
             distance,
+            method_distance: distance,
+            phases: vec![PhaseReport {
+                name: "projection",
+                morph_evaluations: progress.morph_evaluations + synth.morph_calls,
+                distance_evaluations: progress.distance_evaluations + 1,
+                distance,
+                steps: self.dimension() as u64,
+            }],
+            stopped: Stop::Converged,
             morph_evaluations: progress.morph_evaluations + synth.morph_calls,
             distance_evaluations: progress.distance_evaluations + 1,
         })
