@@ -14,6 +14,11 @@ pub trait Distance: Send + Sync + Debug {
     fn is_l2(&self) -> bool {
         false
     }
+    /// True for the sum of absolute differences (refinement then solves it
+    /// as iteratively reweighted least squares).
+    fn is_l1(&self) -> bool {
+        false
+    }
 }
 
 /// The Euclidean norm of the difference.
@@ -63,6 +68,9 @@ impl Distance for L1 {
     }
     fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
         sum_pairs(a, b, |x, y| (x - y).abs())
+    }
+    fn is_l1(&self) -> bool {
+        true
     }
 }
 

@@ -367,18 +367,80 @@ fn budgets_stop_with_the_best_so_far_and_cancel_stops() {
 }
 
 #[test]
-fn refinement_under_l1_uses_line_searches_and_converges() {
+fn refinement_under_l1_converges_by_reweighting() {
     let poly: Vec<f64> = vec![0.0, 0.0, 2.0, 0.0, 2.2, 0.8, 1.0, 1.4, 0.3, 1.0];
     let bases: Vec<Object> = (0..4)
         .map(|k| {
-            let v = if k == 0 { poly.clone() } else { deform(&poly, 2, k - 1, 0.2 + 0.1 * k as f64) };
+            let v = if k == 0 {
+                poly.clone()
+            } else {
+                deform(&poly, 2, k - 1, 0.2 + 0.1 * k as f64)
+            };
             Object::new(Shape::Polygon { points: 5 }, v).unwrap()
         })
         .collect();
-    let s = Space::new(bases, Arc::new(morph::Intrinsic), Arc::new(morphspace_core::distance::L1)).unwrap();
+    let s = Space::new(
+        bases,
+        Arc::new(morph::Intrinsic),
+        Arc::new(morphspace_core::distance::L1),
+    )
+    .unwrap();
     let c = s.synthesize(&[0.3, 0.2, 0.4, 0.1]).unwrap().values;
     let size = s.distance().distance(&c, &vec![0.0; c.len()]);
-    let a = s.analyze(&c, Method::Cyclic, &Options::default(), &Control::none()).unwrap();
-    assert!(a.distance <= 1e-4 * size, "{} of {size}: {:?}", a.distance, a.phases);
+    let a = s
+        .analyze(&c, Method::Cyclic, &Options::default(), &Control::none())
+        .unwrap();
+    assert!(
+        a.distance <= 1e-4 * size,
+        "{} of {size}: {:?}",
+        a.distance,
+        a.phases
+    );
     assert!(a.distance <= a.method_distance);
+}
+
+/// A smooth distance the engine knows nothing about: refinement falls back
+/// to line searches (Powell's directions).
+#[derive(Debug)]
+struct Weighted;
+
+impl morphspace_core::Distance for Weighted {
+    fn name(&self) -> &'static str {
+        "weighted"
+    }
+    fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .enumerate()
+            .map(|(i, (x, y))| (1.0 + (i % 3) as f64) * (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+#[test]
+fn refinement_under_an_unknown_distance_uses_line_searches() {
+    let poly: Vec<f64> = vec![0.0, 0.0, 2.0, 0.0, 2.2, 0.8, 1.0, 1.4, 0.3, 1.0];
+    let bases: Vec<Object> = (0..3)
+        .map(|k| {
+            let v = if k == 0 {
+                poly.clone()
+            } else {
+                deform(&poly, 2, k - 1, 0.3)
+            };
+            Object::new(Shape::Polygon { points: 5 }, v).unwrap()
+        })
+        .collect();
+    let s = Space::new(bases, Arc::new(morph::Intrinsic), Arc::new(Weighted)).unwrap();
+    let c = s.synthesize(&[0.5, 0.3, 0.2]).unwrap().values;
+    let size = s.distance().distance(&c, &vec![0.0; c.len()]);
+    let a = s
+        .analyze(&c, Method::Cyclic, &Options::default(), &Control::none())
+        .unwrap();
+    assert!(
+        a.distance <= 1e-4 * size,
+        "{} of {size}: {:?}",
+        a.distance,
+        a.phases
+    );
 }

@@ -3,10 +3,12 @@
 //! object they end on is not what synthesis (eq. 5.31) returns at the tracked
 //! weights. Refinement minimises d(synthesis(x), C) over the coordinates x
 //! directly, until a step improves by less than the tolerance:
-//! - for l2, by Levenberg-Marquardt on the residual synthesis(x) - C with a
-//!   forward-difference Jacobian (n - 1 extra syntheses a step): targets
-//!   that lie in the space are zero-residual problems, where it converges
-//!   quadratically even in the long valleys of nearly dependent bases;
+//! - for l2 and l1, by Levenberg-Marquardt on the residual synthesis(x) - C
+//!   with a forward-difference Jacobian (n - 1 extra syntheses a step),
+//!   reweighted for l1: targets that lie in the space are zero-residual
+//!   problems, where it converges quadratically even in the long valleys of
+//!   nearly dependent bases (coordinate searches stall there, and at the
+//!   kinks of l1);
 //! - for other distances, by Brent along each coordinate in turn and then
 //!   along the sweep's displacement (Powell's extra direction).
 
@@ -22,15 +24,19 @@ const FIRST_STEP: f64 = 0.1;
 /// Refines `weights`. Returns the new weights and distance, why it stopped,
 /// and its report.
 pub(crate) fn refine(run: &mut Run, weights: &[f64], scale: f64) -> Result<Outcome> {
-    if run.space.distance().is_l2() {
-        levenberg_marquardt(run, weights, scale)
+    let dist = run.space.distance();
+    if dist.is_l2() || dist.is_l1() {
+        levenberg_marquardt(run, weights, scale, dist.is_l1())
     } else {
         powell(run, weights, scale)
     }
 }
 
-/// Levenberg-Marquardt on r(x) = synthesis(x) - C.
-fn levenberg_marquardt(run: &mut Run, weights: &[f64], scale: f64) -> Result<Outcome> {
+/// Levenberg-Marquardt on r(x) = synthesis(x) - C; for l1 each residual is
+/// weighted by 1/|r_i| (iteratively reweighted least squares), so that the
+/// model's minimum is that of the sum of absolute residuals. Steps are
+/// accepted on the true distance.
+fn levenberg_marquardt(run: &mut Run, weights: &[f64], scale: f64, l1: bool) -> Result<Outcome> {
     use nalgebra::{DMatrix, DVector};
     run.begin("refine");
     let dim = run.space.dimension();
@@ -72,7 +78,18 @@ fn levenberg_marquardt(run: &mut Run, weights: &[f64], scale: f64) -> Result<Out
                 jac[(r, j)] = (a - b) / h;
             }
         }
-        let resid = DVector::from_iterator(len, obj.iter().zip(run.target).map(|(a, c)| a - c));
+        let mut resid = DVector::from_iterator(len, obj.iter().zip(run.target).map(|(a, c)| a - c));
+        if l1 {
+            // sqrt(1 / |r_i|) on rows, floored so that exact residuals stay finite.
+            let floor = 1e-12 * (d / len as f64).max(f64::MIN_POSITIVE);
+            for r in 0..len {
+                let w = 1.0 / resid[r].abs().max(floor).sqrt();
+                resid[r] *= w;
+                for j in 0..dim {
+                    jac[(r, j)] *= w;
+                }
+            }
+        }
         let jtj = jac.transpose() * &jac;
         let jtr = jac.transpose() * &resid;
         // Damped steps until one lowers the distance (or damping gives up).
