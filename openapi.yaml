@@ -225,6 +225,23 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Job' }
         '404': { $ref: '#/components/responses/Problem' }
+  /v1/jobs/{id}/events:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: jobEvents
+      summary: Server-sent events of a job's progress, ending with its final state.
+      description: |
+        Each `progress` event carries the Job (as JSON) when its status or
+        progress changed; the `end` event carries the finished Job, after
+        which the stream closes. Progress is written at most every 0.5 s.
+      responses:
+        '200':
+          description: An event stream.
+          content:
+            text/event-stream:
+              schema: { type: string }
+        '404': { $ref: '#/components/responses/Problem' }
   /v1/jobs/{id}/cancel:
     parameters:
       - $ref: '#/components/parameters/id'
@@ -440,8 +457,26 @@ components:
       required: [object]
       properties:
         object: { $ref: '#/components/schemas/Object' }
-        method: { type: string, enum: [auto, least_squares, projection], default: auto }
-        options: { type: object, description: 'Method options; the methods of this version take none.' }
+        method:
+          type: string
+          enum: [auto, least_squares, projection, cyclic, annealing]
+          default: auto
+          description: 'auto: least_squares for linear l2 spaces, projection for other linear ones, cyclic otherwise.'
+        options: { $ref: '#/components/schemas/AnalysisOptions' }
+    AnalysisOptions:
+      type: object
+      additionalProperties: false
+      description: Options of cyclic and annealing (least_squares and projection take none); unknown options are a 422.
+      properties:
+        tolerance: { type: number, minimum: 0, default: 1.0e-8 }
+        max_evaluations: { type: integer, minimum: 1, default: 200000 }
+        max_seconds: { type: number, default: 600 }
+        max_cycles: { type: integer, minimum: 1, default: 25, description: cyclic only }
+        refine: { type: boolean, default: true }
+        initial_temperature: { type: number, description: 'annealing; default a tenth of the first approximation''s distance' }
+        cooling: { type: number, default: 0.995, description: annealing }
+        seed: { type: integer, minimum: 0, default: 0, description: annealing }
+        range: { type: array, items: { type: number }, minItems: 2, maxItems: 2, description: 'annealing; default [0, 1]' }
     JobStatus:
       type: string
       enum: [enqueued, processing, succeeded, failed, canceled]
@@ -454,20 +489,35 @@ components:
     Progress:
       type: object
       nullable: true
-      required: [evaluations, best_distance, step]
+      required: [phase, evaluations, best_distance, best_weights, step, temperature]
       properties:
+        phase: { type: string, nullable: true, description: 'The phase running: the method, or refine.' }
         evaluations: { $ref: '#/components/schemas/Evaluations' }
         best_distance: { type: number, nullable: true }
-        step: { type: integer, minimum: 0 }
+        best_weights: { type: array, nullable: true, items: { type: number } }
+        step: { type: integer, minimum: 0, description: 'Cycle, sweep, annealing step or axis.' }
+        temperature: { type: number, nullable: true, description: 'Annealing''s kT.' }
+    Phase:
+      type: object
+      required: [name, evaluations, distance, steps]
+      properties:
+        name: { type: string }
+        evaluations: { $ref: '#/components/schemas/Evaluations' }
+        distance: { type: number, nullable: true }
+        steps: { type: integer, minimum: 0 }
     AnalysisResult:
       type: object
       nullable: true
-      required: [weights, coordinates, distance, evaluations, method]
+      required: [weights, coordinates, distance, method_distance, evaluations, phases, stopped, budget_exhausted, method]
       properties:
         weights: { type: array, items: { type: number } }
         coordinates: { type: array, items: { type: number } }
         distance: { type: number, minimum: 0, description: 'Distance from the object to the synthesis at `weights`.' }
+        method_distance: { type: number, minimum: 0, description: 'Distance of the method''s own final object (before refinement).' }
         evaluations: { $ref: '#/components/schemas/Evaluations' }
+        phases: { type: array, items: { $ref: '#/components/schemas/Phase' } }
+        stopped: { type: string, enum: [converged, max_cycles, max_evaluations, max_seconds] }
+        budget_exhausted: { type: boolean, description: 'Stopped on max_evaluations or max_seconds, not on convergence.' }
         method: { type: string }
     JobError:
       allOf:

@@ -120,6 +120,8 @@ impl From<CoreError> for ApiError {
                 "morph_failed",
                 e.to_string(),
             ),
+            // Methods turn it into a result; reaching here is our bug.
+            CoreError::BudgetExhausted => ApiError::Internal(e.to_string()),
         }
     }
 }

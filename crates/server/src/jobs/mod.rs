@@ -1,3 +1,4 @@
 //! The analysis job runner.
 
+pub mod options;
 pub mod worker;

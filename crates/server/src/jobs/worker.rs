@@ -46,11 +46,18 @@ pub async fn run(state: Arc<AppState>, index: usize, mut stop: watch::Receiver<b
     }
 }
 
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
 fn progress_json(p: &Progress) -> Value {
     json!({
+        "phase": if p.phase.is_empty() { None } else { Some(p.phase) },
         "evaluations": { "morph": p.morph_evaluations, "distance": p.distance_evaluations },
-        "best_distance": if p.best_distance.is_finite() { Some(p.best_distance) } else { None },
+        "best_distance": finite(p.best_distance),
+        "best_weights": if p.best_weights.is_empty() { None } else { Some(&p.best_weights) },
         "step": p.step,
+        "temperature": finite(p.temperature),
     })
 }
 
@@ -60,7 +67,16 @@ fn result_json(a: &Analysis) -> Value {
         "weights": a.weights,
         "coordinates": a.coordinates,
         "distance": a.distance,
+        "method_distance": a.method_distance,
         "evaluations": { "morph": a.morph_evaluations, "distance": a.distance_evaluations },
+        "phases": a.phases.iter().map(|p| json!({
+            "name": p.name,
+            "evaluations": { "morph": p.morph_evaluations, "distance": p.distance_evaluations },
+            "distance": finite(p.distance),
+            "steps": p.steps,
+        })).collect::<Vec<_>>(),
+        "stopped": a.stopped.as_str(),
+        "budget_exhausted": a.stopped.on_budget(),
         "method": a.method.as_str(),
     })
 }
@@ -103,11 +119,15 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
     let snapshot = Arc::new(Mutex::new(Progress::default()));
     let snap = snapshot.clone();
     let control = Control::with_flag(cancel.clone()).reporting(move |p| {
-        *snap.lock().expect("progress lock") = *p;
+        snap.lock().expect("progress lock").clone_from(p);
     });
     let space = loaded.space.clone();
     let target = from_blob(&job.target);
-    let mut handle = tokio::task::spawn_blocking(move || space.analyze(&target, method, &control));
+    let options = serde_json::from_str::<Value>(&job.options)
+        .map(|v| crate::jobs::options::from_json(&v))
+        .unwrap_or_default();
+    let mut handle =
+        tokio::task::spawn_blocking(move || space.analyze(&target, method, &options, &control));
     let mut ticker = tokio::time::interval(PROGRESS_EVERY);
     ticker.tick().await;
     let mut last_written = Progress::default();
@@ -115,10 +135,10 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
         tokio::select! {
             r = &mut handle => break r,
             _ = ticker.tick() => {
-                let p = *snapshot.lock().expect("progress lock");
+                let p = snapshot.lock().expect("progress lock").clone();
                 if p != last_written {
-                    last_written = p;
                     let _ = state.store.set_progress(&job.id, &progress_json(&p).to_string()).await;
+                    last_written = p;
                 }
             }
         }
@@ -127,11 +147,14 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
     let progress = progress_json(&snapshot.lock().expect("progress lock")).to_string();
     match outcome {
         Ok(Ok(analysis)) => {
+            let last = snapshot.lock().expect("progress lock").clone();
             let progress = progress_json(&Progress {
+                phase: analysis.phases.last().map(|p| p.name).unwrap_or(""),
                 morph_evaluations: analysis.morph_evaluations,
                 distance_evaluations: analysis.distance_evaluations,
                 best_distance: analysis.distance,
-                step: snapshot.lock().expect("progress lock").step,
+                best_weights: analysis.weights.clone(),
+                ..last
             })
             .to_string();
             let result = result_json(&analysis).to_string();
@@ -141,8 +164,14 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
                 .await?;
             persist_projection(state, &loaded).await;
         }
-        // The cancel route already marked the job canceled.
-        Ok(Err(CoreError::Canceled)) => {}
+        // The cancel route already marked the job canceled; keep the best
+        // result so far in its progress.
+        Ok(Err(CoreError::Canceled)) => {
+            state
+                .store
+                .set_canceled_progress(&job.id, &progress)
+                .await?;
+        }
         Ok(Err(e)) => {
             let err = serde_json::to_string(&ApiError::from(e).problem()).unwrap_or_default();
             state

@@ -22,24 +22,6 @@ pub struct SubmitAnalysis {
     options: Option<Value>,
 }
 
-/// Options each method accepts; the methods of this build take none, and an
-/// unknown option is refused rather than silently ignored.
-fn check_options(method: Method, options: &Option<Value>) -> ApiResult<String> {
-    let Some(v) = options else {
-        return Ok("{}".into());
-    };
-    let obj = v
-        .as_object()
-        .ok_or_else(|| ApiError::invalid("options", "expected an object"))?;
-    if let Some(k) = obj.keys().next() {
-        return Err(ApiError::invalid(
-            format!("options.{k}"),
-            format!("unknown option for method `{method}` (it takes none)"),
-        ));
-    }
-    Ok(v.to_string())
-}
-
 /// Handler: validates the object against the space, resolves `auto`, stores
 /// the job, wakes a worker.
 pub async fn submit(
@@ -64,7 +46,8 @@ pub async fn submit(
         )
     })?;
     let method = space.resolve_method(method)?;
-    let options = check_options(method, &body.options)?;
+    let options = crate::jobs::options::parse(method, body.options.as_ref())?;
+    let options = crate::jobs::options::to_json(&options).to_string();
     let job_id = uuid::Uuid::new_v4().to_string();
     let row = state
         .store

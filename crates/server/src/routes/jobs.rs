@@ -4,6 +4,7 @@ use std::collections::HashMap;
 
 use axum::extract::{Path, Query, State};
 use axum::http::StatusCode;
+use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde_json::{json, Value};
@@ -82,6 +83,63 @@ pub async fn list(
         limit,
         from,
     )))
+}
+
+/// How often the event stream looks at the job.
+const EVENT_POLL: std::time::Duration = std::time::Duration::from_millis(200);
+
+/// `GET /v1/jobs/{id}/events`: server-sent events. `progress` carries the
+/// job each time its status or progress changes; `end` carries the final job,
+/// after which the stream closes. A comment line every 15 s keeps proxies open.
+pub async fn events(
+    State(state): AppS,
+    Path(id): Path<String>,
+) -> ApiResult<Sse<impl futures_util::Stream<Item = Result<Event, std::convert::Infallible>>>> {
+    let first = state
+        .store
+        .job(&id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("job", &id))?;
+    // State: (the job to send next, if any; what was sent last; finished).
+    let init = (Some(first), None::<(String, Option<String>)>, false);
+    let stream = futures_util::stream::unfold(init, move |(pending, last, done)| {
+        let state = state.clone();
+        let id = id.clone();
+        async move {
+            if done {
+                return None;
+            }
+            let mut pending = pending;
+            loop {
+                let row = match pending.take() {
+                    Some(r) => r,
+                    None => {
+                        tokio::time::sleep(EVENT_POLL).await;
+                        match state.store.job(&id).await {
+                            Ok(Some(r)) => r,
+                            // Gone or unreadable: end the stream.
+                            _ => return None,
+                        }
+                    }
+                };
+                let key = (row.status.clone(), row.progress.clone());
+                let finished = !matches!(row.status.as_str(), "enqueued" | "processing");
+                if finished {
+                    let ev = Event::default()
+                        .event("end")
+                        .data(job_json(&row).to_string());
+                    return Some((Ok(ev), (None, Some(key), true)));
+                }
+                if last.as_ref() != Some(&key) {
+                    let ev = Event::default()
+                        .event("progress")
+                        .data(job_json(&row).to_string());
+                    return Some((Ok(ev), (None, Some(key), false)));
+                }
+            }
+        }
+    });
+    Ok(Sse::new(stream).keep_alive(KeepAlive::new().interval(std::time::Duration::from_secs(15))))
 }
 
 /// `POST /v1/jobs/{id}/cancel`: 202 with the canceled job; 409 if it had

@@ -312,6 +312,16 @@ impl Store {
             .map(|_| ())
     }
 
+    /// Records the last progress of a job that was canceled while running.
+    pub async fn set_canceled_progress(&self, id: &str, progress: &str) -> Result<(), sqlx::Error> {
+        sqlx::query("UPDATE jobs SET progress = ? WHERE id = ? AND status = 'canceled'")
+            .bind(progress)
+            .bind(id)
+            .execute(&self.pool)
+            .await
+            .map(|_| ())
+    }
+
     /// Ends a processing job as succeeded (with `result`) or failed (with
     /// `error`). Only a job still `processing` is changed, so a job canceled
     /// meanwhile keeps its state; returns whether this write took effect.

@@ -1,0 +1,128 @@
+//! Analysis options from JSON: each method's known options, typed and
+//! checked; anything else is a 422 naming the option.
+
+use morphspace_core::analysis::Options;
+use morphspace_core::Method;
+use serde_json::{Map, Value};
+
+use crate::error::{ApiError, ApiResult};
+
+/// Options each method accepts.
+fn allowed(method: Method) -> &'static [&'static str] {
+    const CYCLIC: &[&str] = &[
+        "tolerance",
+        "max_evaluations",
+        "max_seconds",
+        "max_cycles",
+        "refine",
+    ];
+    const ANNEALING: &[&str] = &[
+        "tolerance",
+        "max_evaluations",
+        "max_seconds",
+        "refine",
+        "initial_temperature",
+        "cooling",
+        "seed",
+        "range",
+    ];
+    match method {
+        Method::Cyclic => CYCLIC,
+        Method::Annealing => ANNEALING,
+        _ => &[],
+    }
+}
+
+/// Parses and validates `options` for `method`.
+pub fn parse(method: Method, options: Option<&Value>) -> ApiResult<Options> {
+    let mut o = Options::default();
+    let Some(v) = options else { return Ok(o) };
+    let obj: &Map<String, Value> = v
+        .as_object()
+        .ok_or_else(|| ApiError::invalid("options", "expected an object"))?;
+    let ok = allowed(method);
+    for (k, v) in obj {
+        let field = format!("options.{k}");
+        if !ok.contains(&k.as_str()) {
+            let takes = if ok.is_empty() {
+                "it takes none".to_string()
+            } else {
+                format!("it takes {}", ok.join(", "))
+            };
+            return Err(ApiError::invalid(
+                field,
+                format!("unknown option for method `{method}` ({takes})"),
+            ));
+        }
+        let num = || {
+            v.as_f64()
+                .ok_or_else(|| ApiError::invalid(&field, "expected a number"))
+        };
+        let int = || {
+            v.as_u64()
+                .ok_or_else(|| ApiError::invalid(&field, "expected a non-negative integer"))
+        };
+        match k.as_str() {
+            "tolerance" => o.tolerance = num()?,
+            "max_evaluations" => o.max_evaluations = int()?,
+            "max_seconds" => o.max_seconds = num()?,
+            "max_cycles" => o.max_cycles = int()?,
+            "refine" => {
+                o.refine = v
+                    .as_bool()
+                    .ok_or_else(|| ApiError::invalid(&field, "expected true or false"))?
+            }
+            "initial_temperature" => o.initial_temperature = Some(num()?),
+            "cooling" => o.cooling = num()?,
+            "seed" => o.seed = int()?,
+            "range" => {
+                let r = v
+                    .as_array()
+                    .filter(|a| a.len() == 2)
+                    .and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)))
+                    .ok_or_else(|| ApiError::invalid(&field, "expected [lo, hi]"))?;
+                o.range = r;
+            }
+            _ => unreachable!("checked against the allowed list"),
+        }
+    }
+    o.validate()?;
+    Ok(o)
+}
+
+/// The options as stored with a job (all fields, defaults filled in).
+pub fn to_json(o: &Options) -> Value {
+    serde_json::json!({
+        "tolerance": o.tolerance,
+        "max_evaluations": o.max_evaluations,
+        "max_seconds": o.max_seconds,
+        "max_cycles": o.max_cycles,
+        "refine": o.refine,
+        "initial_temperature": o.initial_temperature,
+        "cooling": o.cooling,
+        "seed": o.seed,
+        "range": [o.range.0, o.range.1],
+    })
+}
+
+/// Reads stored options back (written by [`to_json`]).
+pub fn from_json(v: &Value) -> Options {
+    let d = Options::default();
+    let f = |k: &str, dv: f64| v.get(k).and_then(Value::as_f64).unwrap_or(dv);
+    let u = |k: &str, dv: u64| v.get(k).and_then(Value::as_u64).unwrap_or(dv);
+    Options {
+        tolerance: f("tolerance", d.tolerance),
+        max_evaluations: u("max_evaluations", d.max_evaluations),
+        max_seconds: f("max_seconds", d.max_seconds),
+        max_cycles: u("max_cycles", d.max_cycles),
+        refine: v.get("refine").and_then(Value::as_bool).unwrap_or(d.refine),
+        initial_temperature: v.get("initial_temperature").and_then(Value::as_f64),
+        cooling: f("cooling", d.cooling),
+        seed: u("seed", d.seed),
+        range: v
+            .get("range")
+            .and_then(Value::as_array)
+            .and_then(|a| Some((a.first()?.as_f64()?, a.get(1)?.as_f64()?)))
+            .unwrap_or(d.range),
+    }
+}

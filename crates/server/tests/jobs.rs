@@ -1,0 +1,274 @@
+//! Iterative analyses as jobs over HTTP: cyclic/annealing results, progress,
+//! the event stream, cancel of a running job, budgets.
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use common::{floats, spawn_app, TestApp};
+use serde_json::{json, Value};
+
+/// An arap space of a `n x n` grid strip and three deformations of it.
+async fn arap_space(app: &TestApp, n: usize) -> (String, Vec<Vec<[f64; 2]>>) {
+    let mut faces = vec![];
+    for j in 0..n - 1 {
+        for i in 0..n - 1 {
+            let v = j * n + i;
+            faces.push([v, v + 1, v + n + 1]);
+            faces.push([v, v + n + 1, v + n]);
+        }
+    }
+    let grid: Vec<[f64; 2]> = (0..n * n)
+        .map(|k| {
+            [
+                2.0 * (k % n) as f64 / (n - 1) as f64,
+                (k / n) as f64 / (n - 1) as f64,
+            ]
+        })
+        .collect();
+    let bend = |a: f64| {
+        grid.iter()
+            .map(|p| {
+                [
+                    p[0] * (a * p[0]).cos() - p[1] * (a * p[0]).sin(),
+                    p[0] * (a * p[0]).sin() + p[1] * (a * p[0]).cos(),
+                ]
+            })
+            .collect::<Vec<_>>()
+    };
+    let shear: Vec<[f64; 2]> = grid.iter().map(|p| [p[0] + 0.3 * p[1], p[1]]).collect();
+    let bases = vec![grid.clone(), bend(0.4), shear];
+    let space = app
+        .create_space(json!({"kind": "mesh", "morph": "arap", "bases": bases.iter().map(|b| json!({"vertices": b, "faces": faces})).collect::<Vec<_>>()}))
+        .await;
+    (space["id"].as_str().unwrap().to_string(), bases)
+}
+
+async fn synthesize(app: &TestApp, id: &str, w: &[f64]) -> Value {
+    let (s, v) = app
+        .post(
+            "/v1/spaces/{id}/synthesize",
+            &format!("/v1/spaces/{id}/synthesize"),
+            &json!({"weights": w}),
+        )
+        .await;
+    assert_eq!(s, 200, "{v}");
+    v["object"].clone()
+}
+
+fn flat(object: &Value) -> Vec<f64> {
+    object["vertices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(floats)
+        .collect()
+}
+
+#[tokio::test]
+async fn auto_analysis_of_an_arap_space_is_cyclic_with_refinement() {
+    let app = spawn_app(1).await;
+    let (id, _) = arap_space(&app, 6).await;
+    let target = synthesize(&app, &id, &[0.2, 0.5, 0.3]).await;
+    let job = app.submit(&id, json!({"object": target})).await;
+    assert_eq!(job["method"], "cyclic");
+    let done = app.wait_job(job["id"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let r = &done["result"];
+    let size = flat(&target).iter().map(|x| x * x).sum::<f64>().sqrt();
+    assert!(r["distance"].as_f64().unwrap() <= 1e-4 * size, "{r}");
+    let w = floats(&r["weights"]);
+    assert!(
+        w.iter()
+            .zip([0.2, 0.5, 0.3])
+            .all(|(a, b)| (a - b).abs() < 1e-4),
+        "{w:?}"
+    );
+    assert_eq!(r["phases"][0]["name"], "cyclic");
+    assert_eq!(r["phases"][1]["name"], "refine");
+    assert_eq!(r["budget_exhausted"], false);
+    assert!(r["method_distance"].as_f64().unwrap() >= r["distance"].as_f64().unwrap());
+    assert_eq!(done["progress"]["phase"], "refine");
+    // Options are checked per method.
+    let (s, p) = app
+        .post(
+            "/v1/spaces/{id}/analyses",
+            &format!("/v1/spaces/{id}/analyses"),
+            &json!({"object": target, "method": "cyclic", "options": {"cooling": 0.9}}),
+        )
+        .await;
+    assert_eq!(
+        (s.as_u16(), p["field"].as_str()),
+        (422, Some("options.cooling")),
+        "{p}"
+    );
+    let (s, p) = app
+        .post(
+            "/v1/spaces/{id}/analyses",
+            &format!("/v1/spaces/{id}/analyses"),
+            &json!({"object": target, "method": "annealing", "options": {"cooling": 2}}),
+        )
+        .await;
+    assert_eq!(
+        (s.as_u16(), p["field"].as_str()),
+        (422, Some("options.cooling")),
+        "{p}"
+    );
+}
+
+/// Reads server-sent events until the stream closes: (event, data) pairs.
+async fn read_events(app: &TestApp, job: &str) -> Vec<(String, Value)> {
+    let mut r = app
+        .client
+        .get(format!("{}/v1/jobs/{job}/events", app.url))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    assert!(r.headers()["content-type"]
+        .to_str()
+        .unwrap()
+        .starts_with("text/event-stream"));
+    let mut text = String::new();
+    while let Some(chunk) = tokio::time::timeout(Duration::from_secs(30), r.chunk())
+        .await
+        .expect("events stall")
+        .unwrap()
+    {
+        text.push_str(std::str::from_utf8(&chunk).unwrap());
+    }
+    text.split("\n\n")
+        .filter_map(|block| {
+            let mut event = None;
+            let mut data = None;
+            for line in block.lines() {
+                if let Some(e) = line
+                    .strip_prefix("event: ")
+                    .or_else(|| line.strip_prefix("event:"))
+                {
+                    event = Some(e.trim().to_string());
+                }
+                if let Some(d) = line
+                    .strip_prefix("data: ")
+                    .or_else(|| line.strip_prefix("data:"))
+                {
+                    data = Some(serde_json::from_str(d.trim()).unwrap());
+                }
+            }
+            Some((event?, data?))
+        })
+        .collect()
+}
+
+#[tokio::test]
+async fn progress_moves_the_event_stream_ends_and_time_budgets_stop_a_job() {
+    let app = spawn_app(1).await;
+    let (id, _) = arap_space(&app, 24).await;
+    let target = synthesize(&app, &id, &[0.3, 0.3, 0.4]).await;
+    // Annealing with a slow schedule and a 2 s budget.
+    let job = app
+        .submit(&id, json!({"object": target, "method": "annealing", "options": {"cooling": 0.99999, "max_seconds": 2.0, "seed": 3}}))
+        .await;
+    let jid = job["id"].as_str().unwrap().to_string();
+    let events = {
+        let app_ref = &app;
+        let poll = async {
+            // Progress read twice, a second apart, has moved on.
+            let mut seen = vec![];
+            for _ in 0..40 {
+                let (_, j) = app_ref
+                    .get("/v1/jobs/{id}", &format!("/v1/jobs/{jid}"))
+                    .await;
+                if j["status"] == "processing" && j["progress"].is_object() {
+                    seen.push(j["progress"]["evaluations"]["morph"].as_u64().unwrap());
+                    if seen.len() == 2 {
+                        break;
+                    }
+                    tokio::time::sleep(Duration::from_millis(700)).await;
+                } else {
+                    tokio::time::sleep(Duration::from_millis(50)).await;
+                }
+            }
+            seen
+        };
+        let (events, seen) = tokio::join!(read_events(&app, &jid), poll);
+        assert_eq!(seen.len(), 2, "progress was seen twice while processing");
+        assert!(seen[1] > seen[0], "progress moved: {seen:?}");
+        events
+    };
+    let (last_name, last) = events.last().unwrap();
+    assert_eq!(last_name, "end");
+    assert_eq!(last["status"], "succeeded", "{last}");
+    let progress: Vec<&Value> = events
+        .iter()
+        .filter(|(e, _)| e == "progress")
+        .map(|(_, d)| d)
+        .collect();
+    assert!(progress.len() >= 2, "{} progress events", progress.len());
+    let r = &last["result"];
+    assert_eq!(r["stopped"], "max_seconds");
+    assert_eq!(r["budget_exhausted"], true);
+    assert!(progress
+        .iter()
+        .any(|p| p["progress"]["temperature"].is_number()));
+    let (_, j) = app.get("/v1/jobs/{id}", &format!("/v1/jobs/{jid}")).await;
+    assert_eq!(&j, last);
+    // A finished job's stream sends the end at once.
+    let again = read_events(&app, &jid).await;
+    assert_eq!(again.len(), 1);
+    assert_eq!(again[0].0, "end");
+}
+
+#[tokio::test]
+async fn cancel_stops_a_running_job_within_a_second_and_keeps_its_best() {
+    let app = spawn_app(1).await;
+    let (id, _) = arap_space(&app, 24).await;
+    let target = synthesize(&app, &id, &[0.3, 0.3, 0.4]).await;
+    let job = app
+        .submit(&id, json!({"object": target, "method": "annealing", "options": {"cooling": 0.99999, "refine": false}}))
+        .await;
+    let jid = job["id"].as_str().unwrap().to_string();
+    let start = Instant::now();
+    loop {
+        let (_, j) = app.get("/v1/jobs/{id}", &format!("/v1/jobs/{jid}")).await;
+        if j["status"] == "processing" && j["progress"]["best_weights"].is_array() {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "job never showed progress"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    let (s, c) = app
+        .post(
+            "/v1/jobs/{id}/cancel",
+            &format!("/v1/jobs/{jid}/cancel"),
+            &json!({}),
+        )
+        .await;
+    assert_eq!(s, 202);
+    assert_eq!(c["status"], "canceled");
+    let canceled_at = Instant::now();
+    // The single worker is free again within a second: a quick job runs.
+    let quick = app
+        .submit(
+            &id,
+            json!({"object": target, "method": "cyclic", "options": {"max_evaluations": 10}}),
+        )
+        .await;
+    let done = app.wait_job(quick["id"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "succeeded");
+    assert!(
+        canceled_at.elapsed() < Duration::from_secs(2),
+        "{:?}",
+        canceled_at.elapsed()
+    );
+    assert_eq!(done["result"]["stopped"], "max_evaluations");
+    assert_eq!(done["result"]["budget_exhausted"], true);
+    let (_, j) = app.get("/v1/jobs/{id}", &format!("/v1/jobs/{jid}")).await;
+    assert_eq!(j["status"], "canceled");
+    assert!(j["result"].is_null());
+    assert_eq!(floats(&j["progress"]["best_weights"]).len(), 3);
+    assert!(j["progress"]["best_distance"].as_f64().unwrap() > 0.0);
+}
