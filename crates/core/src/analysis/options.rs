@@ -35,7 +35,7 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             tolerance: 1e-8,
-            max_cycles: 25,
+            max_cycles: 5,
             max_evaluations: 200_000,
             max_seconds: 600.0,
             refine: true,
