@@ -38,6 +38,8 @@ pub struct AppState {
     pub wake: Notify,
     /// Cancel flags of running jobs, by job id.
     pub running: Mutex<HashMap<String, Arc<AtomicBool>>>,
+    /// This process's name in job leases (workers add their index).
+    pub instance: String,
 }
 
 impl AppState {
@@ -49,6 +51,7 @@ impl AppState {
             spaces: RwLock::new(HashMap::new()),
             wake: Notify::new(),
             running: Mutex::new(HashMap::new()),
+            instance: uuid::Uuid::new_v4().to_string(),
         }
     }
 

@@ -47,6 +47,22 @@ pub struct Config {
     /// Largest accepted request body in bytes (64 MiB admits large images and meshes).
     #[arg(long, env = "MORPHSPACE_MAX_BODY", default_value_t = 64 * 1024 * 1024)]
     pub max_body: usize,
+    /// Seconds a worker's lease on a job lasts; renewed by a heartbeat at a
+    /// third of it. An expired lease (a crashed or stuck process) lets any
+    /// worker reclaim the job.
+    #[arg(long, env = "MORPHSPACE_LEASE_SECONDS", default_value_t = 30.0)]
+    pub lease_seconds: f64,
+    /// Attempts a job gets when its computation panics before it ends `failed`.
+    #[arg(long, env = "MORPHSPACE_MAX_ATTEMPTS", default_value_t = 3)]
+    pub max_attempts: i64,
+    /// Seconds running jobs get to finish at shutdown before they are handed
+    /// back to the queue.
+    #[arg(long, env = "MORPHSPACE_SHUTDOWN_GRACE", default_value_t = 10.0)]
+    pub shutdown_grace: f64,
+    /// Fault injection for tests: every analysis panics.
+    #[arg(skip)]
+    #[doc(hidden)]
+    pub fault_panic_jobs: bool,
     /// Log format.
     #[arg(long, env = "MORPHSPACE_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
     pub log_format: LogFormat,
@@ -61,6 +77,10 @@ impl Config {
             database: database.into(),
             workers: Some(2),
             max_body: 64 * 1024 * 1024,
+            lease_seconds: 30.0,
+            max_attempts: 3,
+            shutdown_grace: 10.0,
+            fault_panic_jobs: false,
             log_format: LogFormat::Text,
         }
     }

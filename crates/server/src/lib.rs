@@ -31,17 +31,11 @@ pub struct Server {
     workers: Vec<JoinHandle<()>>,
 }
 
-/// Opens the database, runs migrations, requeues abandoned jobs, binds and
-/// starts serving and working. Returns once the socket is listening.
+/// Opens the database, runs migrations, binds and starts serving and
+/// working. Returns once the socket is listening. Jobs left `processing` by a
+/// process that died are reclaimed by any worker once their lease expires.
 pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error + Send + Sync>> {
     let store = store::Store::open(&config.database).await?;
-    let requeued = store.requeue_abandoned().await?;
-    if requeued > 0 {
-        tracing::info!(
-            requeued,
-            "jobs left processing by a previous run are enqueued again"
-        );
-    }
     let listener = tokio::net::TcpListener::bind(&config.bind).await?;
     let addr = listener.local_addr()?;
     let (stop, stopped) = watch::channel(false);
@@ -78,14 +72,25 @@ impl Server {
         format!("http://{}", self.addr)
     }
 
-    /// Stops intake, lets in-flight requests finish, and stops the workers.
-    /// A job still running is abandoned; the next start enqueues it again.
+    /// Stops intake, lets in-flight requests finish and running jobs finish
+    /// within the grace period, then stops the workers and hands the jobs
+    /// they still hold back to the queue.
     pub async fn shutdown(self) {
         let _ = self.stop.send(true);
         let _ = self.http.await;
-        for w in self.workers {
-            w.abort();
-            let _ = w.await;
+        let grace = std::time::Duration::from_secs_f64(self.state.config.shutdown_grace);
+        let deadline = tokio::time::Instant::now() + grace;
+        for mut w in self.workers {
+            if tokio::time::timeout_at(deadline, &mut w).await.is_err() {
+                w.abort();
+                let _ = w.await;
+            }
+        }
+        for i in 0..self.state.config.worker_count() {
+            let owner = jobs::worker::owner(&self.state, i);
+            if let Err(e) = self.state.store.release(&owner).await {
+                tracing::warn!(error = %e, "could not hand jobs back to the queue; their leases will expire");
+            }
         }
         self.state.store.pool().close().await;
     }

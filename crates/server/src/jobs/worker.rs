@@ -18,13 +18,19 @@ const PROGRESS_EVERY: Duration = Duration::from_millis(500);
 /// How long an idle worker sleeps before looking again without a wake-up.
 const IDLE_POLL: Duration = Duration::from_millis(500);
 
+/// The lease owner name of worker `index` of this process.
+pub fn owner(state: &AppState, index: usize) -> String {
+    format!("{}/{index}", state.instance)
+}
+
 /// One worker's loop, until `stop` turns true.
 pub async fn run(state: Arc<AppState>, index: usize, mut stop: watch::Receiver<bool>) {
+    let me = owner(&state, index);
     loop {
         if *stop.borrow() {
             return;
         }
-        match state.store.claim().await {
+        match state.store.claim(&me, state.config.lease_seconds).await {
             Ok(Some(job)) => {
                 let id = job.id.clone();
                 if let Err(e) = run_job(&state, job).await {
@@ -96,7 +102,7 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
             let err = serde_json::to_string(&p.problem()).unwrap_or_default();
             state
                 .store
-                .finish(&job.id, "failed", None, None, Some(&err))
+                .finish(&job.id, job.attempt, "failed", None, None, Some(&err))
                 .await?;
             return Ok(());
         }
@@ -106,7 +112,7 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
         let err = serde_json::to_string(&err.problem()).unwrap_or_default();
         state
             .store
-            .finish(&job.id, "failed", None, None, Some(&err))
+            .finish(&job.id, job.attempt, "failed", None, None, Some(&err))
             .await?;
         return Ok(());
     };
@@ -126,19 +132,38 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
     let options = serde_json::from_str::<Value>(&job.options)
         .map(|v| crate::jobs::options::from_json(&v))
         .unwrap_or_default();
-    let mut handle =
-        tokio::task::spawn_blocking(move || space.analyze(&target, method, &options, &control));
+    let panic = state.config.fault_panic_jobs;
+    let mut handle = tokio::task::spawn_blocking(move || {
+        if panic {
+            panic!("injected fault");
+        }
+        space.analyze(&target, method, &options, &control)
+    });
     let mut ticker = tokio::time::interval(PROGRESS_EVERY);
     ticker.tick().await;
+    let beat_every =
+        std::time::Duration::from_secs_f64((state.config.lease_seconds / 3.0).max(0.05));
+    let mut beat = tokio::time::interval(beat_every);
+    beat.tick().await;
     let mut last_written = Progress::default();
+    let mut lost = false;
     let outcome = loop {
         tokio::select! {
             r = &mut handle => break r,
             _ = ticker.tick() => {
                 let p = snapshot.lock().expect("progress lock").clone();
                 if p != last_written {
-                    let _ = state.store.set_progress(&job.id, &progress_json(&p).to_string()).await;
+                    let _ = state.store.set_progress(&job.id, job.attempt, &progress_json(&p).to_string()).await;
                     last_written = p;
+                }
+            }
+            _ = beat.tick() => {
+                // A lost lease (canceled, or reclaimed by another worker after
+                // this one stalled) stops the computation: its result would be
+                // refused anyway.
+                if let Ok(false) = state.store.heartbeat(&job.id, job.attempt, state.config.lease_seconds).await {
+                    lost = true;
+                    cancel.store(true, Ordering::Relaxed);
                 }
             }
         }
@@ -158,12 +183,23 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
             })
             .to_string();
             let result = result_json(&analysis).to_string();
-            state
+            let took = state
                 .store
-                .finish(&job.id, "succeeded", Some(&progress), Some(&result), None)
+                .finish(
+                    &job.id,
+                    job.attempt,
+                    "succeeded",
+                    Some(&progress),
+                    Some(&result),
+                    None,
+                )
                 .await?;
+            if !took {
+                tracing::info!(job = %job.id, attempt = job.attempt, "result refused: the job was canceled or another attempt owns it");
+            }
             persist_projection(state, &loaded).await;
         }
+        Ok(Err(CoreError::Canceled)) if lost => {}
         // The cancel route already marked the job canceled; keep the best
         // result so far in its progress.
         Ok(Err(CoreError::Canceled)) => {
@@ -176,17 +212,41 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
             let err = serde_json::to_string(&ApiError::from(e).problem()).unwrap_or_default();
             state
                 .store
-                .finish(&job.id, "failed", Some(&progress), None, Some(&err))
+                .finish(
+                    &job.id,
+                    job.attempt,
+                    "failed",
+                    Some(&progress),
+                    None,
+                    Some(&err),
+                )
                 .await?;
         }
+        // A panic may be transient (or a bug that always fires): retry with
+        // exponential backoff, then fail; it never takes the server down.
         Err(join) => {
-            tracing::error!(job = %job.id, error = %join, "analysis panicked");
+            tracing::error!(job = %job.id, attempt = job.attempt, error = %join, "analysis panicked");
             let err = serde_json::to_string(&ApiError::Internal(String::new()).problem())
                 .unwrap_or_default();
-            state
-                .store
-                .finish(&job.id, "failed", Some(&progress), None, Some(&err))
-                .await?;
+            if job.attempt < state.config.max_attempts {
+                let backoff = 2f64.powi(job.attempt as i32 - 1).min(60.0);
+                state
+                    .store
+                    .retry(&job.id, job.attempt, backoff, &err)
+                    .await?;
+            } else {
+                state
+                    .store
+                    .finish(
+                        &job.id,
+                        job.attempt,
+                        "failed",
+                        Some(&progress),
+                        None,
+                        Some(&err),
+                    )
+                    .await?;
+            }
         }
     }
     Ok(())

@@ -55,6 +55,8 @@ pub struct ClaimedJob {
     pub method: String,
     pub options: String,
     pub target: Vec<u8>,
+    /// The attempt number, which fences this attempt's writes.
+    pub attempt: i64,
 }
 
 const JOB_COLUMNS: &str = "seq, id, space_id, status, method, options, progress, result, error, attempts, enqueued_at, started_at, finished_at";
@@ -71,6 +73,14 @@ pub struct JobFilter {
 #[derive(Debug, Clone)]
 pub struct Store {
     pool: SqlitePool,
+}
+
+/// Seconds since the Unix epoch, for lease and backoff times.
+pub fn unix_now() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs_f64())
+        .unwrap_or(0.0)
 }
 
 /// RFC 3339 UTC timestamp with milliseconds.
@@ -281,35 +291,103 @@ impl Store {
         Ok((rows, total))
     }
 
-    /// Takes the oldest enqueued job and marks it processing.
-    pub async fn claim(&self) -> Result<Option<ClaimedJob>, sqlx::Error> {
-        let row: Option<(String, String, String, String, Vec<u8>)> = sqlx::query_as(
-            "UPDATE jobs SET status = 'processing', started_at = ?, attempts = attempts + 1
-             WHERE seq = (SELECT seq FROM jobs WHERE status = 'enqueued' ORDER BY seq LIMIT 1)
-             RETURNING id, space_id, method, options, target",
+    /// Takes the oldest job that is enqueued (and past its backoff) or whose
+    /// lease has expired, and leases it to `owner` for `lease` seconds. The
+    /// returned attempt number fences all of this attempt's later writes.
+    pub async fn claim(&self, owner: &str, lease: f64) -> Result<Option<ClaimedJob>, sqlx::Error> {
+        let t = unix_now();
+        let row: Option<(String, String, String, String, Vec<u8>, i64)> = sqlx::query_as(
+            "UPDATE jobs SET status = 'processing', started_at = ?, attempts = attempts + 1,
+                 lease_owner = ?, lease_expires = ?
+             WHERE seq = (SELECT seq FROM jobs
+                          WHERE (status = 'enqueued' AND (not_before IS NULL OR not_before <= ?))
+                             OR (status = 'processing' AND (lease_expires IS NULL OR lease_expires < ?))
+                          ORDER BY seq LIMIT 1)
+             RETURNING id, space_id, method, options, target, attempts",
         )
         .bind(now())
+        .bind(owner)
+        .bind(t + lease)
+        .bind(t)
+        .bind(t)
         .fetch_optional(&self.pool)
         .await?;
-        Ok(
-            row.map(|(id, space_id, method, options, target)| ClaimedJob {
+        Ok(row.map(
+            |(id, space_id, method, options, target, attempt)| ClaimedJob {
                 id,
                 space_id,
                 method,
                 options,
                 target,
-            }),
-        )
+                attempt,
+            },
+        ))
     }
 
-    /// Writes a processing job's progress snapshot.
-    pub async fn set_progress(&self, id: &str, progress: &str) -> Result<(), sqlx::Error> {
-        sqlx::query("UPDATE jobs SET progress = ? WHERE id = ? AND status = 'processing'")
-            .bind(progress)
+    /// Extends the lease of an attempt; false when the attempt no longer owns
+    /// the job (canceled, or reclaimed after its lease expired).
+    pub async fn heartbeat(&self, id: &str, attempt: i64, lease: f64) -> Result<bool, sqlx::Error> {
+        let n = sqlx::query("UPDATE jobs SET lease_expires = ? WHERE id = ? AND attempts = ? AND status = 'processing'")
+            .bind(unix_now() + lease)
             .bind(id)
+            .bind(attempt)
             .execute(&self.pool)
-            .await
-            .map(|_| ())
+            .await?
+            .rows_affected();
+        Ok(n == 1)
+    }
+
+    /// Writes a processing attempt's progress snapshot.
+    pub async fn set_progress(
+        &self,
+        id: &str,
+        attempt: i64,
+        progress: &str,
+    ) -> Result<(), sqlx::Error> {
+        sqlx::query(
+            "UPDATE jobs SET progress = ? WHERE id = ? AND attempts = ? AND status = 'processing'",
+        )
+        .bind(progress)
+        .bind(id)
+        .bind(attempt)
+        .execute(&self.pool)
+        .await
+        .map(|_| ())
+    }
+
+    /// Hands an attempt's job back to the queue after `backoff` seconds, with
+    /// the error that ended the attempt. Fenced like [`Store::finish`].
+    pub async fn retry(
+        &self,
+        id: &str,
+        attempt: i64,
+        backoff: f64,
+        error: &str,
+    ) -> Result<bool, sqlx::Error> {
+        let n = sqlx::query(
+            "UPDATE jobs SET status = 'enqueued', not_before = ?, error = ?, lease_owner = NULL, lease_expires = NULL
+             WHERE id = ? AND attempts = ? AND status = 'processing'",
+        )
+        .bind(unix_now() + backoff)
+        .bind(error)
+        .bind(id)
+        .bind(attempt)
+        .execute(&self.pool)
+        .await?
+        .rows_affected();
+        Ok(n == 1)
+    }
+
+    /// Hands every job `owner` still holds back to the queue (graceful shutdown).
+    pub async fn release(&self, owner: &str) -> Result<u64, sqlx::Error> {
+        sqlx::query(
+            "UPDATE jobs SET status = 'enqueued', lease_owner = NULL, lease_expires = NULL
+             WHERE status = 'processing' AND lease_owner = ?",
+        )
+        .bind(owner)
+        .execute(&self.pool)
+        .await
+        .map(|r| r.rows_affected())
     }
 
     /// Records the last progress of a job that was canceled while running.
@@ -322,20 +400,24 @@ impl Store {
             .map(|_| ())
     }
 
-    /// Ends a processing job as succeeded (with `result`) or failed (with
-    /// `error`). Only a job still `processing` is changed, so a job canceled
-    /// meanwhile keeps its state; returns whether this write took effect.
+    /// Ends a processing attempt as succeeded (with `result`) or failed (with
+    /// `error`). Only the job's current attempt, still `processing`, can end
+    /// it: a job canceled meanwhile keeps its state and a stale attempt
+    /// (whose lease expired and was reclaimed) is refused. Returns whether
+    /// this write took effect.
     pub async fn finish(
         &self,
         id: &str,
+        attempt: i64,
         status: &str,
         progress: Option<&str>,
         result: Option<&str>,
         error: Option<&str>,
     ) -> Result<bool, sqlx::Error> {
         let n = sqlx::query(
-            "UPDATE jobs SET status = ?, progress = COALESCE(?, progress), result = ?, error = ?, finished_at = ?
-             WHERE id = ? AND status = 'processing'",
+            "UPDATE jobs SET status = ?, progress = COALESCE(?, progress), result = ?, error = ?, finished_at = ?,
+                 lease_owner = NULL, lease_expires = NULL
+             WHERE id = ? AND attempts = ? AND status = 'processing'",
         )
         .bind(status)
         .bind(progress)
@@ -343,6 +425,7 @@ impl Store {
         .bind(error)
         .bind(now())
         .bind(id)
+        .bind(attempt)
         .execute(&self.pool)
         .await?
         .rows_affected();
@@ -366,16 +449,5 @@ impl Store {
             Some(row) => Ok(Some((row, true))),
             None => Ok(self.job(id).await?.map(|r| (r, false))),
         }
-    }
-
-    /// Hands jobs left `processing` by a previous process back to the queue.
-    /// One process owns the database, so at start none of them is running.
-    pub async fn requeue_abandoned(&self) -> Result<u64, sqlx::Error> {
-        sqlx::query(
-            "UPDATE jobs SET status = 'enqueued', started_at = NULL WHERE status = 'processing'",
-        )
-        .execute(&self.pool)
-        .await
-        .map(|r| r.rows_affected())
     }
 }

@@ -1,0 +1,297 @@
+//! Jobs that survive crashes: the real binary killed with SIGKILL mid-run,
+//! fenced writes of stale workers, panicking jobs retried then failed.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::{spawn_app, spawn_on};
+use morphspace_server::store::Store;
+use rand::{Rng, SeedableRng};
+use serde_json::{json, Value};
+
+/// Starts the `morphspace` binary on `db` and returns it with its base URL,
+/// read from its JSON start-up log line.
+fn start_binary(db: &str) -> (Child, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_morphspace"))
+        .args([
+            "serve",
+            "--bind",
+            "127.0.0.1:0",
+            "--database",
+            db,
+            "--workers",
+            "2",
+            "--lease-seconds",
+            "1",
+            "--log-format",
+            "json",
+        ])
+        .env("RUST_LOG", "info")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start morphspace");
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let url = loop {
+        assert!(Instant::now() < deadline, "no start-up line");
+        let line = lines.next().expect("log line").unwrap();
+        let v: Value = serde_json::from_str(&line).unwrap_or(Value::Null);
+        if let Some(addr) = v["fields"]["addr"].as_str() {
+            break format!("http://{addr}");
+        }
+    };
+    // Keep draining the log so that the child never blocks on a full pipe.
+    std::thread::spawn(move || for _ in lines {});
+    (child, url)
+}
+
+fn mesh_space() -> Value {
+    let n = 12;
+    let mut faces = vec![];
+    for j in 0..n - 1 {
+        for i in 0..n - 1 {
+            let v = j * n + i;
+            faces.push([v, v + 1, v + n + 1]);
+            faces.push([v, v + n + 1, v + n]);
+        }
+    }
+    let grid: Vec<[f64; 2]> = (0..n * n)
+        .map(|k| [(k % n) as f64 / 5.0, (k / n) as f64 / 10.0])
+        .collect();
+    let bent: Vec<[f64; 2]> = grid
+        .iter()
+        .map(|p| {
+            [
+                p[0] * (0.3 * p[0]).cos() - p[1] * (0.3 * p[0]).sin(),
+                p[0] * (0.3 * p[0]).sin() + p[1] * (0.3 * p[0]).cos(),
+            ]
+        })
+        .collect();
+    let shear: Vec<[f64; 2]> = grid.iter().map(|p| [p[0] + 0.2 * p[1], p[1]]).collect();
+    let bases: Vec<Value> = [grid, bent, shear]
+        .iter()
+        .map(|b| json!({"vertices": b, "faces": faces}))
+        .collect();
+    json!({"kind": "mesh", "morph": "arap", "bases": bases})
+}
+
+#[tokio::test]
+async fn killed_mid_run_and_restarted_every_job_ends_with_one_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = format!("sqlite://{}", dir.path().join("crash.db").display());
+    let client = reqwest::Client::new();
+    let (mut child, url) = start_binary(&db);
+    let space: Value = client
+        .post(format!("{url}/v1/spaces"))
+        .json(&mesh_space())
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let sid = space["id"].as_str().unwrap().to_string();
+    let target: Value = client
+        .post(format!("{url}/v1/spaces/{sid}/synthesize"))
+        .json(&json!({"weights": [0.2, 0.5, 0.3]}))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let mut ids = vec![];
+    for _ in 0..100 {
+        let r = client
+            .post(format!("{url}/v1/spaces/{sid}/analyses"))
+            .json(&json!({"object": target["object"], "method": "annealing", "options": {"max_seconds": 0.1, "refine": false}}))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 202);
+        ids.push(
+            r.json::<Value>().await.unwrap()["id"]
+                .as_str()
+                .unwrap()
+                .to_string(),
+        );
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
+    let mut url = url;
+    for round in 0..3 {
+        tokio::time::sleep(Duration::from_millis(rng.gen_range(300..1500))).await;
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        let (c, u) = start_binary(&db);
+        child = c;
+        url = u;
+        let r = client
+            .get(format!("{url}/v1/jobs?status=succeeded&limit=1"))
+            .send()
+            .await
+            .unwrap();
+        let done: Value = r.json().await.unwrap();
+        eprintln!("round {round}: {} succeeded so far", done["total"]);
+    }
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        let v: Value = client
+            .get(format!("{url}/v1/jobs?status=succeeded&limit=1"))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        if v["total"] == 100 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "not all jobs finished: {v}");
+        tokio::time::sleep(Duration::from_millis(200)).await;
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let store = Store::open(&db).await.unwrap();
+    let mut retried = 0;
+    for id in &ids {
+        let j = store.job(id).await.unwrap().unwrap();
+        assert_eq!(j.status, "succeeded", "{id}");
+        let r: Value = serde_json::from_str(j.result.as_deref().unwrap()).unwrap();
+        assert_eq!(r["weights"].as_array().unwrap().len(), 3);
+        assert!(j.finished_at.is_some());
+        if j.attempts > 1 {
+            retried += 1;
+        }
+    }
+    let (all, total) = store.jobs(&Default::default(), 0, 1000).await.unwrap();
+    assert_eq!((all.len(), total), (100, 100), "no job lost or duplicated");
+    eprintln!("{retried} jobs ran more than once (killed mid-run)");
+}
+
+#[tokio::test]
+async fn a_stale_workers_late_result_is_refused() {
+    let app = spawn_app(0).await;
+    let space = app
+        .create_space(json!({"kind": "vector", "bases": [{"values": [0, 0]}, {"values": [1, 0]}]}))
+        .await;
+    let job = app
+        .submit(
+            space["id"].as_str().unwrap(),
+            json!({"object": {"values": [0.5, 0.5]}}),
+        )
+        .await;
+    let id = job["id"].as_str().unwrap();
+    let store = &app.server.as_ref().unwrap().state.store;
+    let first = store.claim("worker-a", 0.05).await.unwrap().unwrap();
+    assert_eq!((first.id.as_str(), first.attempt), (id, 1));
+    assert!(
+        store.claim("worker-b", 0.05).await.unwrap().is_none(),
+        "leased"
+    );
+    tokio::time::sleep(Duration::from_millis(100)).await; // worker-a stalls past its lease
+    assert!(!store.heartbeat(id, 2, 10.0).await.unwrap());
+    let second = store.claim("worker-b", 10.0).await.unwrap().unwrap();
+    assert_eq!(second.attempt, 2);
+    assert!(
+        !store.heartbeat(id, 1, 10.0).await.unwrap(),
+        "the stale lease cannot be renewed"
+    );
+    assert!(!store
+        .finish(id, 1, "succeeded", None, Some(r#"{"stale":true}"#), None)
+        .await
+        .unwrap());
+    assert!(store
+        .finish(
+            id,
+            2,
+            "succeeded",
+            None,
+            Some(r#"{"weights":[0.5,0.5]}"#),
+            None
+        )
+        .await
+        .unwrap());
+    assert!(
+        !store
+            .finish(id, 2, "succeeded", None, Some(r#"{"again":true}"#), None)
+            .await
+            .unwrap(),
+        "one result only"
+    );
+    let row = store.job(id).await.unwrap().unwrap();
+    assert_eq!(row.result.as_deref(), Some(r#"{"weights":[0.5,0.5]}"#));
+}
+
+#[tokio::test]
+async fn a_panicking_job_is_retried_with_backoff_then_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = format!("sqlite://{}", dir.path().join("poison.db").display());
+    let mut config = morphspace_server::Config::for_database(db.clone());
+    config.fault_panic_jobs = true;
+    config.max_attempts = 2;
+    let server = morphspace_server::start(config).await.unwrap();
+    let client = reqwest::Client::new();
+    let url = server.url();
+    let space: Value = client
+        .post(format!("{url}/v1/spaces"))
+        .json(&json!({"kind": "vector", "bases": [{"values": [0, 0]}, {"values": [1, 0]}]}))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let job: Value = client
+        .post(format!(
+            "{url}/v1/spaces/{}/analyses",
+            space["id"].as_str().unwrap()
+        ))
+        .json(&json!({"object": {"values": [0.5, 0.5]}}))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let id = job["id"].as_str().unwrap();
+    let start = Instant::now();
+    let done = loop {
+        let j: Value = client
+            .get(format!("{url}/v1/jobs/{id}"))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        if j["status"] == "failed" {
+            break j;
+        }
+        assert!(start.elapsed() < Duration::from_secs(20), "{j}");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    };
+    assert_eq!(done["attempts"], 2);
+    assert_eq!(done["error"]["code"], "internal");
+    // The first retry waited for its backoff (1 s).
+    assert!(
+        start.elapsed() >= Duration::from_millis(900),
+        "{:?}",
+        start.elapsed()
+    );
+    // The server is still up.
+    assert_eq!(
+        client
+            .get(format!("{url}/healthz"))
+            .send()
+            .await
+            .unwrap()
+            .status(),
+        200
+    );
+    server.shutdown().await;
+    let _ = spawn_on(dir, db, 0, None).await;
+}
