@@ -30,6 +30,17 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Health' }
         '503': { $ref: '#/components/responses/Problem' }
+  /metrics:
+    get:
+      operationId: metrics
+      summary: Prometheus metrics (requests, queue depth, job durations, morph evaluations).
+      responses:
+        '200':
+          description: Metrics in the Prometheus text format.
+          content:
+            text/plain:
+              schema: { type: string }
+        '503': { $ref: '#/components/responses/Problem' }
   /openapi.yaml:
     get:
       operationId: openapi
@@ -44,6 +55,8 @@ paths:
     post:
       operationId: createSpace
       summary: Register a space from its bases.
+      parameters:
+        - $ref: '#/components/parameters/idempotencyKey'
       requestBody:
         required: true
         content:
@@ -51,7 +64,7 @@ paths:
             schema: { $ref: '#/components/schemas/CreateSpace' }
       responses:
         '201':
-          description: Created; the precomputation (Gram matrix, M, quality) is done.
+          description: Created; the precomputation (Gram matrix, M, quality) is done. A retry with the same Idempotency-Key replays this response (header Idempotent-Replayed).
           headers:
             Location:
               schema: { type: string }
@@ -60,6 +73,7 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Space' }
         '400': { $ref: '#/components/responses/Problem' }
+        '409': { $ref: '#/components/responses/Problem' }
         '413': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
@@ -171,6 +185,8 @@ paths:
     post:
       operationId: submitAnalysis
       summary: Enqueue an analysis job for an object of the space's kind.
+      parameters:
+        - $ref: '#/components/parameters/idempotencyKey'
       requestBody:
         required: true
         content:
@@ -188,9 +204,18 @@ paths:
               schema: { $ref: '#/components/schemas/Job' }
         '400': { $ref: '#/components/responses/Problem' }
         '404': { $ref: '#/components/responses/Problem' }
+        '409': { $ref: '#/components/responses/Problem' }
         '413': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
+        '429':
+          description: The queue is full; retry after the Retry-After seconds.
+          headers:
+            Retry-After:
+              schema: { type: integer }
+          content:
+            application/problem+json:
+              schema: { $ref: '#/components/schemas/Problem' }
   /v1/jobs:
     get:
       operationId: listJobs
@@ -258,6 +283,12 @@ paths:
         '409': { $ref: '#/components/responses/Problem' }
 components:
   parameters:
+    idempotencyKey:
+      name: Idempotency-Key
+      in: header
+      required: false
+      description: A retry with the same key and body replays the first response; a different body is a 422, a retry while the first is still handled a 409.
+      schema: { type: string, minLength: 1, maxLength: 255 }
     id:
       name: id
       in: path

@@ -40,6 +40,8 @@ pub struct AppState {
     pub running: Mutex<HashMap<String, Arc<AtomicBool>>>,
     /// This process's name in job leases (workers add their index).
     pub instance: String,
+    /// Counters served at `/metrics`.
+    pub metrics: crate::metrics::Metrics,
 }
 
 impl AppState {
@@ -52,6 +54,7 @@ impl AppState {
             wake: Notify::new(),
             running: Mutex::new(HashMap::new()),
             instance: uuid::Uuid::new_v4().to_string(),
+            metrics: Default::default(),
         }
     }
 
@@ -139,7 +142,12 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/openapi.yaml", get(routes::health::openapi))
         .route(
             "/v1/spaces",
-            post(routes::spaces::create).get(routes::spaces::list),
+            post(routes::spaces::create)
+                .route_layer(middleware::from_fn_with_state(
+                    state.clone(),
+                    crate::idempotency::idempotent,
+                ))
+                .get(routes::spaces::list),
         )
         .route(
             "/v1/spaces/{id}",
@@ -150,12 +158,23 @@ pub fn router(state: Arc<AppState>) -> Router {
             "/v1/spaces/{id}/synthesize",
             post(routes::synthesis::synthesize),
         )
-        .route("/v1/spaces/{id}/analyses", post(routes::analyses::submit))
+        .route(
+            "/v1/spaces/{id}/analyses",
+            post(routes::analyses::submit).route_layer(middleware::from_fn_with_state(
+                state.clone(),
+                crate::idempotency::idempotent,
+            )),
+        )
         .route("/v1/morph", post(routes::morph::morph))
         .route("/v1/jobs", get(routes::jobs::list))
         .route("/v1/jobs/{id}", get(routes::jobs::get))
         .route("/v1/jobs/{id}/cancel", post(routes::jobs::cancel))
         .route("/v1/jobs/{id}/events", get(routes::jobs::events))
+        .route("/metrics", get(crate::metrics::render))
+        .route_layer(middleware::from_fn_with_state(
+            state.clone(),
+            crate::metrics::track,
+        ))
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(limit))

@@ -59,6 +59,10 @@ pub struct Config {
     /// back to the queue.
     #[arg(long, env = "MORPHSPACE_SHUTDOWN_GRACE", default_value_t = 10.0)]
     pub shutdown_grace: f64,
+    /// Unfinished (enqueued or processing) jobs accepted at most; beyond, a
+    /// submission answers 429 with Retry-After.
+    #[arg(long, env = "MORPHSPACE_MAX_QUEUE", default_value_t = 10_000)]
+    pub max_queue: i64,
     /// Fault injection for tests: every analysis panics.
     #[arg(skip)]
     #[doc(hidden)]
@@ -81,6 +85,7 @@ impl Config {
             max_attempts: 3,
             shutdown_grace: 10.0,
             fault_panic_jobs: false,
+            max_queue: 10_000,
             log_format: LogFormat::Text,
         }
     }

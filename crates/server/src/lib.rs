@@ -7,7 +7,9 @@ pub mod app;
 pub mod codec;
 pub mod config;
 pub mod error;
+pub mod idempotency;
 pub mod jobs;
+pub mod metrics;
 pub mod routes;
 pub mod store;
 

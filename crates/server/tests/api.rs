@@ -734,3 +734,106 @@ async fn registration_work_is_bounded() {
     );
     assert!(p["detail"].as_str().unwrap().contains("scalar operations"));
 }
+
+#[tokio::test]
+async fn idempotency_keys_replay_refuse_reuse_and_report_in_progress() {
+    let app = spawn_app(0).await;
+    let body = vector_space(&random_bases(7, 3, 4));
+    let send = |key: &'static str, body: Value| {
+        app.client
+            .post(format!("{}/v1/spaces", app.url))
+            .header("Idempotency-Key", key)
+            .json(&body)
+            .send()
+    };
+    let first = send("k1", body.clone()).await.unwrap();
+    assert_eq!(first.status(), 201);
+    let loc = first.headers()["location"].clone();
+    let first: Value = first.json().await.unwrap();
+    let again = send("k1", body.clone()).await.unwrap();
+    assert_eq!(again.status(), 201);
+    assert_eq!(again.headers()["location"], loc);
+    assert_eq!(again.headers()["idempotent-replayed"], "true");
+    assert_eq!(again.json::<Value>().await.unwrap(), first);
+    let (_, list) = app.get("/v1/spaces", "/v1/spaces").await;
+    assert_eq!(list["total"], 1, "the retry created nothing");
+    let other = send("k1", vector_space(&random_bases(8, 3, 4)))
+        .await
+        .unwrap();
+    let (s, p) = app.checked("post", "/v1/spaces", other).await;
+    assert_eq!(
+        (s.as_u16(), p["code"].as_str()),
+        (422, Some("idempotency_key_reused"))
+    );
+    sqlx::query("INSERT INTO idempotency (key, fingerprint, state, created_at) VALUES ('k2', 'x', 'in_progress', 'now')")
+        .execute(app.server.as_ref().unwrap().state.store.pool())
+        .await
+        .unwrap();
+    let busy = send("k2", body.clone()).await.unwrap();
+    // A different fingerprint is a reuse; the same one while in progress is a 409.
+    assert_eq!(busy.status(), 422);
+    let fp_row: (String,) = sqlx::query_as("SELECT fingerprint FROM idempotency WHERE key = 'k1'")
+        .fetch_one(app.server.as_ref().unwrap().state.store.pool())
+        .await
+        .unwrap();
+    sqlx::query("UPDATE idempotency SET fingerprint = ?, state = 'in_progress' WHERE key = 'k2'")
+        .bind(&fp_row.0)
+        .execute(app.server.as_ref().unwrap().state.store.pool())
+        .await
+        .unwrap();
+    let busy = send("k2", body).await.unwrap();
+    assert_eq!(busy.headers()["retry-after"], "1");
+    let (s, p) = app.checked("post", "/v1/spaces", busy).await;
+    assert_eq!(
+        (s.as_u16(), p["code"].as_str()),
+        (409, Some("request_in_progress"))
+    );
+}
+
+#[tokio::test]
+async fn a_full_queue_answers_429_and_metrics_count_requests() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = format!("sqlite://{}", dir.path().join("q.db").display());
+    let mut config = morphspace_server::Config::for_database(db);
+    config.workers = Some(0);
+    config.max_queue = 2;
+    let server = morphspace_server::start(config).await.unwrap();
+    let client = reqwest::Client::new();
+    let url = server.url();
+    let space: Value = client
+        .post(format!("{url}/v1/spaces"))
+        .json(&vector_space(&random_bases(9, 2, 3)))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let submit = || {
+        client
+            .post(format!(
+                "{url}/v1/spaces/{}/analyses",
+                space["id"].as_str().unwrap()
+            ))
+            .json(&json!({"object": vector(&[0.1, 0.2, 0.3])}))
+            .send()
+    };
+    assert_eq!(submit().await.unwrap().status(), 202);
+    assert_eq!(submit().await.unwrap().status(), 202);
+    let full = submit().await.unwrap();
+    assert_eq!(full.status(), 429);
+    assert_eq!(full.headers()["retry-after"], "5");
+    assert_eq!(full.json::<Value>().await.unwrap()["code"], "queue_full");
+    let m = client
+        .get(format!("{url}/metrics"))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert!(m.contains("morphspace_http_request_duration_seconds_count{route=\"/v1/spaces/{id}/analyses\",method=\"POST\",status=\"202\"} 2"), "{m}");
+    assert!(m.contains("status=\"429\"} 1"));
+    assert!(m.contains("morphspace_jobs{status=\"enqueued\"} 2"));
+    server.shutdown().await;
+}

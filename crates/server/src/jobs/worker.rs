@@ -133,6 +133,7 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
         .map(|v| crate::jobs::options::from_json(&v))
         .unwrap_or_default();
     let panic = state.config.fault_panic_jobs;
+    let started = std::time::Instant::now();
     let mut handle = tokio::task::spawn_blocking(move || {
         if panic {
             panic!("injected fault");
@@ -183,6 +184,10 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
             })
             .to_string();
             let result = result_json(&analysis).to_string();
+            state.metrics.morphs("analysis", analysis.morph_evaluations);
+            state
+                .metrics
+                .job(&job.method, "succeeded", started.elapsed().as_secs_f64());
             let took = state
                 .store
                 .finish(

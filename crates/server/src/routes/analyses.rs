@@ -48,6 +48,22 @@ pub async fn submit(
     let method = space.resolve_method(method)?;
     let options = crate::jobs::options::parse(method, body.options.as_ref())?;
     let options = crate::jobs::options::to_json(&options).to_string();
+    if state.store.unfinished_jobs().await? >= state.config.max_queue {
+        let mut r = ApiError::client(
+            StatusCode::TOO_MANY_REQUESTS,
+            "queue_full",
+            format!(
+                "{} jobs are waiting or running, the most this service accepts; retry later",
+                state.config.max_queue
+            ),
+        )
+        .into_response();
+        r.headers_mut().insert(
+            header::RETRY_AFTER,
+            axum::http::HeaderValue::from_static("5"),
+        );
+        return Ok(r);
+    }
     let job_id = uuid::Uuid::new_v4().to_string();
     let row = state
         .store

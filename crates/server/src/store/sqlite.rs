@@ -233,6 +233,20 @@ impl Store {
         Ok(Some(canceled.into_iter().map(|(i,)| i).collect()))
     }
 
+    /// Jobs enqueued or processing.
+    pub async fn unfinished_jobs(&self) -> Result<i64, sqlx::Error> {
+        sqlx::query_scalar("SELECT COUNT(*) FROM jobs WHERE status IN ('enqueued', 'processing')")
+            .fetch_one(&self.pool)
+            .await
+    }
+
+    /// Jobs by status (for metrics).
+    pub async fn job_counts(&self) -> Result<Vec<(String, i64)>, sqlx::Error> {
+        sqlx::query_as("SELECT status, COUNT(*) FROM jobs GROUP BY status")
+            .fetch_all(&self.pool)
+            .await
+    }
+
     /// Enqueues a job.
     pub async fn insert_job(
         &self,

@@ -1,0 +1,152 @@
+//! `GET /metrics` in the Prometheus text format: requests by route, method
+//! and status with latency histograms, queue depth by status, job durations
+//! and morph evaluations. Hand-written: a few counters behind one mutex.
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use axum::extract::{MatchedPath, Request, State};
+use axum::http::header;
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+
+use crate::app::{AppS, AppState};
+use crate::error::ApiResult;
+
+/// Histogram bucket bounds in seconds.
+const BUCKETS: [f64; 12] = [
+    0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 10.0,
+];
+
+#[derive(Debug, Default, Clone)]
+struct Histogram {
+    counts: [u64; BUCKETS.len()],
+    count: u64,
+    sum: f64,
+}
+
+impl Histogram {
+    fn observe(&mut self, v: f64) {
+        for (c, b) in self.counts.iter_mut().zip(BUCKETS) {
+            if v <= b {
+                *c += 1;
+            }
+        }
+        self.count += 1;
+        self.sum += v;
+    }
+
+    fn write(&self, out: &mut String, name: &str, labels: &str) {
+        let sep = if labels.is_empty() { "" } else { "," };
+        for (c, b) in self.counts.iter().zip(BUCKETS) {
+            let _ = writeln!(out, "{name}_bucket{{{labels}{sep}le=\"{b}\"}} {c}");
+        }
+        let _ = writeln!(
+            out,
+            "{name}_bucket{{{labels}{sep}le=\"+Inf\"}} {}",
+            self.count
+        );
+        let _ = writeln!(out, "{name}_sum{{{labels}}} {}", self.sum);
+        let _ = writeln!(out, "{name}_count{{{labels}}} {}", self.count);
+    }
+}
+
+/// The service's counters.
+#[derive(Debug, Default)]
+pub struct Metrics {
+    inner: Mutex<Inner>,
+}
+
+#[derive(Debug, Default)]
+struct Inner {
+    requests: BTreeMap<(String, String, u16), Histogram>,
+    jobs: BTreeMap<(String, String), Histogram>,
+    morphs: BTreeMap<&'static str, u64>,
+}
+
+impl Metrics {
+    /// Records a finished job: its method, final status and duration.
+    pub fn job(&self, method: &str, status: &str, seconds: f64) {
+        let mut m = self.inner.lock().expect("metrics lock");
+        m.jobs
+            .entry((method.to_string(), status.to_string()))
+            .or_default()
+            .observe(seconds);
+    }
+
+    /// Adds black-box morph evaluations (`analysis` or `synthesis`).
+    pub fn morphs(&self, source: &'static str, n: u64) {
+        *self
+            .inner
+            .lock()
+            .expect("metrics lock")
+            .morphs
+            .entry(source)
+            .or_default() += n;
+    }
+}
+
+/// Middleware on matched routes: counts and times each request.
+pub async fn track(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
+    let route = req
+        .extensions()
+        .get::<MatchedPath>()
+        .map(|p| p.as_str().to_string())
+        .unwrap_or_else(|| "unmatched".into());
+    let method = req.method().to_string();
+    let start = Instant::now();
+    let resp = next.run(req).await;
+    let mut m = state.metrics.inner.lock().expect("metrics lock");
+    m.requests
+        .entry((route, method, resp.status().as_u16()))
+        .or_default()
+        .observe(start.elapsed().as_secs_f64());
+    resp
+}
+
+/// `GET /metrics`.
+pub async fn render(State(state): AppS) -> ApiResult<Response> {
+    let counts = state.store.job_counts().await?;
+    let mut out = String::new();
+    out.push_str("# HELP morphspace_http_request_duration_seconds HTTP requests by route, method and status.\n");
+    out.push_str("# TYPE morphspace_http_request_duration_seconds histogram\n");
+    {
+        let m = state.metrics.inner.lock().expect("metrics lock");
+        for ((route, method, status), h) in &m.requests {
+            let labels = format!("route=\"{route}\",method=\"{method}\",status=\"{status}\"");
+            h.write(
+                &mut out,
+                "morphspace_http_request_duration_seconds",
+                &labels,
+            );
+        }
+        out.push_str(
+            "# HELP morphspace_job_duration_seconds Finished analysis jobs by method and status.\n",
+        );
+        out.push_str("# TYPE morphspace_job_duration_seconds histogram\n");
+        for ((method, status), h) in &m.jobs {
+            let labels = format!("method=\"{method}\",status=\"{status}\"");
+            h.write(&mut out, "morphspace_job_duration_seconds", &labels);
+        }
+        out.push_str("# HELP morphspace_morph_evaluations_total Black-box morph evaluations.\n");
+        out.push_str("# TYPE morphspace_morph_evaluations_total counter\n");
+        for (source, n) in &m.morphs {
+            let _ = writeln!(
+                out,
+                "morphspace_morph_evaluations_total{{source=\"{source}\"}} {n}"
+            );
+        }
+    }
+    out.push_str("# HELP morphspace_jobs Jobs by status.\n# TYPE morphspace_jobs gauge\n");
+    for status in crate::routes::jobs::STATUSES {
+        let n = counts
+            .iter()
+            .find(|(s, _)| s == status)
+            .map(|(_, n)| *n)
+            .unwrap_or(0);
+        let _ = writeln!(out, "morphspace_jobs{{status=\"{status}\"}} {n}");
+    }
+    Ok(([(header::CONTENT_TYPE, "text/plain; version=0.0.4")], out).into_response())
+}
