@@ -22,6 +22,17 @@ const REPLAYED: &str = "idempotent-replayed";
 /// Longest accepted key.
 const MAX_KEY: usize = 255;
 
+/// A kept request and, once done, its response.
+#[derive(sqlx::FromRow)]
+struct Kept {
+    fingerprint: String,
+    state: String,
+    status: Option<i64>,
+    location: Option<String>,
+    content_type: Option<String>,
+    body: Option<Vec<u8>>,
+}
+
 /// The middleware, for routes that create resources.
 pub async fn idempotent(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
     match handle(state, req, next).await {
@@ -73,13 +84,21 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
     .rows_affected()
         == 1;
     if !inserted {
-        let row: Option<(String, String, Option<i64>, Option<String>, Option<String>, Option<Vec<u8>>)> = sqlx::query_as(
+        let row: Option<Kept> = sqlx::query_as(
             "SELECT fingerprint, state, status, location, content_type, body FROM idempotency WHERE key = ?",
         )
         .bind(&key)
         .fetch_optional(pool)
         .await?;
-        let Some((fp, st, status, location, ctype, body)) = row else {
+        let Some(Kept {
+            fingerprint: fp,
+            state: st,
+            status,
+            location,
+            content_type: ctype,
+            body,
+        }) = row
+        else {
             return Err(ApiError::client(
                 StatusCode::CONFLICT,
                 "request_in_progress",
