@@ -8,6 +8,9 @@ info:
     weights (eq. 5.31) and find the weights of a given object with
     asynchronous analysis jobs (5.5). Errors are RFC 9457 problem+json with a
     stable `code`.
+security:
+  - {}
+  - bearer: []
 paths:
   /healthz:
     get:
@@ -63,6 +66,7 @@ paths:
           application/json:
             schema: { $ref: '#/components/schemas/CreateSpace' }
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '201':
           description: Created; the precomputation (Gram matrix, M, quality) is done. A retry with the same Idempotency-Key replays this response (header Idempotent-Replayed).
           headers:
@@ -84,6 +88,7 @@ paths:
         - $ref: '#/components/parameters/limit'
         - $ref: '#/components/parameters/from'
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '200':
           description: A page of spaces.
           content:
@@ -96,6 +101,7 @@ paths:
     get:
       operationId: getSpace
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '200':
           description: The space.
           content:
@@ -106,6 +112,7 @@ paths:
       operationId: deleteSpace
       summary: Delete a space; its unfinished jobs are canceled.
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '204': { description: Deleted. }
         '404': { $ref: '#/components/responses/Problem' }
   /v1/spaces/{id}/bases/{index}:
@@ -118,6 +125,7 @@ paths:
     get:
       operationId: getBase
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '200':
           description: Base `index` as an object of the space's kind.
           content:
@@ -142,6 +150,7 @@ paths:
           application/json:
             schema: { $ref: '#/components/schemas/SynthesizeRequest' }
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '200':
           description: The synthesised object.
           content:
@@ -167,6 +176,7 @@ paths:
           application/json:
             schema: { $ref: '#/components/schemas/MorphRequest' }
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '200':
           description: The in-between (or extrapolated) object.
           content:
@@ -193,6 +203,7 @@ paths:
           application/json:
             schema: { $ref: '#/components/schemas/AnalysisRequest' }
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '202':
           description: Enqueued (on disk).
           headers:
@@ -232,6 +243,7 @@ paths:
         - $ref: '#/components/parameters/limit'
         - $ref: '#/components/parameters/from'
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '200':
           description: A page of jobs.
           content:
@@ -244,6 +256,7 @@ paths:
     get:
       operationId: getJob
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '200':
           description: The job.
           content:
@@ -261,6 +274,7 @@ paths:
         progress changed; the `end` event carries the finished Job, after
         which the stream closes. Progress is written at most every 0.5 s.
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '200':
           description: An event stream.
           content:
@@ -274,6 +288,7 @@ paths:
       operationId: cancelJob
       summary: Cancel an enqueued or processing job.
       responses:
+        '401': { $ref: '#/components/responses/Problem' }
         '202':
           description: Canceled.
           content:
@@ -282,6 +297,11 @@ paths:
         '404': { $ref: '#/components/responses/Problem' }
         '409': { $ref: '#/components/responses/Problem' }
 components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: With --api-keys set every /v1 call needs one of the keys; each key is a tenant that sees only its own spaces and jobs.
   parameters:
     idempotencyKey:
       name: Idempotency-Key

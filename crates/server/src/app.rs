@@ -42,6 +42,8 @@ pub struct AppState {
     pub instance: String,
     /// Counters served at `/metrics`.
     pub metrics: crate::metrics::Metrics,
+    /// API keys (digests); empty when the service runs open.
+    pub keys: crate::auth::Keys,
 }
 
 impl AppState {
@@ -49,12 +51,13 @@ impl AppState {
     pub fn new(store: Store, config: Config) -> Self {
         AppState {
             store,
-            config,
             spaces: RwLock::new(HashMap::new()),
             wake: Notify::new(),
             running: Mutex::new(HashMap::new()),
             instance: uuid::Uuid::new_v4().to_string(),
             metrics: Default::default(),
+            keys: crate::auth::Keys::parse(config.api_keys.as_deref()),
+            config,
         }
     }
 
@@ -75,6 +78,19 @@ impl AppState {
             .write()
             .expect("space cache lock")
             .insert(id.to_string(), loaded.clone());
+        Ok(loaded)
+    }
+
+    /// A space of `tenant`, or 404 (also for another tenant's space).
+    pub async fn tenant_space(
+        &self,
+        id: &str,
+        tenant: &crate::auth::Tenant,
+    ) -> ApiResult<Arc<LoadedSpace>> {
+        let loaded = self.space(id).await?;
+        if loaded.row.tenant != tenant.0 {
+            return Err(ApiError::not_found("space", id));
+        }
         Ok(loaded)
     }
 
@@ -136,17 +152,13 @@ fn build_loaded(row: SpaceRow, bases: Vec<Vec<f64>>) -> ApiResult<LoadedSpace> {
 /// The whole HTTP surface.
 pub fn router(state: Arc<AppState>) -> Router {
     let limit = state.config.max_body;
-    Router::new()
-        .route("/healthz", get(routes::health::healthz))
-        .route("/readyz", get(routes::health::readyz))
-        .route("/openapi.yaml", get(routes::health::openapi))
+    let idempotent =
+        || middleware::from_fn_with_state(state.clone(), crate::idempotency::idempotent);
+    let v1 = Router::new()
         .route(
             "/v1/spaces",
             post(routes::spaces::create)
-                .route_layer(middleware::from_fn_with_state(
-                    state.clone(),
-                    crate::idempotency::idempotent,
-                ))
+                .route_layer(idempotent())
                 .get(routes::spaces::list),
         )
         .route(
@@ -160,17 +172,23 @@ pub fn router(state: Arc<AppState>) -> Router {
         )
         .route(
             "/v1/spaces/{id}/analyses",
-            post(routes::analyses::submit).route_layer(middleware::from_fn_with_state(
-                state.clone(),
-                crate::idempotency::idempotent,
-            )),
+            post(routes::analyses::submit).route_layer(idempotent()),
         )
         .route("/v1/morph", post(routes::morph::morph))
         .route("/v1/jobs", get(routes::jobs::list))
         .route("/v1/jobs/{id}", get(routes::jobs::get))
         .route("/v1/jobs/{id}/cancel", post(routes::jobs::cancel))
         .route("/v1/jobs/{id}/events", get(routes::jobs::events))
+        .route_layer(middleware::from_fn_with_state(
+            state.clone(),
+            crate::auth::authenticate,
+        ));
+    Router::new()
+        .route("/healthz", get(routes::health::healthz))
+        .route("/readyz", get(routes::health::readyz))
+        .route("/openapi.yaml", get(routes::health::openapi))
         .route("/metrics", get(crate::metrics::render))
+        .merge(v1)
         .route_layer(middleware::from_fn_with_state(
             state.clone(),
             crate::metrics::track,

@@ -59,6 +59,9 @@ pub struct Config {
     /// back to the queue.
     #[arg(long, env = "MORPHSPACE_SHUTDOWN_GRACE", default_value_t = 10.0)]
     pub shutdown_grace: f64,
+    /// Comma-separated API keys; each is a tenant. Unset: the service runs open.
+    #[arg(long, env = "MORPHSPACE_API_KEYS", hide_env_values = true)]
+    pub api_keys: Option<String>,
     /// Unfinished (enqueued or processing) jobs accepted at most; beyond, a
     /// submission answers 429 with Retry-After.
     #[arg(long, env = "MORPHSPACE_MAX_QUEUE", default_value_t = 10_000)]
@@ -86,6 +89,7 @@ impl Config {
             shutdown_grace: 10.0,
             fault_panic_jobs: false,
             max_queue: 10_000,
+            api_keys: None,
             log_format: LogFormat::Text,
         }
     }

@@ -56,6 +56,13 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
             )
         })?
         .to_string();
+    // Keys are scoped by tenant: two tenants may use the same key.
+    let tenant = req
+        .extensions()
+        .get::<crate::auth::Tenant>()
+        .map(|t| t.0.clone())
+        .unwrap_or_default();
+    let key = format!("{tenant}:{key}");
     let (parts, body) = req.into_parts();
     let bytes = to_bytes(body, state.config.max_body).await.map_err(|_| {
         ApiError::client(

@@ -4,6 +4,7 @@
 //! with `store`; workers take jobs from `store`, run the core, write back.
 
 pub mod app;
+pub mod auth;
 pub mod codec;
 pub mod config;
 pub mod error;
@@ -45,6 +46,11 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
     let workers = (0..config.worker_count())
         .map(|i| tokio::spawn(jobs::worker::run(state.clone(), i, stopped.clone())))
         .collect();
+    if state.keys.is_open() {
+        tracing::warn!(
+            "no API keys configured (--api-keys): the service runs open, one tenant for all"
+        );
+    }
     let router = app::router(state.clone());
     let mut http_stop = stopped.clone();
     let http = tokio::spawn(async move {

@@ -9,6 +9,7 @@ use serde::Deserialize;
 use serde_json::Value;
 
 use crate::app::{ApiJson, AppS};
+use crate::auth::Tenant;
 use crate::codec::json::decode;
 use crate::error::{ApiError, ApiResult};
 use crate::routes::jobs::job_json;
@@ -26,10 +27,11 @@ pub struct SubmitAnalysis {
 /// the job, wakes a worker.
 pub async fn submit(
     State(state): AppS,
+    tenant: Tenant,
     Path(id): Path<String>,
     ApiJson(body): ApiJson<SubmitAnalysis>,
 ) -> ApiResult<Response> {
-    let loaded = state.space(&id).await?;
+    let loaded = state.tenant_space(&id, &tenant).await?;
     let space = &loaded.space;
     let object = decode(space.shape().kind(), &body.object, "object")?;
     space
@@ -48,7 +50,7 @@ pub async fn submit(
     let method = space.resolve_method(method)?;
     let options = crate::jobs::options::parse(method, body.options.as_ref())?;
     let options = crate::jobs::options::to_json(&options).to_string();
-    if state.store.unfinished_jobs().await? >= state.config.max_queue {
+    if state.store.unfinished_jobs(&tenant.0).await? >= state.config.max_queue {
         let mut r = ApiError::client(
             StatusCode::TOO_MANY_REQUESTS,
             "queue_full",
@@ -67,7 +69,14 @@ pub async fn submit(
     let job_id = uuid::Uuid::new_v4().to_string();
     let row = state
         .store
-        .insert_job(&job_id, &id, method.as_str(), &options, object.values())
+        .insert_job(
+            &job_id,
+            &id,
+            method.as_str(),
+            &options,
+            object.values(),
+            &tenant.0,
+        )
         .await?;
     state.wake.notify_one();
     Ok((

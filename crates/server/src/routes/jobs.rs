@@ -9,7 +9,8 @@ use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde_json::{json, Value};
 
-use crate::app::AppS;
+use crate::app::{AppS, AppState};
+use crate::auth::Tenant;
 use crate::error::{ApiError, ApiResult};
 use crate::routes::{only_params, page, paging};
 use crate::store::sqlite::JobFilter;
@@ -43,18 +44,28 @@ pub fn job_json(row: &JobRow) -> Value {
 }
 
 /// `GET /v1/jobs/{id}`.
-pub async fn get(State(state): AppS, Path(id): Path<String>) -> ApiResult<Json<Value>> {
-    let row = state
+pub async fn get(
+    State(state): AppS,
+    tenant: Tenant,
+    Path(id): Path<String>,
+) -> ApiResult<Json<Value>> {
+    Ok(Json(job_json(&tenant_job(&state, &tenant, &id).await?)))
+}
+
+/// A job of the tenant, or 404 (also for another tenant's job).
+async fn tenant_job(state: &AppState, tenant: &Tenant, id: &str) -> ApiResult<JobRow> {
+    state
         .store
-        .job(&id)
+        .job(id)
         .await?
-        .ok_or_else(|| ApiError::not_found("job", &id))?;
-    Ok(Json(job_json(&row)))
+        .filter(|r| r.tenant == tenant.0)
+        .ok_or_else(|| ApiError::not_found("job", id))
 }
 
 /// `GET /v1/jobs?status=&space_id=&limit=&from=`.
 pub async fn list(
     State(state): AppS,
+    tenant: Tenant,
     Query(q): Query<HashMap<String, String>>,
 ) -> ApiResult<Json<Value>> {
     only_params(&q, &["status", "space_id", "limit", "from"])?;
@@ -71,6 +82,7 @@ pub async fn list(
         }
     }
     let filter = JobFilter {
+        tenant: Some(tenant.0),
         status: q.get("status").cloned(),
         space_id: q.get("space_id").cloned(),
     };
@@ -93,13 +105,10 @@ const EVENT_POLL: std::time::Duration = std::time::Duration::from_millis(200);
 /// after which the stream closes. A comment line every 15 s keeps proxies open.
 pub async fn events(
     State(state): AppS,
+    tenant: Tenant,
     Path(id): Path<String>,
 ) -> ApiResult<Sse<impl futures_util::Stream<Item = Result<Event, std::convert::Infallible>>>> {
-    let first = state
-        .store
-        .job(&id)
-        .await?
-        .ok_or_else(|| ApiError::not_found("job", &id))?;
+    let first = tenant_job(&state, &tenant, &id).await?;
     // State: (the job to send next, if any; what was sent last; finished).
     let init = (Some(first), None::<(String, Option<String>)>, false);
     let stream = futures_util::stream::unfold(init, move |(pending, last, done)| {
@@ -144,7 +153,12 @@ pub async fn events(
 
 /// `POST /v1/jobs/{id}/cancel`: 202 with the canceled job; 409 if it had
 /// already finished.
-pub async fn cancel(State(state): AppS, Path(id): Path<String>) -> ApiResult<Response> {
+pub async fn cancel(
+    State(state): AppS,
+    tenant: Tenant,
+    Path(id): Path<String>,
+) -> ApiResult<Response> {
+    tenant_job(&state, &tenant, &id).await?;
     let (row, changed) = state
         .store
         .cancel(&id)

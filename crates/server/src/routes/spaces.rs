@@ -14,6 +14,7 @@ use serde::Deserialize;
 use serde_json::{json, Value};
 
 use crate::app::{compute, ApiJson, AppS, LoadedSpace};
+use crate::auth::Tenant;
 use crate::codec::json::{decode, encode, shape_to_json};
 use crate::error::{ApiError, ApiResult};
 use crate::routes::{only_params, page, paging};
@@ -57,6 +58,7 @@ const MAX_NAME: usize = 200;
 /// (Gram matrix, quality, M where needed) once, stores, answers 201.
 pub async fn create(
     State(state): AppS,
+    tenant: Tenant,
     ApiJson(body): ApiJson<CreateSpace>,
 ) -> ApiResult<Response> {
     let kind = Kind::parse(&body.kind).ok_or_else(|| {
@@ -173,6 +175,7 @@ pub async fn create(
         projection_evaluations: pm.map(|p| p.evaluations as i64),
         align,
         alignment,
+        tenant: tenant.0,
         created_at: now(),
     };
     state.store.insert_space(&row, space.bases()).await?;
@@ -213,11 +216,12 @@ pub fn space_json(row: &SpaceRow) -> Value {
 /// `GET /v1/spaces`.
 pub async fn list(
     State(state): AppS,
+    tenant: Tenant,
     Query(q): Query<HashMap<String, String>>,
 ) -> ApiResult<Json<Value>> {
     only_params(&q, &["limit", "from"])?;
     let (limit, from) = paging(&q)?;
-    let (rows, total) = state.store.spaces(from, limit + 1).await?;
+    let (rows, total) = state.store.spaces(&tenant.0, from, limit + 1).await?;
     let seqs: Vec<i64> = rows.iter().map(|r| r.seq).collect();
     Ok(Json(page(
         rows.iter().map(space_json).collect(),
@@ -229,11 +233,16 @@ pub async fn list(
 }
 
 /// `GET /v1/spaces/{id}`.
-pub async fn get(State(state): AppS, Path(id): Path<String>) -> ApiResult<Json<Value>> {
+pub async fn get(
+    State(state): AppS,
+    tenant: Tenant,
+    Path(id): Path<String>,
+) -> ApiResult<Json<Value>> {
     let row = state
         .store
         .space(&id)
         .await?
+        .filter(|r| r.tenant == tenant.0)
         .ok_or_else(|| ApiError::not_found("space", &id))?;
     Ok(Json(space_json(&row)))
 }
@@ -241,9 +250,10 @@ pub async fn get(State(state): AppS, Path(id): Path<String>) -> ApiResult<Json<V
 /// `GET /v1/spaces/{id}/bases/{index}`: the base as an object of the space's kind.
 pub async fn base(
     State(state): AppS,
+    tenant: Tenant,
     Path((id, index)): Path<(String, String)>,
 ) -> ApiResult<Json<Value>> {
-    let loaded = state.space(&id).await?;
+    let loaded = state.tenant_space(&id, &tenant).await?;
     let n = loaded.space.base_count();
     let i: usize = index.parse().ok().filter(|&i| i < n).ok_or_else(|| {
         ApiError::client(
@@ -256,10 +266,14 @@ pub async fn base(
 }
 
 /// `DELETE /v1/spaces/{id}`: 204; its unfinished jobs are canceled.
-pub async fn delete(State(state): AppS, Path(id): Path<String>) -> ApiResult<StatusCode> {
+pub async fn delete(
+    State(state): AppS,
+    tenant: Tenant,
+    Path(id): Path<String>,
+) -> ApiResult<StatusCode> {
     let canceled = state
         .store
-        .delete_space(&id)
+        .delete_space(&id, &tenant.0)
         .await?
         .ok_or_else(|| ApiError::not_found("space", &id))?;
     state.forget_space(&id);

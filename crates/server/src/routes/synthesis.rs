@@ -11,6 +11,7 @@ use serde::Deserialize;
 use serde_json::json;
 
 use crate::app::{compute, ApiJson, AppS};
+use crate::auth::Tenant;
 use crate::codec::{json::encode, obj, png, svg};
 use crate::error::{ApiError, ApiResult};
 use crate::routes::only_params;
@@ -27,12 +28,13 @@ pub struct SynthesizeBody {
 /// and polygon spaces.
 pub async fn synthesize(
     State(state): AppS,
+    tenant: Tenant,
     Path(id): Path<String>,
     Query(q): Query<HashMap<String, String>>,
     ApiJson(body): ApiJson<SynthesizeBody>,
 ) -> ApiResult<Response> {
     only_params(&q, &["format"])?;
-    let loaded = state.space(&id).await?;
+    let loaded = state.tenant_space(&id, &tenant).await?;
     let space = loaded.space.clone();
     let format = q.get("format").map(String::as_str).unwrap_or("json");
     let kind_ok = match (format, space.shape()) {

@@ -26,6 +26,7 @@ pub struct SpaceRow {
     pub projection_evaluations: Option<i64>,
     pub align: String,
     pub alignment: Option<String>,
+    pub tenant: String,
     pub created_at: String,
 }
 
@@ -45,6 +46,7 @@ pub struct JobRow {
     pub enqueued_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
+    pub tenant: String,
 }
 
 /// A job claimed by a worker, with what it needs to run.
@@ -59,12 +61,13 @@ pub struct ClaimedJob {
     pub attempt: i64,
 }
 
-const JOB_COLUMNS: &str = "seq, id, space_id, status, method, options, progress, result, error, attempts, enqueued_at, started_at, finished_at";
-const SPACE_COLUMNS: &str = "seq, id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, created_at";
+const JOB_COLUMNS: &str = "seq, id, space_id, status, method, options, progress, result, error, attempts, enqueued_at, started_at, finished_at, tenant";
+const SPACE_COLUMNS: &str = "seq, id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, tenant, created_at";
 
 /// Filters of the job list.
 #[derive(Debug, Default, Clone)]
 pub struct JobFilter {
+    pub tenant: Option<String>,
     pub status: Option<String>,
     pub space_id: Option<String>,
 }
@@ -127,8 +130,8 @@ impl Store {
     ) -> Result<(), sqlx::Error> {
         let mut tx = self.pool.begin().await?;
         sqlx::query(
-            "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, created_at)
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+            "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, tenant, created_at)
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
         )
         .bind(&row.id)
         .bind(&row.name)
@@ -144,6 +147,7 @@ impl Store {
         .bind(row.projection_evaluations)
         .bind(&row.align)
         .bind(&row.alignment)
+        .bind(&row.tenant)
         .bind(&row.created_at)
         .execute(&mut *tx)
         .await?;
@@ -166,16 +170,23 @@ impl Store {
             .await
     }
 
-    /// A page of spaces from sequence number `from`, and the total count.
-    pub async fn spaces(&self, from: i64, limit: i64) -> Result<(Vec<SpaceRow>, i64), sqlx::Error> {
+    /// A page of a tenant's spaces from sequence number `from`, and their count.
+    pub async fn spaces(
+        &self,
+        tenant: &str,
+        from: i64,
+        limit: i64,
+    ) -> Result<(Vec<SpaceRow>, i64), sqlx::Error> {
         let rows = sqlx::query_as(&format!(
-            "SELECT {SPACE_COLUMNS} FROM spaces WHERE seq >= ? ORDER BY seq LIMIT ?"
+            "SELECT {SPACE_COLUMNS} FROM spaces WHERE tenant = ? AND seq >= ? ORDER BY seq LIMIT ?"
         ))
+        .bind(tenant)
         .bind(from)
         .bind(limit)
         .fetch_all(&self.pool)
         .await?;
-        let total: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM spaces")
+        let total: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM spaces WHERE tenant = ?")
+            .bind(tenant)
             .fetch_one(&self.pool)
             .await?;
         Ok((rows, total))
@@ -209,10 +220,15 @@ impl Store {
 
     /// Deletes a space and cancels its unfinished jobs; returns the ids of
     /// the canceled jobs, or `None` if there was no such space.
-    pub async fn delete_space(&self, id: &str) -> Result<Option<Vec<String>>, sqlx::Error> {
+    pub async fn delete_space(
+        &self,
+        id: &str,
+        tenant: &str,
+    ) -> Result<Option<Vec<String>>, sqlx::Error> {
         let mut tx = self.pool.begin().await?;
-        let gone = sqlx::query("DELETE FROM spaces WHERE id = ?")
+        let gone = sqlx::query("DELETE FROM spaces WHERE id = ? AND tenant = ?")
             .bind(id)
+            .bind(tenant)
             .execute(&mut *tx)
             .await?
             .rows_affected();
@@ -233,11 +249,14 @@ impl Store {
         Ok(Some(canceled.into_iter().map(|(i,)| i).collect()))
     }
 
-    /// Jobs enqueued or processing.
-    pub async fn unfinished_jobs(&self) -> Result<i64, sqlx::Error> {
-        sqlx::query_scalar("SELECT COUNT(*) FROM jobs WHERE status IN ('enqueued', 'processing')")
-            .fetch_one(&self.pool)
-            .await
+    /// A tenant's jobs enqueued or processing.
+    pub async fn unfinished_jobs(&self, tenant: &str) -> Result<i64, sqlx::Error> {
+        sqlx::query_scalar(
+            "SELECT COUNT(*) FROM jobs WHERE tenant = ? AND status IN ('enqueued', 'processing')",
+        )
+        .bind(tenant)
+        .fetch_one(&self.pool)
+        .await
     }
 
     /// Jobs by status (for metrics).
@@ -255,10 +274,11 @@ impl Store {
         method: &str,
         options: &str,
         target: &[f64],
+        tenant: &str,
     ) -> Result<JobRow, sqlx::Error> {
         sqlx::query_as(&format!(
-            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at)
-             VALUES (?, ?, 'enqueued', ?, ?, ?, ?) RETURNING {JOB_COLUMNS}"
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant)
+             VALUES (?, ?, 'enqueued', ?, ?, ?, ?, ?) RETURNING {JOB_COLUMNS}"
         ))
         .bind(id)
         .bind(space_id)
@@ -266,6 +286,7 @@ impl Store {
         .bind(options)
         .bind(to_blob(target))
         .bind(now())
+        .bind(tenant)
         .fetch_one(&self.pool)
         .await
     }
@@ -287,6 +308,9 @@ impl Store {
         limit: i64,
     ) -> Result<(Vec<JobRow>, i64), sqlx::Error> {
         fn filtered<'a>(q: &mut QueryBuilder<'a, Sqlite>, f: &'a JobFilter) {
+            if let Some(t) = &f.tenant {
+                q.push(" AND tenant = ").push_bind(t);
+            }
             if let Some(s) = &f.status {
                 q.push(" AND status = ").push_bind(s);
             }
