@@ -7,6 +7,7 @@
 
 use std::time::{Duration, Instant};
 
+use morphspace_server::config::Synchronous;
 use morphspace_server::Config;
 use serde_json::json;
 
@@ -76,5 +77,31 @@ fn main() {
         println!("POST /v1/spaces/{{id}}/synthesize     {synth:>10.0} req/s");
         println!("ratio synthesize / trivial          {:>10.2}", synth / trivial);
         server.shutdown().await;
+
+        // Durability: analysis submissions per second (no workers, so only
+        // the inserts count) with synchronous FULL beside NORMAL.
+        for sync in [Synchronous::Full, Synchronous::Normal] {
+            let dir = tempfile::tempdir().unwrap();
+            let mut config = Config::for_database(format!("sqlite://{}", dir.path().join("sync.db").display()));
+            config.workers = Some(0);
+            config.synchronous = sync;
+            config.max_queue = i64::MAX;
+            let server = morphspace_server::start(config).await.unwrap();
+            let url = server.url();
+            let space: serde_json::Value = client
+                .post(format!("{url}/v1/spaces"))
+                .json(&json!({ "kind": "vector", "bases": bases }))
+                .send()
+                .await
+                .unwrap()
+                .json()
+                .await
+                .unwrap();
+            let id = space["id"].as_str().unwrap();
+            let object = json!({ "object": { "values": vec![0.25; 64] } });
+            let rate = load(format!("{url}/v1/spaces/{id}/analyses"), Some(object)).await;
+            println!("POST analyses, synchronous={sync:?}   {rate:>10.0} req/s");
+            server.shutdown().await;
+        }
     });
 }

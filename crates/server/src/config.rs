@@ -28,6 +28,17 @@ pub enum LogFormat {
     Json,
 }
 
+/// SQLite's `synchronous` setting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Synchronous {
+    /// Every commit is on disk before it returns: a 202 means the job is durable.
+    Full,
+    /// In WAL mode, commits survive a process crash but the last ones may be
+    /// lost on power failure; faster. Offered for measurements and for
+    /// deployments that accept it.
+    Normal,
+}
+
 /// Service configuration; every field has a default that runs out of the box.
 #[derive(Debug, Clone, clap::Args)]
 pub struct Config {
@@ -41,6 +52,10 @@ pub struct Config {
         default_value = "sqlite://morphspace.db"
     )]
     pub database: String,
+    /// SQLite synchronous mode: `full` makes every 202 a promise that the job
+    /// is on disk (see the README for its cost).
+    #[arg(long, env = "MORPHSPACE_SYNCHRONOUS", value_enum, default_value_t = Synchronous::Full)]
+    pub synchronous: Synchronous,
     /// Analysis workers (default: the number of cores).
     #[arg(long, env = "MORPHSPACE_WORKERS")]
     pub workers: Option<usize>,
@@ -83,6 +98,7 @@ impl Config {
             bind: "127.0.0.1:0".into(),
             database: database.into(),
             workers: Some(2),
+            synchronous: Synchronous::Full,
             max_body: 64 * 1024 * 1024,
             lease_seconds: 30.0,
             max_attempts: 3,

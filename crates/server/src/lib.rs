@@ -38,7 +38,7 @@ pub struct Server {
 /// working. Returns once the socket is listening. Jobs left `processing` by a
 /// process that died are reclaimed by any worker once their lease expires.
 pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error + Send + Sync>> {
-    let store = store::Store::open(&config.database).await?;
+    let store = store::Store::open_with(&config.database, config.synchronous).await?;
     let listener = tokio::net::TcpListener::bind(&config.bind).await?;
     let addr = listener.local_addr()?;
     let (stop, stopped) = watch::channel(false);

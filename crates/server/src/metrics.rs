@@ -2,13 +2,13 @@
 //! and status with latency histograms, queue depth by status, job durations
 //! and morph evaluations. Hand-written: a few counters behind one mutex.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use axum::extract::{MatchedPath, Request, State};
-use axum::http::header;
+use axum::http::{header, Method};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 
@@ -61,7 +61,9 @@ pub struct Metrics {
 
 #[derive(Debug, Default)]
 struct Inner {
-    requests: BTreeMap<(String, String, u16), Histogram>,
+    /// route -> (method, status) -> latencies; nested so that a request
+    /// looks its entry up without allocating.
+    requests: BTreeMap<String, HashMap<(Method, u16), Histogram>>,
     jobs: BTreeMap<(String, String), Histogram>,
     morphs: BTreeMap<&'static str, u64>,
 }
@@ -90,19 +92,24 @@ impl Metrics {
 
 /// Middleware on matched routes: counts and times each request.
 pub async fn track(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
-    let route = req
-        .extensions()
-        .get::<MatchedPath>()
-        .map(|p| p.as_str().to_string())
-        .unwrap_or_else(|| "unmatched".into());
-    let method = req.method().to_string();
+    let route = req.extensions().get::<MatchedPath>().cloned();
+    let method = req.method().clone();
     let start = Instant::now();
     let resp = next.run(req).await;
+    let took = start.elapsed().as_secs_f64();
+    let route = route
+        .as_ref()
+        .map(MatchedPath::as_str)
+        .unwrap_or("unmatched");
     let mut m = state.metrics.inner.lock().expect("metrics lock");
-    m.requests
-        .entry((route, method, resp.status().as_u16()))
+    let by_route = match m.requests.get_mut(route) {
+        Some(r) => r,
+        None => m.requests.entry(route.to_string()).or_default(),
+    };
+    by_route
+        .entry((method, resp.status().as_u16()))
         .or_default()
-        .observe(start.elapsed().as_secs_f64());
+        .observe(took);
     resp
 }
 
@@ -114,13 +121,17 @@ pub async fn render(State(state): AppS) -> ApiResult<Response> {
     out.push_str("# TYPE morphspace_http_request_duration_seconds histogram\n");
     {
         let m = state.metrics.inner.lock().expect("metrics lock");
-        for ((route, method, status), h) in &m.requests {
-            let labels = format!("route=\"{route}\",method=\"{method}\",status=\"{status}\"");
-            h.write(
-                &mut out,
-                "morphspace_http_request_duration_seconds",
-                &labels,
-            );
+        for (route, by) in &m.requests {
+            let mut rows: Vec<_> = by.iter().collect();
+            rows.sort_by_key(|((method, status), _)| (method.as_str().to_string(), *status));
+            for ((method, status), h) in rows {
+                let labels = format!("route=\"{route}\",method=\"{method}\",status=\"{status}\"");
+                h.write(
+                    &mut out,
+                    "morphspace_http_request_duration_seconds",
+                    &labels,
+                );
+            }
         }
         out.push_str(
             "# HELP morphspace_job_duration_seconds Finished analysis jobs by method and status.\n",

@@ -961,3 +961,68 @@ async fn api_keys_make_tenants_that_see_only_their_own() {
     assert_eq!(r.status(), 200);
     server.shutdown().await;
 }
+
+#[tokio::test]
+async fn a_thousand_concurrent_submissions_mixed_with_reads() {
+    let app = spawn_app(2).await;
+    let bases = random_bases(12, 3, 8);
+    let space = app.create_space(vector_space(&bases)).await;
+    let id = space["id"].as_str().unwrap().to_string();
+    let mut tasks = vec![];
+    for i in 0..1000 {
+        let client = app.client.clone();
+        let (url, id) = (app.url.clone(), id.clone());
+        tasks.push(tokio::spawn(async move {
+            let r = if i % 2 == 0 {
+                client
+                    .post(format!("{url}/v1/spaces/{id}/analyses"))
+                    .json(&json!({"object": {"values": vec![0.1 * i as f64; 8]}}))
+                    .send()
+                    .await
+            } else if i % 4 == 1 {
+                client
+                    .get(format!("{url}/v1/jobs?space_id={id}&limit=5"))
+                    .send()
+                    .await
+            } else {
+                client
+                    .post(format!("{url}/v1/spaces/{id}/synthesize"))
+                    .json(&json!({"weights": [0.2, 0.3, 0.5]}))
+                    .send()
+                    .await
+            };
+            let r = r.unwrap();
+            let status = r.status();
+            let body = r.text().await.unwrap();
+            (i, status, body)
+        }));
+    }
+    let mut submitted = vec![];
+    for t in tasks {
+        let (i, status, body) = t.await.unwrap();
+        assert!(!status.is_server_error(), "{status}: {body}");
+        assert!(!body.contains("database is locked"));
+        if i % 2 == 0 {
+            assert_eq!(status, 202, "{body}");
+            submitted.push(
+                serde_json::from_str::<Value>(&body).unwrap()["id"]
+                    .as_str()
+                    .unwrap()
+                    .to_string(),
+            );
+        } else {
+            assert_eq!(status, 200, "{body}");
+        }
+    }
+    assert_eq!(submitted.len(), 500);
+    for jid in &submitted {
+        assert_eq!(app.wait_job(jid).await["status"], "succeeded");
+    }
+    let (_, list) = app
+        .get(
+            "/v1/jobs",
+            &format!("/v1/jobs?space_id={id}&status=succeeded&limit=1"),
+        )
+        .await;
+    assert_eq!(list["total"], 500, "every job accounted for");
+}

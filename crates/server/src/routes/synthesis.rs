@@ -76,7 +76,9 @@ pub async fn synthesize(
     let s = space.clone();
     let w = weights.clone();
     let synth = compute(cost, move || s.synthesize(&w)).await??;
-    state.metrics.morphs("synthesis", synth.morph_calls);
+    if synth.morph_calls > 0 {
+        state.metrics.morphs("synthesis", synth.morph_calls);
+    }
     let shape = space.shape();
     Ok(match format {
         "png" => {

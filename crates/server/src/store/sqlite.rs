@@ -97,15 +97,26 @@ pub fn now() -> String {
 }
 
 impl Store {
-    /// Opens (creating if missing) the database and runs the migrations.
-    ///
-    /// `synchronous = FULL`: a 202 promises the job is on disk, and in WAL
-    /// mode NORMAL may lose the last commits on power loss.
+    /// Opens (creating if missing) the database with `synchronous = FULL`
+    /// and runs the migrations.
     pub async fn open(url: &str) -> Result<Store, sqlx::Error> {
+        Store::open_with(url, crate::config::Synchronous::Full).await
+    }
+
+    /// Opens the database with the given synchronous mode. FULL is the
+    /// default because a 202 promises that the job is on disk; in WAL mode
+    /// NORMAL may lose the last commits on power loss.
+    pub async fn open_with(
+        url: &str,
+        sync: crate::config::Synchronous,
+    ) -> Result<Store, sqlx::Error> {
         let opts = SqliteConnectOptions::from_str(url)?
             .create_if_missing(true)
             .journal_mode(SqliteJournalMode::Wal)
-            .synchronous(SqliteSynchronous::Full)
+            .synchronous(match sync {
+                crate::config::Synchronous::Full => SqliteSynchronous::Full,
+                crate::config::Synchronous::Normal => SqliteSynchronous::Normal,
+            })
             .busy_timeout(Duration::from_secs(10))
             .foreign_keys(true);
         let pool = SqlitePoolOptions::new()
