@@ -16,9 +16,9 @@ for dim in (2, 3):
     b = np.loadtxt(f"{d}/arap_{dim}d_scipy.txt").ravel()
     print(f"check {dim}-D: max |rust - scipy| = {np.abs(a - b).max():.2e}")
 rows = lambda f: [l.split() for l in open(f"{d}/{f}").read().splitlines()[1:]]
-print("dim faces  rust_ms  solves_ms  rust/solves  scipy_ms  scipy/rust")
+print("dim faces  rust_ms  solves_ms  rust/solves  new_target_ms  scipy_ms  scipy/rust  scipy/new_target")
 for r, s in zip(rows("rust.txt"), rows("scipy.txt")):
-    rc, rs, sc = float(r[2]), float(r[3]), float(s[2])
-    print(f"{r[0]:>3} {r[1]:>6} {rc:8.2f} {rs:10.2f} {rc / rs:12.2f} {sc:9.2f} {sc / rc:11.2f}")
+    rc, rs, rn, sc = float(r[2]), float(r[3]), float(r[4]), float(s[2])
+    print(f"{r[0]:>3} {r[1]:>6} {rc:8.2f} {rs:10.2f} {rc / rs:12.2f} {rn:14.2f} {sc:9.2f} {sc / rc:11.2f} {sc / rn:17.2f}")
 PY
 rm -rf "$tmp"

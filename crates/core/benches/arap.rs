@@ -74,6 +74,15 @@ fn arap(c: &mut Criterion) {
                     m.morph(a.shape(), a.values(), &b, black_box(t)).unwrap()
                 })
             });
+            // A new target at each call: factor cached, decompositions not.
+            let mut k = 0u64;
+            g.bench_function("cached_factor_new_target", |bench| {
+                bench.iter(|| {
+                    k += 1;
+                    let bk: Vec<f64> = b.iter().map(|x| x * (1.0 + 1e-6 * k as f64)).collect();
+                    m.morph(a.shape(), a.values(), &bk, 0.37).unwrap()
+                })
+            });
             let factor = m.factor(a.shape(), a.values()).unwrap();
             let rhs = Mat::<f64>::from_fn(factor.unknowns(), dim, |i, j| ((i * 7 + j) % 13) as f64);
             g.bench_function("triangular_solves", |bench| {

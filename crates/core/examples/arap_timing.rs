@@ -19,7 +19,7 @@ fn main() {
         .iter()
         .position(|a| a == "--dump")
         .map(|i| args[i + 1].clone());
-    println!("dim faces cached_ms solves_ms");
+    println!("dim faces cached_ms solves_ms new_target_ms");
     for dim in [2, 3] {
         for n in [23, 72, 225] {
             let (a, b) = bench::meshes(n, dim);
@@ -45,7 +45,25 @@ fn main() {
                 f.solve_in_place(&mut r);
             }
             let solves = t0.elapsed().as_secs_f64() / reps as f64 * 1e3;
-            println!("{dim} {} {cached:.3} {solves:.3}", 2 * (n - 1) * (n - 1));
+            // A new target each call: the factor is cached, the per-face
+            // decompositions are not.
+            let targets: Vec<Vec<f64>> = (0..reps)
+                .map(|k| {
+                    b.iter()
+                        .map(|x| x * (1.0 + 1e-3 * (k + 1) as f64))
+                        .collect()
+                })
+                .collect();
+            let t0 = Instant::now();
+            for (k, bk) in targets.iter().enumerate() {
+                m.morph(a.shape(), a.values(), bk, 0.3 + 0.01 * k as f64)
+                    .unwrap();
+            }
+            let fresh = t0.elapsed().as_secs_f64() / reps as f64 * 1e3;
+            println!(
+                "{dim} {} {cached:.3} {solves:.3} {fresh:.3}",
+                2 * (n - 1) * (n - 1)
+            );
         }
     }
 }

@@ -69,6 +69,19 @@ pub struct ArapFactor {
     isolated: Vec<usize>,
     llt: Llt<usize, f64>,
     n_unknown: usize,
+    /// The per-face decomposition for the last target: a line search or a
+    /// synthesis chain morphs one pair at many t, and only t changes.
+    last: Mutex<Option<Arc<Decomposition>>>,
+}
+
+/// Per-face polar decompositions A = R S of one (source, target) pair.
+struct Decomposition {
+    target: Vec<f64>,
+    /// 2-D: [theta, unused...] (unwrapped, shifted); 3-D: [axis x, y, z, angle]
+    /// of R, angle in [0, pi] (the short way from I).
+    rot: Vec<[f64; 4]>,
+    /// S: 2-D [s11, s12, s22]; 3-D [s11, s12, s13, s22, s23, s33].
+    sym: Vec<[f64; 6]>,
 }
 
 /// No unknown / no parent.
@@ -279,6 +292,7 @@ impl ArapFactor {
             isolated,
             llt,
             n_unknown,
+            last: Mutex::new(None),
         })
     }
 
@@ -299,10 +313,11 @@ impl ArapFactor {
     fn morph_into(&self, target: &[f64], t: f64, out: &mut [f64]) -> Result<()> {
         let dim = self.dim;
         let n = self.n_unknown;
+        let dec = self.decomposition(target);
         let mut rhs = if dim == 2 {
-            self.rhs_2d(target, t)
+            self.rhs_2d(&dec, t)
         } else {
-            self.rhs_3d(target, t)
+            self.rhs_3d(&dec, t)
         };
         if n > 0 {
             self.llt
@@ -364,9 +379,25 @@ impl ArapFactor {
         }
     }
 
-    /// 2-D: A = R(theta) S per face, theta unwrapped along the face adjacency,
-    /// then A(t) = R(t theta) ((1 - t) I + t S).
-    fn rhs_2d(&self, target: &[f64], t: f64) -> Vec<f64> {
+    /// The decomposition for `target`, from the cache when the target is the
+    /// last one seen.
+    fn decomposition(&self, target: &[f64]) -> Arc<Decomposition> {
+        if let Some(d) = self.last.lock().expect("decomposition lock").as_ref() {
+            if d.target == target {
+                return d.clone();
+            }
+        }
+        let d = Arc::new(if self.dim == 2 {
+            self.decompose_2d(target)
+        } else {
+            self.decompose_3d(target)
+        });
+        *self.last.lock().expect("decomposition lock") = Some(d.clone());
+        d
+    }
+
+    /// 2-D: A = R(theta) S per face, theta unwrapped along the face adjacency.
+    fn decompose_2d(&self, target: &[f64]) -> Decomposition {
         let nf = self.faces.len();
         let mut theta = vec![0.0; nf];
         let mut sym = vec![[0.0f64; 3]; nf];
@@ -393,10 +424,22 @@ impl ArapFactor {
         let mean = self.w.iter().zip(&theta).map(|(w, th)| w * th).sum::<f64>()
             / wsum.max(f64::MIN_POSITIVE);
         let shift = 2.0 * PI * (mean / (2.0 * PI)).round();
+        Decomposition {
+            target: target.to_vec(),
+            rot: theta.iter().map(|th| [th - shift, 0.0, 0.0, 0.0]).collect(),
+            sym: sym
+                .iter()
+                .map(|s| [s[0], s[1], s[2], 0.0, 0.0, 0.0])
+                .collect(),
+        }
+    }
+
+    /// 2-D: A(t) = R(t theta) ((1 - t) I + t S).
+    fn rhs_2d(&self, dec: &Decomposition, t: f64) -> Vec<f64> {
         self.parallel_rhs(2, |range, rhs| {
             for i in range {
-                let (s, c) = (t * (theta[i] - shift)).sin_cos();
-                let [s11, s12, s22] = sym[i];
+                let (s, c) = (t * dec.rot[i][0]).sin_cos();
+                let [s11, s12, s22, ..] = dec.sym[i];
                 let (m11, m12, m22) = (1.0 - t + t * s11, t * s12, 1.0 - t + t * s22);
                 let at = [
                     [c * m11 - s * m12, c * m12 - s * m22],
@@ -481,37 +524,87 @@ impl ArapFactor {
     }
 
     /// 3-D: Q = [e1' e2' n'] [e1 e2 n]^-1 (Sumner's fourth vertex), Q = R S,
-    /// A(t) = slerp(I, R, t) ((1 - t) I + t S).
-    fn rhs_3d(&self, target: &[f64], t: f64) -> Vec<f64> {
-        self.parallel_rhs(3, |range, rhs| self.rhs_3d_range(target, t, range, rhs))
+    /// R kept as axis and angle (the short way from I).
+    fn decompose_3d(&self, target: &[f64]) -> Decomposition {
+        let nf = self.faces.len();
+        let mut rot = vec![[0.0f64; 4]; nf];
+        let mut sym = vec![[0.0f64; 6]; nf];
+        let chunk = nf.div_ceil(threads_for(nf)).max(1);
+        std::thread::scope(|scope| {
+            for (k, (ro, sy)) in rot.chunks_mut(chunk).zip(sym.chunks_mut(chunk)).enumerate() {
+                scope.spawn(move || {
+                    for (j, (ro, sy)) in ro.iter_mut().zip(sy.iter_mut()).enumerate() {
+                        let i = k * chunk + j;
+                        let f = &self.faces[i];
+                        let q = |k: usize| {
+                            let o = 3 * f[k] as usize;
+                            Vector3::new(target[o], target[o + 1], target[o + 2])
+                        };
+                        let (a, b) = (q(1) - q(0), q(2) - q(0));
+                        let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
+                        let inv = Matrix3::from_row_slice(&self.inv[9 * i..9 * i + 9]);
+                        let (r, s) = polar3(&(frame * inv));
+                        let quat = UnitQuaternion::from_rotation_matrix(
+                            &Rotation3::from_matrix_unchecked(r),
+                        );
+                        // w >= 0: the same rotation, reached the short way from I.
+                        let (w, v) = if quat.w < 0.0 {
+                            (-quat.w, -quat.imag())
+                        } else {
+                            (quat.w, quat.imag())
+                        };
+                        let vn = v.norm();
+                        let angle = 2.0 * vn.atan2(w);
+                        let axis = if vn > 0.0 { v / vn } else { Vector3::x() };
+                        *ro = [axis.x, axis.y, axis.z, angle];
+                        *sy = [
+                            s[(0, 0)],
+                            s[(0, 1)],
+                            s[(0, 2)],
+                            s[(1, 1)],
+                            s[(1, 2)],
+                            s[(2, 2)],
+                        ];
+                    }
+                });
+            }
+        });
+        Decomposition {
+            target: target.to_vec(),
+            rot,
+            sym,
+        }
     }
 
-    fn rhs_3d_range(&self, target: &[f64], t: f64, range: std::ops::Range<usize>, rhs: &mut [f64]) {
-        for i in range {
-            let f = &self.faces[i];
-            let q = |k: usize| {
-                let o = 3 * f[k] as usize;
-                Vector3::new(target[o], target[o + 1], target[o + 2])
-            };
-            let (a, b) = (q(1) - q(0), q(2) - q(0));
-            let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
-            let inv = Matrix3::from_row_slice(&self.inv[9 * i..9 * i + 9]);
-            let (r, s) = polar3(&(frame * inv));
-            let mut rot =
-                UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-            if rot.w < 0.0 {
-                // Same rotation; this sign makes the path from I the short one.
-                rot = UnitQuaternion::new_unchecked(-rot.into_inner());
+    /// 3-D: A(t) = slerp(I, R, t) ((1 - t) I + t S), the slerp by Rodrigues'
+    /// formula about R's axis.
+    fn rhs_3d(&self, dec: &Decomposition, t: f64) -> Vec<f64> {
+        self.parallel_rhs(3, |range, rhs| {
+            for i in range {
+                let [x, y, z, angle] = dec.rot[i];
+                let (sn, cs) = (t * angle).sin_cos();
+                let c1 = 1.0 - cs;
+                let r = [
+                    [cs + x * x * c1, x * y * c1 - z * sn, x * z * c1 + y * sn],
+                    [y * x * c1 + z * sn, cs + y * y * c1, y * z * c1 - x * sn],
+                    [z * x * c1 - y * sn, z * y * c1 + x * sn, cs + z * z * c1],
+                ];
+                let [s11, s12, s13, s22, s23, s33] = dec.sym[i];
+                let u = 1.0 - t;
+                let m = [
+                    [u + t * s11, t * s12, t * s13],
+                    [t * s12, u + t * s22, t * s23],
+                    [t * s13, t * s23, u + t * s33],
+                ];
+                let mut at = [[0.0; 3]; 3];
+                for (row, rrow) in at.iter_mut().zip(&r) {
+                    for (c, v) in row.iter_mut().enumerate() {
+                        *v = rrow[0] * m[0][c] + rrow[1] * m[1][c] + rrow[2] * m[2][c];
+                    }
+                }
+                self.scatter::<3>(i, &at, rhs);
             }
-            let rt = rot.powf(t).to_rotation_matrix().into_inner();
-            let m = rt * (Matrix3::identity() * (1.0 - t) + s * t);
-            let at = [
-                [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
-                [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
-                [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
-            ];
-            self.scatter::<3>(i, &at, rhs);
-        }
+        })
     }
 }
 
