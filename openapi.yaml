@@ -67,6 +67,7 @@ paths:
             schema: { $ref: '#/components/schemas/CreateSpace' }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '201':
           description: Created; the precomputation (Gram matrix, M, quality) is done. A retry with the same Idempotency-Key replays this response (header Idempotent-Replayed).
           headers:
@@ -89,6 +90,7 @@ paths:
         - $ref: '#/components/parameters/from'
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: A page of spaces.
           content:
@@ -102,6 +104,7 @@ paths:
       operationId: getSpace
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: The space.
           content:
@@ -113,6 +116,7 @@ paths:
       summary: Delete a space; its unfinished jobs are canceled.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '204': { description: Deleted. }
         '404': { $ref: '#/components/responses/Problem' }
   /v1/spaces/{id}/bases/{index}:
@@ -126,6 +130,7 @@ paths:
       operationId: getBase
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: Base `index` as an object of the space's kind.
           content:
@@ -151,6 +156,7 @@ paths:
             schema: { $ref: '#/components/schemas/SynthesizeRequest' }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: The synthesised object.
           content:
@@ -177,6 +183,7 @@ paths:
             schema: { $ref: '#/components/schemas/MorphRequest' }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: The in-between (or extrapolated) object.
           content:
@@ -204,6 +211,7 @@ paths:
             schema: { $ref: '#/components/schemas/AnalysisRequest' }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '202':
           description: Enqueued (on disk).
           headers:
@@ -244,6 +252,7 @@ paths:
         - $ref: '#/components/parameters/from'
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: A page of jobs.
           content:
@@ -257,6 +266,7 @@ paths:
       operationId: getJob
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: The job.
           content:
@@ -275,6 +285,7 @@ paths:
         which the stream closes. Progress is written at most every 0.5 s.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: An event stream.
           content:
@@ -289,6 +300,7 @@ paths:
       summary: Cancel an enqueued or processing job.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '503': { $ref: '#/components/responses/Problem' }
         '202':
           description: Canceled.
           content:
@@ -327,7 +339,7 @@ components:
       schema: { type: integer, minimum: 0, default: 0 }
   responses:
     Problem:
-      description: An RFC 9457 problem.
+      description: An RFC 9457 problem. A 503 (storage_unavailable, with Retry-After) means the database is locked, read-only or full; retry.
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }

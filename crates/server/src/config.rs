@@ -56,6 +56,9 @@ pub struct Config {
     /// is on disk (see the README for its cost).
     #[arg(long, env = "MORPHSPACE_SYNCHRONOUS", value_enum, default_value_t = Synchronous::Full)]
     pub synchronous: Synchronous,
+    /// Seconds a write waits for another's lock before it answers 503.
+    #[arg(long, env = "MORPHSPACE_BUSY_TIMEOUT", default_value_t = 10.0)]
+    pub busy_timeout: f64,
     /// Analysis workers (default: the number of cores).
     #[arg(long, env = "MORPHSPACE_WORKERS")]
     pub workers: Option<usize>,
@@ -99,6 +102,7 @@ impl Config {
             database: database.into(),
             workers: Some(2),
             synchronous: Synchronous::Full,
+            busy_timeout: 10.0,
             max_body: 64 * 1024 * 1024,
             lease_seconds: 30.0,
             max_attempts: 3,

@@ -38,7 +38,8 @@ pub struct Server {
 /// working. Returns once the socket is listening. Jobs left `processing` by a
 /// process that died are reclaimed by any worker once their lease expires.
 pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error + Send + Sync>> {
-    let store = store::Store::open_with(&config.database, config.synchronous).await?;
+    let busy = std::time::Duration::from_secs_f64(config.busy_timeout.max(0.0));
+    let store = store::Store::open_with(&config.database, config.synchronous, busy).await?;
     let listener = tokio::net::TcpListener::bind(&config.bind).await?;
     let addr = listener.local_addr()?;
     let (stop, stopped) = watch::channel(false);

@@ -295,3 +295,57 @@ async fn a_panicking_job_is_retried_with_backoff_then_fails() {
     server.shutdown().await;
     let _ = spawn_on(dir, db, 0, None).await;
 }
+
+#[tokio::test]
+async fn a_locked_database_answers_503_and_recovers() {
+    use sqlx::Connection;
+    let dir = tempfile::tempdir().unwrap();
+    let db = format!("sqlite://{}", dir.path().join("locked.db").display());
+    let mut config = morphspace_server::Config::for_database(db.clone());
+    config.busy_timeout = 0.2;
+    config.workers = Some(0);
+    let server = morphspace_server::start(config).await.unwrap();
+    let url = server.url();
+    let client = reqwest::Client::new();
+    let body = json!({"kind": "vector", "bases": [{"values": [0, 0]}, {"values": [1, 0]}]});
+    // Another process holds the write lock.
+    let mut other = sqlx::SqliteConnection::connect(&db).await.unwrap();
+    sqlx::query("BEGIN EXCLUSIVE")
+        .execute(&mut other)
+        .await
+        .unwrap();
+    let r = client
+        .post(format!("{url}/v1/spaces"))
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 503);
+    assert_eq!(r.headers()["retry-after"], "1");
+    assert_eq!(r.headers()["content-type"], "application/problem+json");
+    let p: Value = r.json().await.unwrap();
+    assert_eq!(p["code"], "storage_unavailable");
+    assert!(
+        !p["detail"].as_str().unwrap().contains("locked"),
+        "the cause is logged, not shown"
+    );
+    // Reads still work under the lock (WAL), and writes once it clears.
+    assert_eq!(
+        client
+            .get(format!("{url}/v1/spaces"))
+            .send()
+            .await
+            .unwrap()
+            .status(),
+        200
+    );
+    sqlx::query("ROLLBACK").execute(&mut other).await.unwrap();
+    let r = client
+        .post(format!("{url}/v1/spaces"))
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 201);
+    server.shutdown().await;
+}

@@ -100,15 +100,22 @@ impl Store {
     /// Opens (creating if missing) the database with `synchronous = FULL`
     /// and runs the migrations.
     pub async fn open(url: &str) -> Result<Store, sqlx::Error> {
-        Store::open_with(url, crate::config::Synchronous::Full).await
+        Store::open_with(
+            url,
+            crate::config::Synchronous::Full,
+            Duration::from_secs(10),
+        )
+        .await
     }
 
-    /// Opens the database with the given synchronous mode. FULL is the
-    /// default because a 202 promises that the job is on disk; in WAL mode
-    /// NORMAL may lose the last commits on power loss.
+    /// Opens the database with the given synchronous mode and busy timeout.
+    /// FULL is the default because a 202 promises that the job is on disk; in
+    /// WAL mode NORMAL may lose the last commits on power loss. A write that
+    /// waits longer than `busy` for a lock fails, and answers 503.
     pub async fn open_with(
         url: &str,
         sync: crate::config::Synchronous,
+        busy: Duration,
     ) -> Result<Store, sqlx::Error> {
         let opts = SqliteConnectOptions::from_str(url)?
             .create_if_missing(true)
@@ -117,7 +124,7 @@ impl Store {
                 crate::config::Synchronous::Full => SqliteSynchronous::Full,
                 crate::config::Synchronous::Normal => SqliteSynchronous::Normal,
             })
-            .busy_timeout(Duration::from_secs(10))
+            .busy_timeout(busy)
             .foreign_keys(true);
         let pool = SqlitePoolOptions::new()
             .max_connections(8)
