@@ -28,6 +28,8 @@ pub enum ApiError {
         code: &'static str,
         detail: String,
         field: Option<String>,
+        /// Seconds for a `Retry-After` header, when retrying later will help.
+        retry_after: Option<u32>,
     },
     /// Something on our side; the cause is logged, not shown.
     #[error("internal error: {0}")]
@@ -45,6 +47,27 @@ impl ApiError {
             code,
             detail: detail.into(),
             field: None,
+            retry_after: None,
+        }
+    }
+
+    /// The same error, answered with `Retry-After: secs`.
+    pub fn retry_after(self, secs: u32) -> Self {
+        match self {
+            ApiError::Client {
+                status,
+                code,
+                detail,
+                field,
+                ..
+            } => ApiError::Client {
+                status,
+                code,
+                detail,
+                field,
+                retry_after: Some(secs),
+            },
+            other => other,
         }
     }
 
@@ -57,6 +80,7 @@ impl ApiError {
             code: "invalid_field",
             detail: format!("{field}: {reason}"),
             field: Some(field),
+            retry_after: None,
         }
     }
 
@@ -77,6 +101,7 @@ impl ApiError {
                 code,
                 detail,
                 field,
+                ..
             } => (*status, *code, detail.clone(), field.clone()),
             ApiError::Internal(_) => (
                 StatusCode::INTERNAL_SERVER_ERROR,
@@ -111,6 +136,7 @@ impl From<CoreError> for ApiError {
                 code: "method_not_applicable",
                 detail: e.to_string(),
                 field: Some("method".into()),
+                retry_after: None,
             },
             CoreError::Canceled => {
                 ApiError::client(StatusCode::CONFLICT, "canceled", e.to_string())
@@ -164,6 +190,11 @@ impl IntoResponse for ApiError {
             ApiError::Unavailable(cause) => tracing::warn!(%cause, "storage unavailable"),
             ApiError::Client { .. } => {}
         }
+        let retry = match &self {
+            ApiError::Client { retry_after, .. } => *retry_after,
+            ApiError::Unavailable(_) => Some(1),
+            ApiError::Internal(_) => None,
+        };
         let p = self.problem();
         let status = StatusCode::from_u16(p.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
         let mut resp = (status, serde_json::to_vec(&p).unwrap_or_default()).into_response();
@@ -171,9 +202,9 @@ impl IntoResponse for ApiError {
             header::CONTENT_TYPE,
             HeaderValue::from_static("application/problem+json"),
         );
-        if status == StatusCode::SERVICE_UNAVAILABLE {
+        if let Some(secs) = retry {
             resp.headers_mut()
-                .insert(header::RETRY_AFTER, HeaderValue::from_static("1"));
+                .insert(header::RETRY_AFTER, HeaderValue::from(secs));
         }
         resp
     }

@@ -120,15 +120,12 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
             ));
         }
         if st == "in_progress" {
-            let mut r = ApiError::client(
+            return Err(ApiError::client(
                 StatusCode::CONFLICT,
                 "request_in_progress",
                 "a request with this Idempotency-Key is still being handled; retry later",
             )
-            .into_response();
-            r.headers_mut()
-                .insert(header::RETRY_AFTER, HeaderValue::from_static("1"));
-            return Ok(r);
+            .retry_after(1));
         }
         let mut r = Response::new(Body::from(body.unwrap_or_default()));
         *r.status_mut() =

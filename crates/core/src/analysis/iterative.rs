@@ -136,9 +136,9 @@ impl<'a> Run<'a> {
         );
         match r {
             // Out of budget mid-search: the best point of the search stands.
-            Ok(_) | Err(CoreError::BudgetExhausted) if found.1.is_finite() => Ok(found),
-            Ok(_) => Ok(found),
+            Err(CoreError::BudgetExhausted) if found.1.is_finite() => Ok(found),
             Err(e) => Err(e),
+            Ok(_) => Ok(found),
         }
     }
 }

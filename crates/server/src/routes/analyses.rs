@@ -51,7 +51,7 @@ pub async fn submit(
     let options = crate::jobs::options::parse(method, body.options.as_ref())?;
     let options = crate::jobs::options::to_json(&options).to_string();
     if state.store.unfinished_jobs(&tenant.0).await? >= state.config.max_queue {
-        let mut r = ApiError::client(
+        return Err(ApiError::client(
             StatusCode::TOO_MANY_REQUESTS,
             "queue_full",
             format!(
@@ -59,12 +59,7 @@ pub async fn submit(
                 state.config.max_queue
             ),
         )
-        .into_response();
-        r.headers_mut().insert(
-            header::RETRY_AFTER,
-            axum::http::HeaderValue::from_static("5"),
-        );
-        return Ok(r);
+        .retry_after(5));
     }
     let job_id = uuid::Uuid::new_v4().to_string();
     let row = state
