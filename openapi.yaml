@@ -67,6 +67,7 @@ paths:
             schema: { $ref: '#/components/schemas/CreateSpace' }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '201':
           description: Created; the precomputation (Gram matrix, M, quality) is done. A retry with the same Idempotency-Key replays this response (header Idempotent-Replayed).
@@ -78,6 +79,11 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Space' }
         '400': { $ref: '#/components/responses/Problem' }
+        '403':
+          description: The tenant keeps as many spaces as --max-spaces allows (space_quota_exceeded).
+          content:
+            application/problem+json:
+              schema: { $ref: '#/components/schemas/Problem' }
         '409': { $ref: '#/components/responses/Problem' }
         '413': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
@@ -90,6 +96,7 @@ paths:
         - $ref: '#/components/parameters/from'
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: A page of spaces.
@@ -104,6 +111,7 @@ paths:
       operationId: getSpace
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: The space.
@@ -116,6 +124,7 @@ paths:
       summary: Delete a space; its unfinished jobs are canceled.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '204': { description: Deleted. }
         '404': { $ref: '#/components/responses/Problem' }
@@ -130,6 +139,7 @@ paths:
       operationId: getBase
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: Base `index` as an object of the space's kind.
@@ -156,6 +166,7 @@ paths:
             schema: { $ref: '#/components/schemas/SynthesizeRequest' }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: The synthesised object.
@@ -183,6 +194,7 @@ paths:
             schema: { $ref: '#/components/schemas/MorphRequest' }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: The in-between (or extrapolated) object.
@@ -228,7 +240,7 @@ paths:
         '415': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
         '429':
-          description: The queue is full; retry after the Retry-After seconds.
+          description: The tenant's queue is full (queue_full) or its rate limit is reached (rate_limited); retry after the Retry-After seconds.
           headers:
             Retry-After:
               schema: { type: integer }
@@ -252,6 +264,7 @@ paths:
         - $ref: '#/components/parameters/from'
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: A page of jobs.
@@ -266,6 +279,7 @@ paths:
       operationId: getJob
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: The job.
@@ -285,6 +299,7 @@ paths:
         which the stream closes. Progress is written at most every 0.5 s.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
           description: An event stream.
@@ -300,6 +315,7 @@ paths:
       summary: Cancel an enqueued or processing job.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '202':
           description: Canceled.
@@ -338,8 +354,16 @@ components:
       description: Cursor; the `next` of the previous page.
       schema: { type: integer, minimum: 0, default: 0 }
   responses:
+    Limited:
+      description: The tenant's rate limit (--rate-limit) is reached (code rate_limited); retry after the Retry-After seconds.
+      headers:
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
     Problem:
-      description: An RFC 9457 problem. A 503 (storage_unavailable, with Retry-After) means the database is locked, read-only or full; retry.
+      description: An RFC 9457 problem. A 503 with Retry-After means the database is locked, read-only or full (storage_unavailable) or the request took longer than --request-timeout (request_timeout); retry.
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }

@@ -44,6 +44,8 @@ pub struct AppState {
     pub metrics: crate::metrics::Metrics,
     /// API keys (digests); empty when the service runs open.
     pub keys: crate::auth::Keys,
+    /// The per-tenant rate limit, if one is set.
+    pub rate_limit: Option<crate::limits::RateLimit>,
 }
 
 impl AppState {
@@ -57,6 +59,7 @@ impl AppState {
             instance: uuid::Uuid::new_v4().to_string(),
             metrics: Default::default(),
             keys: crate::auth::Keys::parse(config.api_keys.as_deref()),
+            rate_limit: crate::limits::RateLimit::new(config.rate_limit, config.burst()),
             config,
         }
     }
@@ -179,6 +182,11 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/v1/jobs/{id}", get(routes::jobs::get))
         .route("/v1/jobs/{id}/cancel", post(routes::jobs::cancel))
         .route("/v1/jobs/{id}/events", get(routes::jobs::events))
+        // Inside auth: the limit is keyed by tenant.
+        .route_layer(middleware::from_fn_with_state(
+            state.clone(),
+            crate::limits::rate_limit,
+        ))
         .route_layer(middleware::from_fn_with_state(
             state.clone(),
             crate::auth::authenticate,
@@ -196,6 +204,10 @@ pub fn router(state: Arc<AppState>) -> Router {
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(limit))
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            crate::limits::timeout,
+        ))
         .layer(middleware::from_fn(log_request))
         .with_state(state)
 }

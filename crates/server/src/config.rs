@@ -84,6 +84,21 @@ pub struct Config {
     /// submission answers 429 with Retry-After.
     #[arg(long, env = "MORPHSPACE_MAX_QUEUE", default_value_t = 10_000)]
     pub max_queue: i64,
+    /// Seconds a request may take to produce its response head (reading the
+    /// body included) before it answers 503 `request_timeout`.
+    #[arg(long, env = "MORPHSPACE_REQUEST_TIMEOUT", default_value_t = 60.0)]
+    pub request_timeout: f64,
+    /// Requests per second each tenant (or, running open, each client IP)
+    /// may make to `/v1`; 0 means no limit. Beyond it: 429 with Retry-After.
+    #[arg(long, env = "MORPHSPACE_RATE_LIMIT", default_value_t = 0)]
+    pub rate_limit: u32,
+    /// Requests a tenant may make at once above the rate (0: equal to the rate).
+    #[arg(long, env = "MORPHSPACE_RATE_BURST", default_value_t = 0)]
+    pub rate_burst: u32,
+    /// Spaces each tenant may keep; beyond, registering answers 403
+    /// `space_quota_exceeded`.
+    #[arg(long, env = "MORPHSPACE_MAX_SPACES", default_value_t = 10_000)]
+    pub max_spaces: i64,
     /// Fault injection for tests: every analysis panics.
     #[arg(skip)]
     #[doc(hidden)]
@@ -109,8 +124,21 @@ impl Config {
             shutdown_grace: 10.0,
             fault_panic_jobs: false,
             max_queue: 10_000,
+            request_timeout: 60.0,
+            rate_limit: 0,
+            rate_burst: 0,
+            max_spaces: 10_000,
             api_keys: None,
             log_format: LogFormat::Text,
+        }
+    }
+
+    /// The burst allowance of the rate limit.
+    pub fn burst(&self) -> u32 {
+        if self.rate_burst == 0 {
+            self.rate_limit
+        } else {
+            self.rate_burst
         }
     }
 

@@ -108,6 +108,17 @@ pub async fn create(
             ),
         ));
     }
+    // Checked before the bases are decoded: a tenant at its quota pays nothing.
+    if state.store.space_count(&tenant.0).await? >= state.config.max_spaces {
+        return Err(ApiError::client(
+            StatusCode::FORBIDDEN,
+            "space_quota_exceeded",
+            format!(
+                "this tenant keeps {} spaces, the most allowed (--max-spaces); delete some first",
+                state.config.max_spaces
+            ),
+        ));
+    }
     let mut objects = body
         .bases
         .iter()

@@ -203,11 +203,16 @@ impl Store {
         .bind(limit)
         .fetch_all(&self.pool)
         .await?;
-        let total: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM spaces WHERE tenant = ?")
+        let total = self.space_count(tenant).await?;
+        Ok((rows, total))
+    }
+
+    /// How many spaces a tenant keeps.
+    pub async fn space_count(&self, tenant: &str) -> Result<i64, sqlx::Error> {
+        sqlx::query_scalar("SELECT COUNT(*) FROM spaces WHERE tenant = ?")
             .bind(tenant)
             .fetch_one(&self.pool)
-            .await?;
-        Ok((rows, total))
+            .await
     }
 
     /// All bases of a space, in order.

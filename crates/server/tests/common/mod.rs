@@ -22,9 +22,15 @@ pub struct TestApp {
 
 /// Starts the app with `workers` workers on a fresh database.
 pub async fn spawn_app(workers: usize) -> TestApp {
+    let (dir, database) = temp_database();
+    spawn_on(dir, database, workers, None).await
+}
+
+/// A fresh temp directory and a database URL inside it.
+pub fn temp_database() -> (tempfile::TempDir, String) {
     let dir = tempfile::tempdir().unwrap();
     let database = format!("sqlite://{}", dir.path().join("test.db").display());
-    spawn_on(dir, database, workers, None).await
+    (dir, database)
 }
 
 /// Starts the app on the given database (for restarts).
@@ -34,11 +40,23 @@ pub async fn spawn_on(
     workers: usize,
     max_body: Option<usize>,
 ) -> TestApp {
+    spawn_with(dir, database, |c| {
+        c.workers = Some(workers);
+        if let Some(m) = max_body {
+            c.max_body = m;
+        }
+    })
+    .await
+}
+
+/// Starts the app on the given database with a configuration changed by `configure`.
+pub async fn spawn_with(
+    dir: tempfile::TempDir,
+    database: String,
+    configure: impl FnOnce(&mut Config),
+) -> TestApp {
     let mut config = Config::for_database(database.clone());
-    config.workers = Some(workers);
-    if let Some(m) = max_body {
-        config.max_body = m;
-    }
+    configure(&mut config);
     let server = morphspace_server::start(config).await.expect("app starts");
     TestApp {
         url: server.url(),
