@@ -78,6 +78,12 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Space' }
+          links:
+            GetSpace: { operationId: getSpace, parameters: { id: '$response.body#/id' } }
+            GetBase: { operationId: getBase, parameters: { id: '$response.body#/id', index: 0 } }
+            Synthesize: { operationId: synthesize, parameters: { id: '$response.body#/id' } }
+            SubmitAnalysis: { operationId: submitAnalysis, parameters: { id: '$response.body#/id' } }
+            DeleteSpace: { operationId: deleteSpace, parameters: { id: '$response.body#/id' } }
         '400': { $ref: '#/components/responses/Problem' }
         '403':
           description: The tenant keeps as many spaces as --max-spaces allows (space_quota_exceeded).
@@ -233,6 +239,10 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Job' }
+          links:
+            GetJob: { operationId: getJob, parameters: { id: '$response.body#/id' } }
+            JobEvents: { operationId: jobEvents, parameters: { id: '$response.body#/id' } }
+            CancelJob: { operationId: cancelJob, parameters: { id: '$response.body#/id' } }
         '400': { $ref: '#/components/responses/Problem' }
         '404': { $ref: '#/components/responses/Problem' }
         '409': { $ref: '#/components/responses/Problem' }
@@ -305,7 +315,15 @@ paths:
           description: An event stream.
           content:
             text/event-stream:
-              schema: { type: string }
+              schema:
+                type: object
+                description: One server-sent event; `data` is a Job as JSON.
+                required: [data]
+                properties:
+                  event: { type: string, enum: [progress, end] }
+                  data: { type: string }
+                  id: { type: string }
+                  retry: { type: integer }
         '404': { $ref: '#/components/responses/Problem' }
   /v1/jobs/{id}/cancel:
     parameters:
@@ -352,7 +370,7 @@ components:
       in: query
       required: false
       description: Cursor; the `next` of the previous page.
-      schema: { type: integer, minimum: 0, default: 0 }
+      schema: { type: integer, format: int64, minimum: 0, maximum: 9223372036854775807, default: 0 }
   responses:
     Limited:
       description: The tenant's rate limit (--rate-limit) is reached (code rate_limited); retry after the Retry-After seconds.
@@ -462,20 +480,79 @@ components:
         rotation: { type: array, items: { type: array, items: { type: number } } }
         translation: { type: array, items: { type: number } }
     CreateSpace:
+      description: The bases are objects of the space's kind, all of one size (and, for meshes and polygons, one connectivity).
+      oneOf:
+        - $ref: '#/components/schemas/CreateVectorSpace'
+        - $ref: '#/components/schemas/CreateImageSpace'
+        - $ref: '#/components/schemas/CreatePolygonSpace'
+        - $ref: '#/components/schemas/CreateMeshSpace'
+    CreateVectorSpace:
       type: object
       additionalProperties: false
       required: [kind, bases]
       properties:
-        name: { type: string, maxLength: 200 }
-        kind: { $ref: '#/components/schemas/Kind' }
-        morph: { type: string, enum: [linear, arap, intrinsic], default: linear }
-        distance: { type: string, enum: [l2, l1], default: l2 }
-        align: { type: string, enum: [none, pca], default: none, description: 'pca moves each polygon or mesh base to its centroid and principal axes (seed 5.6).' }
+        name: { nullable: true, type: string, maxLength: 200 }
+        kind: { type: string, enum: [vector] }
+        morph: { nullable: true, type: string, enum: [linear, null], default: linear }
+        distance: { nullable: true, type: string, enum: [l2, l1, null], default: l2 }
+        align: { nullable: true, type: string, enum: [none, null], default: none }
         bases:
           type: array
           minItems: 2
           maxItems: 1024
-          items: { $ref: '#/components/schemas/Object' }
+          items: { $ref: '#/components/schemas/VectorObject' }
+    CreateImageSpace:
+      type: object
+      additionalProperties: false
+      required: [kind, bases]
+      properties:
+        name: { nullable: true, type: string, maxLength: 200 }
+        kind: { type: string, enum: [image] }
+        morph: { nullable: true, type: string, enum: [linear, null], default: linear }
+        distance: { nullable: true, type: string, enum: [l2, l1, null], default: l2 }
+        align: { nullable: true, type: string, enum: [none, null], default: none }
+        bases:
+          type: array
+          minItems: 2
+          maxItems: 1024
+          items:
+            oneOf:
+              - $ref: '#/components/schemas/ImageObject'
+              - $ref: '#/components/schemas/PngImage'
+    CreatePolygonSpace:
+      type: object
+      additionalProperties: false
+      required: [kind, bases]
+      properties:
+        name: { nullable: true, type: string, maxLength: 200 }
+        kind: { type: string, enum: [polygon] }
+        morph: { nullable: true, type: string, enum: [linear, arap, intrinsic, null], default: linear }
+        distance: { nullable: true, type: string, enum: [l2, l1, null], default: l2 }
+        align: { nullable: true, type: string, enum: [none, pca, null], default: none, description: 'pca moves each polygon or mesh base to its centroid and principal axes (seed 5.6).' }
+        bases:
+          type: array
+          minItems: 2
+          maxItems: 1024
+          items: { $ref: '#/components/schemas/PolygonObject' }
+    CreateMeshSpace:
+      type: object
+      additionalProperties: false
+      required: [kind, bases]
+      properties:
+        name: { nullable: true, type: string, maxLength: 200 }
+        kind: { type: string, enum: [mesh] }
+        morph: { nullable: true, type: string, enum: [linear, arap, null], default: linear }
+        distance: { nullable: true, type: string, enum: [l2, l1, null], default: l2 }
+        align: { nullable: true, type: string, enum: [none, pca, null], default: none, description: 'pca moves each polygon or mesh base to its centroid and principal axes (seed 5.6).' }
+        bases:
+          type: array
+          minItems: 2
+          maxItems: 1024
+          items:
+            oneOf:
+              - $ref: '#/components/schemas/MeshObject'
+              - $ref: '#/components/schemas/ObjMesh'
+              - $ref: '#/components/schemas/PlyMesh'
     Quality:
       type: object
       required: [singular_values, condition_ratio, rank, independent]
@@ -516,10 +593,10 @@ components:
     SynthesizeRequest:
       type: object
       additionalProperties: false
-      description: Exactly one of weights (n, summing to 1) or coordinates (n - 1, B0 as zero).
+      description: Exactly one of weights (n, summing to 1) or coordinates (n - 1, B0 as zero). In request bodies an optional field given as null means the field is absent.
       properties:
-        weights: { type: array, items: { type: number } }
-        coordinates: { type: array, items: { type: number } }
+        weights: { nullable: true, type: array, items: { type: number } }
+        coordinates: { nullable: true, type: array, items: { type: number } }
     Synthesis:
       type: object
       required: [object, weights, coordinates, morph_calls]
@@ -529,14 +606,65 @@ components:
         coordinates: { type: array, items: { type: number } }
         morph_calls: { type: integer, minimum: 0, description: 'Black-box morphs used (0 for the linear weighted sum).' }
     MorphRequest:
+      description: m(a, b, t) for two objects of one kind and size; t may be any real number.
+      oneOf:
+        - $ref: '#/components/schemas/MorphVectorRequest'
+        - $ref: '#/components/schemas/MorphImageRequest'
+        - $ref: '#/components/schemas/MorphPolygonRequest'
+        - $ref: '#/components/schemas/MorphMeshRequest'
+    MorphVectorRequest:
       type: object
       additionalProperties: false
       required: [kind, a, b, t]
       properties:
-        kind: { $ref: '#/components/schemas/Kind' }
-        morph: { type: string, enum: [linear, arap, intrinsic], default: linear }
-        a: { $ref: '#/components/schemas/Object' }
-        b: { $ref: '#/components/schemas/Object' }
+        kind: { type: string, enum: [vector] }
+        morph: { nullable: true, type: string, enum: [linear, null], default: linear }
+        a: { $ref: '#/components/schemas/VectorObject' }
+        b: { $ref: '#/components/schemas/VectorObject' }
+        t: { type: number }
+    MorphImageRequest:
+      type: object
+      additionalProperties: false
+      required: [kind, a, b, t]
+      properties:
+        kind: { type: string, enum: [image] }
+        morph: { nullable: true, type: string, enum: [linear, null], default: linear }
+        a: 
+          oneOf:
+            - $ref: '#/components/schemas/ImageObject'
+            - $ref: '#/components/schemas/PngImage'
+        b: 
+          oneOf:
+            - $ref: '#/components/schemas/ImageObject'
+            - $ref: '#/components/schemas/PngImage'
+        t: { type: number }
+    MorphPolygonRequest:
+      type: object
+      additionalProperties: false
+      required: [kind, a, b, t]
+      properties:
+        kind: { type: string, enum: [polygon] }
+        morph: { nullable: true, type: string, enum: [linear, arap, intrinsic, null], default: linear }
+        a: { $ref: '#/components/schemas/PolygonObject' }
+        b: { $ref: '#/components/schemas/PolygonObject' }
+        t: { type: number }
+    MorphMeshRequest:
+      type: object
+      additionalProperties: false
+      required: [kind, a, b, t]
+      properties:
+        kind: { type: string, enum: [mesh] }
+        morph: { nullable: true, type: string, enum: [linear, arap, null], default: linear }
+        a: 
+          oneOf:
+            - $ref: '#/components/schemas/MeshObject'
+            - $ref: '#/components/schemas/ObjMesh'
+            - $ref: '#/components/schemas/PlyMesh'
+        b: 
+          oneOf:
+            - $ref: '#/components/schemas/MeshObject'
+            - $ref: '#/components/schemas/ObjMesh'
+            - $ref: '#/components/schemas/PlyMesh'
         t: { type: number }
     AnalysisRequest:
       type: object
@@ -546,10 +674,14 @@ components:
         object: { $ref: '#/components/schemas/Object' }
         method:
           type: string
-          enum: [auto, least_squares, projection, cyclic, annealing]
+          nullable: true
+          enum: [auto, least_squares, projection, cyclic, annealing, null]
           default: auto
           description: 'auto: least_squares for linear l2 spaces, projection for other linear ones, cyclic otherwise.'
-        options: { $ref: '#/components/schemas/AnalysisOptions' }
+        options:
+          nullable: true
+          allOf:
+            - $ref: '#/components/schemas/AnalysisOptions'
     AnalysisOptions:
       type: object
       additionalProperties: false
