@@ -189,6 +189,68 @@ paths:
         '404': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/animate:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: animate
+      summary: Frames along a curve through keyframes (seed 5.6).
+      description: |
+        The curve runs through the keyframes in coordinate space, linearly or
+        by Catmull-Rom (cubic Hermite with chord tangents, for uneven key
+        times), and is sampled at `frames` evenly spaced times over the span
+        of the key times, ends included (or `fps` frames per second of that
+        span; default 30 per second). A frame at a key time is exactly the
+        synthesis at that key. At most 1000 frames and 2^23 values in all.
+      parameters:
+        - name: format
+          in: query
+          required: false
+          description: json; png (an animated PNG, image spaces); svg (an SMIL animation, polygon spaces); glb (glTF 2.0, mesh spaces, a weights channel over morph targets, baked frames for non-linear spaces).
+          schema: { type: string, enum: [json, png, svg, glb], default: json }
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnimateRequest' }
+      responses:
+        '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+        '200':
+          description: The frames.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Animation' }
+            image/apng:
+              schema: { type: string, format: binary }
+            image/svg+xml:
+              schema: { type: string }
+            model/gltf-binary:
+              schema: { type: string, format: binary }
+        '400': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/gltf:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: exportGltf
+      summary: A linear mesh space as glTF 2.0 (.glb) morph targets.
+      description: The mesh is B0 with the n-1 morph targets B_i - B0, so glTF's weights are the space's coordinates. Spaces of other kinds or non-linear morphs answer 422.
+      responses:
+        '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+        '200':
+          description: The .glb file.
+          content:
+            model/gltf-binary:
+              schema: { type: string, format: binary }
+        '404': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
   /v1/morph:
     post:
       operationId: morph
@@ -666,6 +728,39 @@ components:
             - $ref: '#/components/schemas/ObjMesh'
             - $ref: '#/components/schemas/PlyMesh'
         t: { type: number }
+    Keyframe:
+      type: object
+      additionalProperties: false
+      required: [time]
+      description: A key time and exactly one of weights (n) or coordinates (n - 1).
+      properties:
+        time: { type: number }
+        weights: { type: array, nullable: true, items: { type: number } }
+        coordinates: { type: array, nullable: true, items: { type: number } }
+    AnimateRequest:
+      type: object
+      additionalProperties: false
+      required: [keyframes]
+      properties:
+        keyframes: { type: array, minItems: 1, maxItems: 1000, items: { $ref: '#/components/schemas/Keyframe' } }
+        frames: { type: integer, nullable: true, minimum: 1, maximum: 1000 }
+        fps: { type: number, nullable: true, exclusiveMinimum: true, minimum: 0 }
+        interpolation: { type: string, nullable: true, enum: [linear, catmull_rom, null], default: catmull_rom }
+    Animation:
+      type: object
+      required: [frames, morph_calls]
+      properties:
+        frames:
+          type: array
+          items:
+            type: object
+            required: [time, weights, coordinates, object]
+            properties:
+              time: { type: number }
+              weights: { type: array, items: { type: number } }
+              coordinates: { type: array, items: { type: number } }
+              object: { $ref: '#/components/schemas/Object' }
+        morph_calls: { type: integer, minimum: 0 }
     AnalysisRequest:
       type: object
       additionalProperties: false

@@ -11,6 +11,7 @@ pub mod algebra;
 pub mod align;
 pub mod analysis;
 pub mod control;
+pub mod curve;
 pub mod distance;
 pub mod error;
 pub mod line;

@@ -173,6 +173,8 @@ pub fn router(state: Arc<AppState>) -> Router {
             "/v1/spaces/{id}/synthesize",
             post(routes::synthesis::synthesize),
         )
+        .route("/v1/spaces/{id}/animate", post(routes::animate::animate))
+        .route("/v1/spaces/{id}/gltf", get(routes::animate::export))
         .route(
             "/v1/spaces/{id}/analyses",
             post(routes::analyses::submit).route_layer(idempotent()),

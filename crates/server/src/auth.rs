@@ -44,17 +44,28 @@ impl Keys {
     /// The tenant of a presented key, checked against every configured key
     /// without an early exit, so that timing tells nothing about which
     /// bytes matched.
+    /// The tenant of the first key ('' when the service runs open): where
+    /// `serve --demo` puts its spaces.
+    pub fn first_tenant(&self) -> Tenant {
+        Tenant(self.0.first().map(tenant_id).unwrap_or_default())
+    }
+
     fn tenant_of(&self, key: &str) -> Option<Tenant> {
         let d = digest(key);
         let mut found = None;
         for k in &self.0 {
             let diff = k.iter().zip(&d).fold(0u8, |acc, (a, b)| acc | (a ^ b));
             if diff == 0 {
-                found = Some(Tenant(k[..8].iter().map(|b| format!("{b:02x}")).collect()));
+                found = Some(Tenant(tenant_id(k)));
             }
         }
         found
     }
+}
+
+/// A tenant's id: the first 8 bytes of its key's digest, in hex.
+fn tenant_id(digest: &[u8; 32]) -> String {
+    digest[..8].iter().map(|b| format!("{b:02x}")).collect()
 }
 
 fn digest(key: &str) -> [u8; 32] {

@@ -99,6 +99,9 @@ pub struct Config {
     /// `space_quota_exceeded`.
     #[arg(long, env = "MORPHSPACE_MAX_SPACES", default_value_t = 10_000)]
     pub max_spaces: i64,
+    /// Register the example spaces (polygons, images, a mesh family) if absent.
+    #[arg(long, env = "MORPHSPACE_DEMO")]
+    pub demo: bool,
     /// Fault injection for tests: every analysis panics.
     #[arg(skip)]
     #[doc(hidden)]
@@ -128,6 +131,7 @@ impl Config {
             rate_limit: 0,
             rate_burst: 0,
             max_spaces: 10_000,
+            demo: false,
             api_keys: None,
             log_format: LogFormat::Text,
         }

@@ -7,6 +7,7 @@ pub mod app;
 pub mod auth;
 pub mod codec;
 pub mod config;
+pub mod demo;
 pub mod error;
 pub mod idempotency;
 pub mod jobs;
@@ -52,6 +53,12 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         tracing::warn!(
             "no API keys configured (--api-keys): the service runs open, one tenant for all"
         );
+    }
+    if config.demo {
+        let added = demo::register(&state, state.keys.first_tenant())
+            .await
+            .map_err(|e| format!("registering the demo spaces: {e:?}"))?;
+        tracing::info!(added, "demo spaces registered");
     }
     let router = app::router(state.clone());
     let mut http_stop = stopped.clone();

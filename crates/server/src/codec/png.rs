@@ -48,3 +48,50 @@ pub fn encode(shape: &Shape, values: &[f64]) -> Result<Vec<u8>, String> {
         .map_err(|e| e.to_string())?;
     Ok(out.into_inner())
 }
+
+/// An animated PNG (APNG) of image frames shown at `times` (seconds), looping.
+/// Each frame's delay is the gap to the next (the last repeats the previous
+/// gap), in milliseconds.
+pub fn encode_animation(
+    shape: &Shape,
+    frames: &[Vec<f64>],
+    times: &[f64],
+) -> Result<Vec<u8>, String> {
+    let Shape::Image {
+        width,
+        height,
+        channels,
+    } = shape
+    else {
+        return Err("only image spaces have a PNG form".into());
+    };
+    let mut out = Vec::new();
+    {
+        let mut enc = ::png::Encoder::new(&mut out, *width as u32, *height as u32);
+        enc.set_color(match channels {
+            1 => ::png::ColorType::Grayscale,
+            3 => ::png::ColorType::Rgb,
+            _ => ::png::ColorType::Rgba,
+        });
+        enc.set_depth(::png::BitDepth::Eight);
+        enc.set_animated(frames.len() as u32, 0)
+            .map_err(|e| e.to_string())?;
+        let mut w = enc.write_header().map_err(|e| e.to_string())?;
+        for (k, f) in frames.iter().enumerate() {
+            let gap = match (times.get(k), times.get(k + 1)) {
+                (Some(a), Some(b)) => b - a,
+                _ if k > 0 => times[k] - times[k - 1],
+                _ => 0.1,
+            };
+            let ms = (gap * 1000.0).round().clamp(1.0, 65535.0) as u16;
+            w.set_frame_delay(ms, 1000).map_err(|e| e.to_string())?;
+            let bytes: Vec<u8> = f
+                .iter()
+                .map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
+                .collect();
+            w.write_image_data(&bytes).map_err(|e| e.to_string())?;
+        }
+        w.finish().map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}

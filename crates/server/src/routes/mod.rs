@@ -1,6 +1,7 @@
 //! HTTP handlers, one module per resource.
 
 pub mod analyses;
+pub mod animate;
 pub mod health;
 pub mod jobs;
 pub mod morph;
