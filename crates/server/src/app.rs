@@ -194,6 +194,10 @@ pub fn router(state: Arc<AppState>) -> Router {
             crate::auth::authenticate,
         ));
     Router::new()
+        .route("/", get(routes::ui::index))
+        .route("/ui/app.js", get(routes::ui::app_js))
+        .route("/ui/viewer.js", get(routes::ui::viewer_js))
+        .route("/ui/style.css", get(routes::ui::style))
         .route("/healthz", get(routes::health::healthz))
         .route("/readyz", get(routes::health::readyz))
         .route("/openapi.yaml", get(routes::health::openapi))

@@ -206,8 +206,9 @@ fn accessor(doc: &Value, bin: &[u8], i: usize) -> Vec<f32> {
         .collect()
 }
 
-/// Runs the Khronos validator on the files when it is installed.
-fn validate(paths: &[std::path::PathBuf]) {
+/// Runs the Khronos validator and three.js's GLTFLoader on the files when
+/// they are installed; returns each file's report.
+fn validate(paths: &[std::path::PathBuf]) -> Vec<Value> {
     let web = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/web");
     let installed = std::path::Path::new(web)
         .join("node_modules/gltf-validator")
@@ -218,7 +219,7 @@ fn validate(paths: &[std::path::PathBuf]) {
             "gltf-validator is not installed (npm ci --prefix tests/web)"
         );
         eprintln!("SKIPPED: gltf-validator is not installed (npm ci --prefix tests/web)");
-        return;
+        return Vec::new();
     }
     let out = std::process::Command::new("node")
         .arg(format!("{web}/validate_glb.mjs"))
@@ -228,6 +229,10 @@ fn validate(paths: &[std::path::PathBuf]) {
     let report = String::from_utf8_lossy(&out.stdout);
     eprintln!("{report}");
     assert!(out.status.success(), "gltf-validator: {report}");
+    report
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
 }
 
 #[tokio::test]
@@ -345,5 +350,20 @@ async fn a_linear_mesh_space_exports_as_morph_targets_that_equal_its_bases() {
         p
     })
     .collect();
-    validate(&paths);
+    let reports = validate(&paths);
+    if !reports.is_empty() {
+        for (r, (targets, animations)) in reports.iter().zip([(3, 0), (3, 1), (5, 1)]) {
+            assert_eq!(r["numErrors"], 0, "{r}");
+            assert_eq!(r["numWarnings"], 0, "{r}");
+            assert_eq!(
+                r["three"]["morphTargets"], targets,
+                "three.js sees the targets: {r}"
+            );
+            assert_eq!(r["three"]["vertices"], 256, "{r}");
+            assert_eq!(
+                r["three"]["animations"].as_array().unwrap().len(),
+                animations
+            );
+        }
+    }
 }

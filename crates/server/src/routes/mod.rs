@@ -7,6 +7,7 @@ pub mod jobs;
 pub mod morph;
 pub mod spaces;
 pub mod synthesis;
+pub mod ui;
 
 use std::collections::HashMap;
 

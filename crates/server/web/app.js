@@ -1,0 +1,411 @@
+// The morphspace explorer: pick a point of a space and see its object, drop
+// an object to analyse it and watch the job, play curves through keyframes.
+// Everything goes through the public REST API.
+
+import { draw } from '/ui/viewer.js';
+
+const $ = (id) => document.getElementById(id);
+const SVG = 'http://www.w3.org/2000/svg';
+
+const state = {
+  key: localStorage.getItem('morphspace.key') || '',
+  spaces: [],
+  space: null,
+  weights: null,
+  found: null,
+  keyframes: [],
+  inflight: false,
+  queued: false,
+  playing: false,
+};
+
+// ---- the API ----------------------------------------------------------------
+
+function headers(json) {
+  const h = {};
+  if (state.key) h.Authorization = `Bearer ${state.key}`;
+  if (json) h['Content-Type'] = 'application/json';
+  return h;
+}
+
+async function api(method, path, body) {
+  const r = await fetch(path, { method, headers: headers(body !== undefined), body: body === undefined ? undefined : JSON.stringify(body) });
+  if (!r.ok) {
+    let p = {};
+    try { p = await r.json(); } catch { p = { detail: r.statusText }; }
+    throw new Error(`${r.status} ${p.code || ''}: ${p.detail || ''}${p.field ? ` (${p.field})` : ''}`);
+  }
+  return r.status === 204 ? null : r.json();
+}
+
+function showError(e) {
+  const f = $('error');
+  f.textContent = String(e.message || e);
+  f.classList.add('shown');
+  setTimeout(() => f.classList.remove('shown'), 6000);
+}
+
+/** Server-sent events through fetch, so that the API key header goes along. */
+async function events(path, onEvent) {
+  const r = await fetch(path, { headers: headers(false) });
+  if (!r.ok) throw new Error(`${r.status} on ${path}`);
+  const reader = r.body.pipeThrough(new TextDecoderStream()).getReader();
+  let buf = '';
+  for (;;) {
+    const { value, done } = await reader.read();
+    if (done) return;
+    buf += value;
+    let cut;
+    while ((cut = buf.indexOf('\n\n')) >= 0) {
+      const block = buf.slice(0, cut);
+      buf = buf.slice(cut + 2);
+      let name = 'message';
+      let data = '';
+      for (const line of block.split('\n')) {
+        if (line.startsWith('event:')) name = line.slice(6).trim();
+        else if (line.startsWith('data:')) data += line.slice(5).trim();
+      }
+      if (data) onEvent(name, JSON.parse(data));
+    }
+  }
+}
+
+// ---- lists ------------------------------------------------------------------
+
+async function loadSpaces() {
+  const page = await api('GET', '/v1/spaces?limit=1000');
+  state.spaces = page.results;
+  const ul = $('spaces');
+  ul.replaceChildren(...state.spaces.map((s) => {
+    const li = document.createElement('li');
+    li.dataset.id = s.id;
+    li.innerHTML = `<span class="name"></span><span class="sub"></span>`;
+    li.querySelector('.name').textContent = s.name || s.id.slice(0, 8);
+    li.querySelector('.sub').textContent = `${s.kind} · ${s.morph} · n = ${s.base_count} · quality ${s.quality.condition_ratio.toFixed(3)}`;
+    li.onclick = () => selectSpace(s.id).catch(showError);
+    if (state.space && state.space.id === s.id) li.classList.add('selected');
+    return li;
+  }));
+}
+
+async function loadJobs() {
+  const page = await api('GET', '/v1/jobs?limit=10');
+  $('jobs').replaceChildren(...page.results.reverse().map((j) => {
+    const li = document.createElement('li');
+    li.innerHTML = `<span class="status-${j.status}"></span><span class="sub"></span>`;
+    li.firstChild.textContent = `${j.method}: ${j.status}`;
+    li.lastChild.textContent = `${j.id.slice(0, 8)} · ${j.result ? `distance ${j.result.distance.toExponential(2)}` : ''}`;
+    li.onclick = () => { if (j.result) showFound(j.result.weights); };
+    return li;
+  }));
+}
+
+// ---- a space ----------------------------------------------------------------
+
+async function selectSpace(id) {
+  const s = await api('GET', `/v1/spaces/${id}`);
+  state.space = s;
+  state.found = null;
+  state.keyframes = [];
+  $('empty').hidden = true;
+  $('space').hidden = false;
+  $('space-name').textContent = s.name || s.id;
+  $('space-meta').textContent = `${s.kind} · morph ${s.morph} · distance ${s.distance} · n = ${s.base_count} · ${s.object_size} values`;
+  const q = s.quality;
+  $('quality').textContent = `basis quality (smallest / largest singular value of M): ${q.condition_ratio.toFixed(4)} · rank ${q.rank} of ${s.dimension}${q.independent ? '' : ' · the bases are dependent'}`;
+  document.querySelectorAll('#spaces li').forEach((li) => li.classList.toggle('selected', li.dataset.id === id));
+  $('compare').hidden = true;
+  $('job').textContent = '';
+  $('downloads').replaceChildren();
+  buildPicker(s.base_count);
+  const w = Array(s.base_count).fill(0);
+  if (s.base_count >= 3) w.fill(1 / 3, 0, 3); else w.fill(1 / s.base_count);
+  setWeights(w);
+}
+
+// The triangle's corners B0, B1, B2 in picker coordinates.
+const CORNERS = [[150, 10], [10, 270], [290, 270]];
+
+function barycentric([x, y]) {
+  const [[ax, ay], [bx, by], [cx, cy]] = CORNERS;
+  const det = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy);
+  const l0 = ((by - cy) * (x - cx) + (cx - bx) * (y - cy)) / det;
+  const l1 = ((cy - ay) * (x - cx) + (ax - cx) * (y - cy)) / det;
+  return [l0, l1, 1 - l0 - l1];
+}
+
+function pointOf(l) {
+  return [0, 1].map((k) => l[0] * CORNERS[0][k] + l[1] * CORNERS[1][k] + l[2] * CORNERS[2][k]);
+}
+
+function el(name, attrs) {
+  const e = document.createElementNS(SVG, name);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  return e;
+}
+
+function buildPicker(n) {
+  const svg = $('picker');
+  svg.replaceChildren();
+  const sliders = $('sliders');
+  sliders.replaceChildren();
+  const extra = n >= 3 ? n - 3 : n - 1;
+  if (n >= 3) {
+    svg.hidden = false;
+    svg.append(el('polygon', { class: 'tri', points: CORNERS.map((p) => p.join(',')).join(' ') }));
+    const offs = [[-8, -8], [-40, 22], [10, 22]];
+    CORNERS.forEach((p, i) => {
+      const t = el('text', { class: 'label', x: p[0] + offs[i][0], y: p[1] + offs[i][1] });
+      t.textContent = `B${i}`;
+      svg.append(t);
+    });
+    svg.append(el('path', { class: 'curve', id: 'curve' }));
+    svg.append(el('g', { id: 'keymarks' }));
+    svg.append(el('circle', { class: 'found', id: 'found', r: 9, cx: -999, cy: -999 }));
+    svg.append(el('circle', { class: 'dot', id: 'dot', r: 7, 'data-testid': 'dot' }));
+    let dragging = false;
+    const move = (e) => {
+      const m = svg.getScreenCTM().inverse();
+      const p = new DOMPoint(e.clientX, e.clientY).matrixTransform(m);
+      const l = barycentric([p.x, p.y]);
+      const rest = 1 - sliderWeights().reduce((a, b) => a + b, 0);
+      setWeights([...l.map((x) => x * rest), ...sliderWeights()]);
+    };
+    svg.onpointerdown = (e) => { dragging = true; svg.setPointerCapture(e.pointerId); move(e); };
+    svg.onpointermove = (e) => { if (dragging) move(e); };
+    svg.onpointerup = () => { dragging = false; };
+  } else {
+    svg.hidden = true;
+  }
+  for (let k = 0; k < extra; k++) {
+    const i = n >= 3 ? k + 3 : k + 1;
+    const row = document.createElement('label');
+    row.className = 'slider';
+    row.innerHTML = `B${i} <input type="range" min="-0.5" max="1.5" step="0.01" value="0" data-base="${i}"> <span class="mono"></span>`;
+    row.querySelector('input').oninput = () => {
+      const w = state.weights.slice();
+      if (n >= 3) {
+        const l = barycentric(pointOf(normalisedCorner(w)));
+        const rest = 1 - sliderWeights().reduce((a, b) => a + b, 0);
+        setWeights([...l.map((x) => x * rest), ...sliderWeights()]);
+      } else {
+        const t = sliderWeights()[0];
+        setWeights([1 - t, t]);
+      }
+    };
+    sliders.append(row);
+  }
+}
+
+function sliderWeights() {
+  return [...document.querySelectorAll('#sliders input')].map((i) => parseFloat(i.value));
+}
+
+/** The triangle part of weights, scaled to sum to 1 (for the dot). */
+function normalisedCorner(w) {
+  const s = w[0] + w[1] + w[2];
+  return Math.abs(s) < 1e-9 ? [1 / 3, 1 / 3, 1 / 3] : [w[0] / s, w[1] / s, w[2] / s];
+}
+
+function placeDot(id, w) {
+  const d = $(id);
+  if (!d) return;
+  const [x, y] = pointOf(normalisedCorner(w));
+  d.setAttribute('cx', x);
+  d.setAttribute('cy', y);
+}
+
+function setWeights(w) {
+  state.weights = w;
+  const n = w.length;
+  if (n >= 3) placeDot('dot', w);
+  document.querySelectorAll('#sliders input').forEach((input) => {
+    const i = +input.dataset.base;
+    input.value = w[i];
+    input.nextElementSibling.textContent = w[i].toFixed(2);
+  });
+  $('weights').textContent = `weights [${w.map((x) => x.toFixed(3)).join(', ')}]`;
+  requestSynthesis();
+}
+
+/** At most one synthesis in flight; the latest point wins. */
+function requestSynthesis() {
+  if (state.inflight) { state.queued = true; return; }
+  state.inflight = true;
+  const s = state.space;
+  const w = state.weights;
+  const t0 = performance.now();
+  api('POST', `/v1/spaces/${s.id}/synthesize`, { weights: w })
+    .then((r) => {
+      if (state.space !== s || state.playing) return;
+      draw($('view'), s.kind, r.object);
+      $('view').dataset.weights = JSON.stringify(w);
+      $('synth-status').textContent = `${r.morph_calls} morphs · ${(performance.now() - t0).toFixed(0)} ms`;
+    })
+    .catch(showError)
+    .finally(() => {
+      state.inflight = false;
+      if (state.queued) { state.queued = false; requestSynthesis(); }
+    });
+}
+
+// ---- analysis ---------------------------------------------------------------
+
+function base64(bytes) {
+  let s = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) s += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(s);
+}
+
+async function objectFromFile(file) {
+  const name = file.name.toLowerCase();
+  if (name.endsWith('.png') || file.type === 'image/png') return { png: base64(new Uint8Array(await file.arrayBuffer())) };
+  if (name.endsWith('.obj')) return { obj: await file.text() };
+  if (name.endsWith('.ply')) return { ply: base64(new Uint8Array(await file.arrayBuffer())) };
+  const v = JSON.parse(await file.text());
+  return v.object || v;
+}
+
+async function analyse(file) {
+  const s = state.space;
+  if (!s) throw new Error('choose a space first');
+  const object = await objectFromFile(file);
+  const job = await api('POST', `/v1/spaces/${s.id}/analyses`, { object, method: $('method').value });
+  const bar = $('job-progress');
+  bar.hidden = false;
+  bar.removeAttribute('value');
+  $('job').textContent = `job ${job.id.slice(0, 8)}: ${job.status}`;
+  $('job').dataset.status = job.status;
+  let last = job;
+  await events(`/v1/jobs/${job.id}/events`, (name, j) => {
+    last = j;
+    const p = j.progress;
+    const extra = p && p.best_distance != null ? ` · ${p.phase || ''} best ${p.best_distance.toExponential(3)} after ${p.evaluations.morph} morphs` : '';
+    $('job').textContent = `job ${j.id.slice(0, 8)}: ${j.status}${extra}`;
+    $('job').dataset.status = j.status;
+    if (p && p.best_weights) showFound(p.best_weights);
+  });
+  bar.hidden = true;
+  loadJobs().catch(showError);
+  if (last.status !== 'succeeded') {
+    $('job').textContent = `job ${last.id.slice(0, 8)}: ${last.status}${last.error ? ` · ${last.error.detail}` : ''}`;
+    return;
+  }
+  const r = last.result;
+  $('job').textContent = `job ${last.id.slice(0, 8)}: succeeded · ${r.method} · distance ${r.distance.toExponential(3)} · ${r.evaluations.morph} morphs`;
+  $('job').dataset.weights = JSON.stringify(r.weights);
+  showFound(r.weights);
+  // The original beside the approximation.
+  $('compare').hidden = false;
+  const original = await api('POST', '/v1/morph', { kind: s.kind, a: object, b: object, t: 0 });
+  draw($('original'), s.kind, original.object);
+  const approx = await api('POST', `/v1/spaces/${s.id}/synthesize`, { weights: r.weights });
+  draw($('approx'), s.kind, approx.object);
+}
+
+function showFound(w) {
+  state.found = w;
+  if (w.length >= 3) placeDot('found', w);
+}
+
+// ---- animation ----------------------------------------------------------------
+
+function drawKeys() {
+  const g = $('keymarks');
+  $('keys').textContent = `${state.keyframes.length} keyframes`;
+  if (!g) return;
+  g.replaceChildren(...state.keyframes.map((w) => {
+    const [x, y] = pointOf(normalisedCorner(w));
+    return el('circle', { class: 'key', r: 4, cx: x, cy: y });
+  }));
+}
+
+async function play() {
+  const s = state.space;
+  if (state.keyframes.length < 2) throw new Error('add at least two keyframes');
+  const body = {
+    keyframes: state.keyframes.map((w, i) => ({ time: i, weights: w })),
+    fps: 12,
+    interpolation: 'catmull_rom',
+  };
+  const anim = await api('POST', `/v1/spaces/${s.id}/animate`, body);
+  const curve = anim.frames.map((f) => pointOf(normalisedCorner(f.weights)));
+  if (s.base_count >= 3) $('curve').setAttribute('d', `M${curve.map((p) => p.join(',')).join('L')}`);
+  state.playing = true;
+  for (const f of anim.frames) {
+    draw($('view'), s.kind, f.object);
+    if (s.base_count >= 3) placeDot('dot', f.weights);
+    await new Promise((r) => setTimeout(r, 1000 / 12));
+  }
+  state.playing = false;
+  downloads(body);
+}
+
+/** Links to the animation in the space kind's file format. */
+async function downloads(body) {
+  const s = state.space;
+  const format = { image: 'png', polygon: 'svg', mesh: 'glb' }[s.kind];
+  const box = $('downloads');
+  box.replaceChildren();
+  if (format) {
+    const r = await fetch(`/v1/spaces/${s.id}/animate?format=${format}`, { method: 'POST', headers: headers(true), body: JSON.stringify(body) });
+    if (r.ok) {
+      const a = document.createElement('a');
+      a.href = URL.createObjectURL(await r.blob());
+      a.download = `animation.${format}`;
+      a.textContent = `download animation.${format}`;
+      box.append(a);
+    }
+  }
+  if (s.kind === 'mesh' && s.linear) {
+    const a = document.createElement('a');
+    a.textContent = ' · space as glTF morph targets';
+    a.onclick = async () => {
+      const r = await fetch(`/v1/spaces/${s.id}/gltf`, { headers: headers(false) });
+      const link = document.createElement('a');
+      link.href = URL.createObjectURL(await r.blob());
+      link.download = 'space.glb';
+      link.click();
+    };
+    a.href = '#';
+    box.append(a);
+  }
+}
+
+// ---- wiring -----------------------------------------------------------------
+
+function wire() {
+  const key = $('api-key');
+  key.value = state.key;
+  key.onchange = () => {
+    state.key = key.value.trim();
+    localStorage.setItem('morphspace.key', state.key);
+    refresh();
+  };
+  const drop = $('drop');
+  drop.ondragover = (e) => { e.preventDefault(); drop.classList.add('over'); };
+  drop.ondragleave = () => drop.classList.remove('over');
+  drop.ondrop = (e) => {
+    e.preventDefault();
+    drop.classList.remove('over');
+    const f = e.dataTransfer.files[0];
+    if (f) analyse(f).catch(showError);
+  };
+  $('file').onchange = (e) => {
+    const f = e.target.files[0];
+    if (f) analyse(f).catch(showError);
+    e.target.value = '';
+  };
+  $('add-key').onclick = () => { state.keyframes.push(state.weights.slice()); drawKeys(); };
+  $('clear-keys').onclick = () => { state.keyframes = []; drawKeys(); if ($('curve')) $('curve').setAttribute('d', ''); };
+  $('play').onclick = () => play().catch((e) => { state.playing = false; showError(e); });
+}
+
+function refresh() {
+  loadSpaces().catch(showError);
+  loadJobs().catch(showError);
+}
+
+wire();
+refresh();
+document.body.dataset.ready = 'true';
