@@ -76,6 +76,15 @@ fn main() {
         println!("GET /healthz                        {trivial:>10.0} req/s");
         println!("POST /v1/spaces/{{id}}/synthesize     {synth:>10.0} req/s");
         println!("ratio synthesize / trivial          {:>10.2}", synth / trivial);
+        // Animation: 60 frames per request along a Catmull-Rom curve, as
+        // objects per second beside one object per synthesis request.
+        let keys = json!({ "keyframes": [
+            { "time": 0.0, "coordinates": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0] },
+            { "time": 1.0, "coordinates": [0.5, 0.1, 0.0, 0.2, 0.0, 0.0, 0.1] },
+            { "time": 2.0, "coordinates": [0.0, 0.3, 0.3, 0.0, 0.1, 0.1, 0.0] }], "frames": 60 });
+        let anim = 60.0 * load(format!("{url}/v1/spaces/{id}/animate"), Some(keys)).await;
+        println!("POST .../animate, 60 frames         {anim:>10.0} objects/s");
+        println!("ratio animate / synthesize objects  {:>10.2}", anim / synth);
         server.shutdown().await;
 
         // Durability: analysis submissions per second (no workers, so only

@@ -40,19 +40,6 @@ fn object_values(o: &Value) -> Vec<f64> {
     panic!("not an object: {o}")
 }
 
-async fn post_raw(app: &TestApp, path: &str, body: &Value) -> (u16, String, Vec<u8>) {
-    let r = app
-        .client
-        .post(format!("{}{path}", app.url))
-        .json(body)
-        .send()
-        .await
-        .unwrap();
-    let status = r.status().as_u16();
-    let ctype = r.headers()["content-type"].to_str().unwrap().to_string();
-    (status, ctype, r.bytes().await.unwrap().to_vec())
-}
-
 #[tokio::test]
 async fn frames_at_key_times_equal_synthesis_at_the_keys() {
     let app = spawn_app(0).await;
@@ -111,8 +98,9 @@ async fn image_and_polygon_animations_are_apng_and_svg() {
         {"time": 0.0, "coordinates": [0.0, 0.0]},
         {"time": 1.0, "coordinates": [1.0, 0.0]},
         {"time": 2.0, "coordinates": [0.0, 1.0]}], "fps": 5});
-    let (s, ctype, bytes) =
-        post_raw(&app, &format!("/v1/spaces/{id}/animate?format=png"), &body).await;
+    let (s, ctype, bytes) = app
+        .post_raw(&format!("/v1/spaces/{id}/animate?format=png"), &body)
+        .await;
     assert_eq!((s, ctype.as_str()), (200, "image/apng"));
     let mut dec = png::Decoder::new(std::io::Cursor::new(bytes))
         .read_info()
@@ -129,7 +117,7 @@ async fn image_and_polygon_animations_are_apng_and_svg() {
 
     let poly = app.create_space(demo::polygon_space()).await;
     let id = poly["id"].as_str().unwrap();
-    let (s, ctype, bytes) = post_raw(&app, &format!("/v1/spaces/{id}/animate?format=svg"), &json!({
+    let (s, ctype, bytes) = app.post_raw(&format!("/v1/spaces/{id}/animate?format=svg"), &json!({
         "keyframes": [{"time": 0.0, "weights": [1, 0, 0]}, {"time": 2.0, "weights": [0, 1, 0]}], "frames": 9})).await;
     assert_eq!((s, ctype.as_str()), (200, "image/svg+xml"));
     let svg = String::from_utf8(bytes).unwrap();
@@ -213,12 +201,7 @@ fn validate(paths: &[std::path::PathBuf]) -> Vec<Value> {
     let installed = std::path::Path::new(web)
         .join("node_modules/gltf-validator")
         .exists();
-    if !installed {
-        assert!(
-            std::env::var("MORPHSPACE_REQUIRE_TOOLS").as_deref() != Ok("1"),
-            "gltf-validator is not installed (npm ci --prefix tests/web)"
-        );
-        eprintln!("SKIPPED: gltf-validator is not installed (npm ci --prefix tests/web)");
+    if !common::tool_ready(installed, "gltf-validator (npm ci --prefix tests/web)") {
         return Vec::new();
     }
     let out = std::process::Command::new("node")
@@ -240,12 +223,7 @@ async fn a_linear_mesh_space_exports_as_morph_targets_that_equal_its_bases() {
     let app = spawn_app(0).await;
     let space = app.create_space(demo::mesh_space()).await;
     let id = space["id"].as_str().unwrap();
-    let r = app
-        .client
-        .get(format!("{}/v1/spaces/{id}/gltf", app.url))
-        .send()
-        .await
-        .unwrap();
+    let r = app.get_raw(&format!("/v1/spaces/{id}/gltf")).await;
     assert_eq!(r.status(), 200);
     assert_eq!(r.headers()["content-type"], "model/gltf-binary");
     let bytes = r.bytes().await.unwrap().to_vec();
@@ -299,8 +277,9 @@ async fn a_linear_mesh_space_exports_as_morph_targets_that_equal_its_bases() {
         {"time": 0.0, "coordinates": [0, 0, 0]},
         {"time": 1.0, "coordinates": [1, 0, 0]},
         {"time": 2.0, "coordinates": [0, 1, 0.5]}], "frames": 5, "interpolation": "linear"});
-    let (s, ctype, anim) =
-        post_raw(&app, &format!("/v1/spaces/{id}/animate?format=glb"), &body).await;
+    let (s, ctype, anim) = app
+        .post_raw(&format!("/v1/spaces/{id}/animate?format=glb"), &body)
+        .await;
     assert_eq!((s, ctype.as_str()), (200, "model/gltf-binary"));
     let (adoc, abin) = read_glb(&anim);
     let sampler = &adoc["animations"][0]["samplers"][0];
@@ -325,8 +304,9 @@ async fn a_linear_mesh_space_exports_as_morph_targets_that_equal_its_bases() {
         .get("/v1/spaces/{id}/gltf", &format!("/v1/spaces/{aid}/gltf"))
         .await;
     assert_eq!(s, 422, "{p}");
-    let (s, _, baked) =
-        post_raw(&app, &format!("/v1/spaces/{aid}/animate?format=glb"), &body).await;
+    let (s, _, baked) = app
+        .post_raw(&format!("/v1/spaces/{aid}/animate?format=glb"), &body)
+        .await;
     assert_eq!(s, 200);
     let (bdoc, _) = read_glb(&baked);
     assert_eq!(

@@ -51,12 +51,7 @@ async fn each_tenant_has_its_own_rate_limit_with_retry_after() {
     assert_eq!(r.status(), 401);
     // Health stays outside the limit.
     for _ in 0..5 {
-        let r = app
-            .client
-            .get(format!("{}/healthz", app.url))
-            .send()
-            .await
-            .unwrap();
+        let r = app.get_raw("/healthz").await;
         assert_eq!(r.status(), 200);
     }
     // The bucket refills at the rate.

@@ -11,10 +11,6 @@ use std::process::Command;
 
 use common::spawn_with;
 
-fn tool_required() -> bool {
-    std::env::var("MORPHSPACE_REQUIRE_TOOLS").is_ok_and(|v| v == "1")
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn schemathesis_finds_no_failures() {
     let have = Command::new("schemathesis")
@@ -22,12 +18,7 @@ async fn schemathesis_finds_no_failures() {
         .output()
         .map(|o| o.status.success())
         .unwrap_or(false);
-    if !have {
-        assert!(
-            !tool_required(),
-            "schemathesis is not installed (pip install schemathesis)"
-        );
-        eprintln!("SKIPPED: schemathesis is not installed (pip install schemathesis)");
+    if !common::tool_ready(have, "schemathesis (pip install schemathesis)") {
         return;
     }
     let (dir, db) = common::temp_database();
@@ -40,6 +31,7 @@ async fn schemathesis_finds_no_failures() {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
     let url = format!("{}/openapi.yaml", app.url);
     let report = app.dir.path().join("report");
+    let work = app.dir.path().to_path_buf();
     let out = tokio::task::spawn_blocking(move || {
         Command::new("schemathesis")
             .arg("--config-file")
@@ -48,6 +40,8 @@ async fn schemathesis_finds_no_failures() {
             .arg("--report-dir")
             .arg(report)
             .env("NO_COLOR", "1")
+            // Its cache goes in the working directory: keep it out of the tree.
+            .current_dir(&work)
             .output()
             .expect("schemathesis runs")
     })

@@ -70,7 +70,27 @@ impl Mount {
 
     /// The operator's fix: unmount, check, mount again.
     fn repair(&self) {
-        assert!(run("umount", &[], self.path()), "umount");
+        // sqlx closes SQLite handles on their worker threads, a moment after
+        // the pool reports closed: retry while the mount is still busy. A
+        // handle that never closes is a leak, and fails the test.
+        let unmounted = (0..20).any(|_| {
+            let done = run("umount", &[], self.path());
+            if !done {
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            done
+        });
+        if !unmounted {
+            let open: Vec<String> = std::fs::read_dir("/proc/self/fd")
+                .map(|d| {
+                    d.filter_map(|e| std::fs::read_link(e.ok()?.path()).ok())
+                        .map(|p| p.display().to_string())
+                        .filter(|p| p.starts_with(&self.path().display().to_string()))
+                        .collect()
+                })
+                .unwrap_or_default();
+            panic!("the service left files open on the aborted mount: {open:?}");
+        }
         run("e2fsck", &["-p"], &self.image.path().join("fs.img"));
         assert!(self.mount(), "mount again");
     }
@@ -98,14 +118,19 @@ fn fill(dir: &Path) -> PathBuf {
     path
 }
 
-/// A space whose rows need far more than the free space left.
-fn big_space(seed: f64) -> Value {
+/// A space of two bases of `size` values (16 bytes each on disk, in all).
+fn space_of(size: usize, seed: f64) -> Value {
     let values = |k: f64| {
-        (0..20_000)
+        (0..size)
             .map(|i| (i as f64 * 0.37 + k).sin())
             .collect::<Vec<_>>()
     };
     json!({"kind": "vector", "bases": [vector(&values(seed)), vector(&values(seed + 1.0))]})
+}
+
+/// A space whose rows need far more than the free space left.
+fn big_space(seed: f64) -> Value {
+    space_of(20_000, seed)
 }
 
 #[tokio::test]
@@ -147,17 +172,27 @@ async fn a_full_or_read_only_disk_answers_503_and_recovers() {
     // Freed: writes work again, and nothing half-written is visible.
     std::fs::remove_file(filler).unwrap();
     app.create_space(big_space(5.0)).await;
-    let (_, v) = app.get("/v1/spaces", "/v1/spaces").await;
-    assert_eq!(v["total"], 2);
+    // Both rows, on every pooled connection: a connection left inside the
+    // failed transaction served a stale snapshot listing only the first
+    // (this test caught that; see Store::write_transaction).
+    for _ in 0..8 {
+        let (s, v) = app.get("/v1/spaces", "/v1/spaces").await;
+        assert_eq!(s, StatusCode::OK);
+        assert_eq!(v["results"].as_array().unwrap().len(), 2, "{v}");
+        assert_eq!(v["total"], 2);
+    }
 
     // Read-only with the service's files open: writes answer 503 (never
-    // 500), reads and health go on.
+    // 500), reads and health go on. The write is larger than the WAL has
+    // ever been: an aborted ext4 still lets a write into blocks a file
+    // already owns reach the page cache (and be lost), but it refuses every
+    // write that needs new blocks, so this one must fail.
     mount.abort();
     for seed in [9.0, 10.0] {
         let r = app
             .client
             .post(format!("{}/v1/spaces", app.url))
-            .json(&big_space(seed))
+            .json(&space_of(150_000, seed))
             .send()
             .await
             .unwrap();
@@ -170,12 +205,7 @@ async fn a_full_or_read_only_disk_answers_503_and_recovers() {
         s == StatusCode::OK || s == StatusCode::SERVICE_UNAVAILABLE,
         "a read on a read-only disk: {s} {v}"
     );
-    let r = app
-        .client
-        .get(format!("{}/healthz", app.url))
-        .send()
-        .await
-        .unwrap();
+    let r = app.get_raw("/healthz").await;
     assert_eq!(r.status(), 200);
     // The open files belong to the aborted mount, so recovery is the
     // operator's repair and a restart: every committed space is there.

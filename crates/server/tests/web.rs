@@ -25,12 +25,7 @@ async fn the_explorer_page_and_its_assets_are_served_with_a_strict_csp() {
         ("/ui/viewer.js", "text/javascript; charset=utf-8"),
         ("/ui/style.css", "text/css; charset=utf-8"),
     ] {
-        let r = app
-            .client
-            .get(format!("{}{path}", app.url))
-            .send()
-            .await
-            .unwrap();
+        let r = app.get_raw(path).await;
         assert_eq!(r.status(), 200, "{path}");
         assert_eq!(r.headers()["content-type"], ctype);
         let csp = r.headers()["content-security-policy"].to_str().unwrap();
@@ -55,12 +50,8 @@ async fn the_explorer_works_in_chromium() {
     let chromium = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into());
     let ready = Path::new(&chromium).exists()
         && Path::new(WEB).join("node_modules/playwright-core").exists();
-    if !ready {
-        assert!(
-            std::env::var("MORPHSPACE_REQUIRE_TOOLS").as_deref() != Ok("1"),
-            "Chromium ({chromium}) or playwright-core (npm ci --prefix tests/web) is missing"
-        );
-        eprintln!("SKIPPED: needs {chromium} and `npm ci --prefix tests/web`");
+    let what = format!("{chromium} or playwright-core (npm ci --prefix tests/web)");
+    if !common::tool_ready(ready, &what) {
         return;
     }
     let (dir, db) = common::temp_database();

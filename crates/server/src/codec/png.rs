@@ -21,22 +21,30 @@ pub fn decode(bytes: &[u8]) -> Result<Object, String> {
     Object::image(w, h, channels, pixels).map_err(|e| e.to_string())
 }
 
-/// Encodes flat values of an image shape as an 8-bit PNG, clamping to 0..1
-/// (extrapolated images may leave that range).
-pub fn encode(shape: &Shape, values: &[f64]) -> Result<Vec<u8>, String> {
-    let Shape::Image {
-        width,
-        height,
-        channels,
-    } = shape
-    else {
-        return Err("only image spaces have a PNG form".into());
-    };
-    let bytes: Vec<u8> = values
+/// Width, height and channels of an image shape.
+fn dims(shape: &Shape) -> Result<(u32, u32, usize), String> {
+    match shape {
+        Shape::Image {
+            width,
+            height,
+            channels,
+        } => Ok((*width as u32, *height as u32, *channels)),
+        _ => Err("only image spaces have a PNG form".into()),
+    }
+}
+
+/// 8-bit samples, clamping to 0..1 (extrapolated images may leave that range).
+fn to_bytes(values: &[f64]) -> Vec<u8> {
+    values
         .iter()
         .map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
-        .collect();
-    let (w, h) = (*width as u32, *height as u32);
+        .collect()
+}
+
+/// Encodes flat values of an image shape as an 8-bit PNG.
+pub fn encode(shape: &Shape, values: &[f64]) -> Result<Vec<u8>, String> {
+    let (w, h, channels) = dims(shape)?;
+    let bytes = to_bytes(values);
     let img = match channels {
         1 => image::GrayImage::from_raw(w, h, bytes).map(DynamicImage::ImageLuma8),
         3 => image::RgbImage::from_raw(w, h, bytes).map(DynamicImage::ImageRgb8),
@@ -57,17 +65,10 @@ pub fn encode_animation(
     frames: &[Vec<f64>],
     times: &[f64],
 ) -> Result<Vec<u8>, String> {
-    let Shape::Image {
-        width,
-        height,
-        channels,
-    } = shape
-    else {
-        return Err("only image spaces have a PNG form".into());
-    };
+    let (w, h, channels) = dims(shape)?;
     let mut out = Vec::new();
     {
-        let mut enc = ::png::Encoder::new(&mut out, *width as u32, *height as u32);
+        let mut enc = ::png::Encoder::new(&mut out, w, h);
         enc.set_color(match channels {
             1 => ::png::ColorType::Grayscale,
             3 => ::png::ColorType::Rgb,
@@ -76,7 +77,7 @@ pub fn encode_animation(
         enc.set_depth(::png::BitDepth::Eight);
         enc.set_animated(frames.len() as u32, 0)
             .map_err(|e| e.to_string())?;
-        let mut w = enc.write_header().map_err(|e| e.to_string())?;
+        let mut writer = enc.write_header().map_err(|e| e.to_string())?;
         for (k, f) in frames.iter().enumerate() {
             let gap = match (times.get(k), times.get(k + 1)) {
                 (Some(a), Some(b)) => b - a,
@@ -84,14 +85,14 @@ pub fn encode_animation(
                 _ => 0.1,
             };
             let ms = (gap * 1000.0).round().clamp(1.0, 65535.0) as u16;
-            w.set_frame_delay(ms, 1000).map_err(|e| e.to_string())?;
-            let bytes: Vec<u8> = f
-                .iter()
-                .map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
-                .collect();
-            w.write_image_data(&bytes).map_err(|e| e.to_string())?;
+            writer
+                .set_frame_delay(ms, 1000)
+                .map_err(|e| e.to_string())?;
+            writer
+                .write_image_data(&to_bytes(f))
+                .map_err(|e| e.to_string())?;
         }
-        w.finish().map_err(|e| e.to_string())?;
+        writer.finish().map_err(|e| e.to_string())?;
     }
     Ok(out)
 }

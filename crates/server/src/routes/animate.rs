@@ -10,7 +10,7 @@ use axum::http::header;
 use axum::response::{IntoResponse, Response};
 use axum::Json;
 use morphspace_core::curve::{Curve, Interpolation};
-use morphspace_core::{Shape, Space};
+use morphspace_core::{Kind, Shape, Space};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -18,7 +18,7 @@ use crate::app::{compute, ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{gltf, json::encode, png, svg};
 use crate::error::{ApiError, ApiResult};
-use crate::routes::only_params;
+use crate::routes::{check_format, only_params};
 
 /// Most frames one request may ask for.
 pub const MAX_FRAMES: usize = 1000;
@@ -174,7 +174,15 @@ pub async fn animate(
     let loaded = state.tenant_space(&id, &tenant).await?;
     let space = loaded.space.clone();
     let format = q.get("format").map(String::as_str).unwrap_or("json");
-    check_format(format, space.shape())?;
+    check_format(
+        format,
+        space.shape(),
+        &[
+            ("png", Kind::Image),
+            ("svg", Kind::Polygon),
+            ("glb", Kind::Mesh),
+        ],
+    )?;
     let (curve, key_weights) = curve(&space, &body)?;
     let count = frame_count(&curve, &body, space.shape().len())?;
     let cost = count * space.base_count() * space.shape().len();
@@ -208,33 +216,6 @@ pub async fn animate(
         }))
         .into_response(),
     })
-}
-
-fn check_format(format: &str, shape: &Shape) -> ApiResult<()> {
-    let ok = match (format, shape) {
-        ("json", _) => true,
-        ("png", Shape::Image { .. })
-        | ("svg", Shape::Polygon { .. })
-        | ("glb", Shape::Mesh { .. }) => true,
-        ("png" | "svg" | "glb", _) => false,
-        _ => {
-            return Err(ApiError::invalid(
-                "format",
-                format!("unknown format `{format}`; expected json, png, svg or glb"),
-            ))
-        }
-    };
-    if ok {
-        Ok(())
-    } else {
-        Err(ApiError::invalid(
-            "format",
-            format!(
-                "format `{format}` is not available for {} spaces (png: image, svg: polygon, glb: mesh)",
-                shape.kind()
-            ),
-        ))
-    }
 }
 
 fn glb_response(bytes: Vec<u8>) -> Response {

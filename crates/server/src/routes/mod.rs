@@ -39,6 +39,37 @@ pub fn paging(q: &HashMap<String, String>) -> ApiResult<(i64, i64)> {
     ))
 }
 
+/// Checks `?format=`: `json` always, otherwise one of `formats`, each for
+/// the one kind of space that has it.
+pub fn check_format(
+    format: &str,
+    shape: &morphspace_core::Shape,
+    formats: &[(&str, morphspace_core::Kind)],
+) -> ApiResult<()> {
+    if format == "json" {
+        return Ok(());
+    }
+    let names: Vec<String> = formats.iter().map(|(f, k)| format!("{f} ({k})")).collect();
+    match formats.iter().find(|(f, _)| *f == format) {
+        Some((_, kind)) if *kind == shape.kind() => Ok(()),
+        Some(_) => Err(ApiError::invalid(
+            "format",
+            format!(
+                "format `{format}` is not available for {} spaces; formats: json, {}",
+                shape.kind(),
+                names.join(", ")
+            ),
+        )),
+        None => Err(ApiError::invalid(
+            "format",
+            format!(
+                "unknown format `{format}`; expected json, {}",
+                names.join(", ")
+            ),
+        )),
+    }
+}
+
 /// Rejects query parameters other than `allowed`.
 pub fn only_params(q: &HashMap<String, String>, allowed: &[&str]) -> ApiResult<()> {
     match q.keys().find(|k| !allowed.contains(&k.as_str())) {

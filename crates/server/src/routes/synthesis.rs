@@ -6,7 +6,7 @@ use axum::extract::{Path, Query, State};
 use axum::http::header;
 use axum::response::{IntoResponse, Response};
 use axum::Json;
-use morphspace_core::Shape;
+use morphspace_core::{Kind, Shape};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -14,7 +14,7 @@ use crate::app::{compute, ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{json::encode, obj, png, svg};
 use crate::error::{ApiError, ApiResult};
-use crate::routes::only_params;
+use crate::routes::{check_format, only_params};
 
 /// Body: exactly one of `weights` (n) or `coordinates` (n - 1).
 #[derive(Debug, Deserialize)]
@@ -37,28 +37,15 @@ pub async fn synthesize(
     let loaded = state.tenant_space(&id, &tenant).await?;
     let space = loaded.space.clone();
     let format = q.get("format").map(String::as_str).unwrap_or("json");
-    let kind_ok = match (format, space.shape()) {
-        ("json", _) => true,
-        ("png", Shape::Image { .. })
-        | ("obj", Shape::Mesh { .. })
-        | ("svg", Shape::Polygon { .. }) => true,
-        ("png" | "obj" | "svg", _) => false,
-        _ => {
-            return Err(ApiError::invalid(
-                "format",
-                format!("unknown format `{format}`; expected json, png, obj or svg"),
-            ))
-        }
-    };
-    if !kind_ok {
-        return Err(ApiError::invalid(
-            "format",
-            format!(
-                "format `{format}` is not available for {} spaces",
-                space.shape().kind()
-            ),
-        ));
-    }
+    check_format(
+        format,
+        space.shape(),
+        &[
+            ("png", Kind::Image),
+            ("obj", Kind::Mesh),
+            ("svg", Kind::Polygon),
+        ],
+    )?;
     let weights = match (body.weights, body.coordinates) {
         (Some(w), None) => {
             space.check_weights(&w)?;

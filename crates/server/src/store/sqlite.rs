@@ -4,7 +4,7 @@ use std::str::FromStr;
 use std::time::Duration;
 
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
-use sqlx::{QueryBuilder, Sqlite, SqlitePool};
+use sqlx::{QueryBuilder, Sqlite, SqliteConnection, SqlitePool};
 
 use super::to_blob;
 
@@ -140,13 +140,45 @@ impl Store {
         &self.pool
     }
 
+    /// Runs `f` in a write transaction (`BEGIN IMMEDIATE`, so the write lock
+    /// is taken, or waited for, up front). On any error it rolls back on the
+    /// same connection before that goes back to the pool: after SQLITE_FULL
+    /// or an I/O error a failed COMMIT may leave its transaction open (SQLite
+    /// says it "might or might not" roll back), and a pooled connection
+    /// inside a stale transaction served old snapshots to later reads (the
+    /// storage-fault test caught it). A connection whose rollback fails for
+    /// another reason than "no transaction is active" is closed instead.
+    async fn write_transaction<T>(
+        &self,
+        f: impl AsyncFnOnce(&mut SqliteConnection) -> Result<T, sqlx::Error>,
+    ) -> Result<T, sqlx::Error> {
+        let mut conn = self.pool.acquire().await?;
+        sqlx::query("BEGIN IMMEDIATE").execute(&mut *conn).await?;
+        let result = match f(&mut conn).await {
+            Ok(v) => sqlx::query("COMMIT").execute(&mut *conn).await.map(|_| v),
+            Err(e) => Err(e),
+        };
+        if result.is_err() {
+            match sqlx::query("ROLLBACK").execute(&mut *conn).await {
+                Ok(_) => {}
+                Err(sqlx::Error::Database(d))
+                    if d.message().contains("no transaction is active") => {}
+                Err(e) => {
+                    tracing::warn!(error = %e, "rollback failed; closing the connection");
+                    let _ = conn.close().await;
+                }
+            }
+        }
+        result
+    }
+
     /// Stores a space and its bases in one transaction.
     pub async fn insert_space(
         &self,
         row: &SpaceRow,
         bases: &[Vec<f64>],
     ) -> Result<(), sqlx::Error> {
-        let mut tx = self.pool.begin().await?;
+        self.write_transaction(async |tx| {
         sqlx::query(
             "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, tenant, created_at)
              VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -177,7 +209,9 @@ impl Store {
                 .execute(&mut *tx)
                 .await?;
         }
-        tx.commit().await
+        Ok(())
+        })
+        .await
     }
 
     /// One space by id.
@@ -248,7 +282,7 @@ impl Store {
         id: &str,
         tenant: &str,
     ) -> Result<Option<Vec<String>>, sqlx::Error> {
-        let mut tx = self.pool.begin().await?;
+        self.write_transaction(async |tx| {
         let gone = sqlx::query("DELETE FROM spaces WHERE id = ? AND tenant = ?")
             .bind(id)
             .bind(tenant)
@@ -268,8 +302,9 @@ impl Store {
         .bind(id)
         .fetch_all(&mut *tx)
         .await?;
-        tx.commit().await?;
         Ok(Some(canceled.into_iter().map(|(i,)| i).collect()))
+        })
+        .await
     }
 
     /// A tenant's jobs enqueued or processing.

@@ -26,6 +26,20 @@ pub async fn spawn_app(workers: usize) -> TestApp {
     spawn_on(dir, database, workers, None).await
 }
 
+/// Whether an external tool a test drives is there. Without it the test is
+/// skipped (and says so), unless `MORPHSPACE_REQUIRE_TOOLS=1` (set by
+/// `.ci/run`), where it fails.
+pub fn tool_ready(ready: bool, what: &str) -> bool {
+    if !ready {
+        assert!(
+            std::env::var("MORPHSPACE_REQUIRE_TOOLS").as_deref() != Ok("1"),
+            "{what} is missing"
+        );
+        eprintln!("SKIPPED: {what} is missing");
+    }
+    ready
+}
+
 /// A fresh temp directory and a database URL inside it.
 pub fn temp_database() -> (tempfile::TempDir, String) {
     let dir = tempfile::tempdir().unwrap();
@@ -99,6 +113,30 @@ impl TestApp {
             .await
             .unwrap();
         self.checked("get", template, r).await
+    }
+
+    /// GETs `path` without checking the body (HTML, files, health).
+    pub async fn get_raw(&self, path: &str) -> Response {
+        self.client
+            .get(format!("{}{path}", self.url))
+            .send()
+            .await
+            .unwrap()
+    }
+
+    /// POSTs JSON to `path` and returns status, content type and bytes
+    /// (for non-JSON answers: PNG, SVG, glTF).
+    pub async fn post_raw(&self, path: &str, body: &Value) -> (u16, String, Vec<u8>) {
+        let r = self
+            .client
+            .post(format!("{}{path}", self.url))
+            .json(body)
+            .send()
+            .await
+            .unwrap();
+        let status = r.status().as_u16();
+        let ctype = r.headers()["content-type"].to_str().unwrap().to_string();
+        (status, ctype, r.bytes().await.unwrap().to_vec())
     }
 
     /// Validates a JSON response against the spec and returns it.
