@@ -7,7 +7,8 @@ info:
     and a two-object morph; synthesise any object of the space from its
     weights (eq. 5.31) and find the weights of a given object with
     asynchronous analysis jobs (5.5). Errors are RFC 9457 problem+json with a
-    stable `code`.
+    stable `code`. The same service serves a web explorer at `/` (HTML, not
+    part of this API).
 security:
   - {}
   - bearer: []
