@@ -18,7 +18,7 @@ use crate::app::{compute, ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{gltf, json::encode, png, svg};
 use crate::error::{ApiError, ApiResult};
-use crate::routes::{check_format, only_params};
+use crate::routes::space_in_format;
 
 /// Most frames one request may ask for.
 pub const MAX_FRAMES: usize = 1000;
@@ -170,19 +170,18 @@ pub async fn animate(
     Query(q): Query<HashMap<String, String>>,
     ApiJson(body): ApiJson<AnimateBody>,
 ) -> ApiResult<Response> {
-    only_params(&q, &["format"])?;
-    let loaded = state.tenant_space(&id, &tenant).await?;
-    let space = loaded.space.clone();
-    let format = q.get("format").map(String::as_str).unwrap_or("json");
-    check_format(
-        format,
-        space.shape(),
+    let (space, format) = space_in_format(
+        &state,
+        &tenant,
+        &id,
+        &q,
         &[
             ("png", Kind::Image),
             ("svg", Kind::Polygon),
             ("glb", Kind::Mesh),
         ],
-    )?;
+    )
+    .await?;
     let (curve, key_weights) = curve(&space, &body)?;
     let count = frame_count(&curve, &body, space.shape().len())?;
     let cost = count * space.base_count() * space.shape().len();

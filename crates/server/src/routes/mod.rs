@@ -39,6 +39,22 @@ pub fn paging(q: &HashMap<String, String>) -> ApiResult<(i64, i64)> {
     ))
 }
 
+/// The space of a `?format=` request (the only query parameter allowed) and
+/// the checked format: `json` or one of `formats`.
+pub async fn space_in_format<'q>(
+    state: &crate::app::AppState,
+    tenant: &crate::auth::Tenant,
+    id: &str,
+    q: &'q HashMap<String, String>,
+    formats: &[(&str, morphspace_core::Kind)],
+) -> ApiResult<(std::sync::Arc<morphspace_core::Space>, &'q str)> {
+    only_params(q, &["format"])?;
+    let space = state.tenant_space(id, tenant).await?.space.clone();
+    let format = q.get("format").map(String::as_str).unwrap_or("json");
+    check_format(format, space.shape(), formats)?;
+    Ok((space, format))
+}
+
 /// Checks `?format=`: `json` always, otherwise one of `formats`, each for
 /// the one kind of space that has it.
 pub fn check_format(

@@ -14,7 +14,7 @@ use crate::app::{compute, ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{json::encode, obj, png, svg};
 use crate::error::{ApiError, ApiResult};
-use crate::routes::{check_format, only_params};
+use crate::routes::space_in_format;
 
 /// Body: exactly one of `weights` (n) or `coordinates` (n - 1).
 #[derive(Debug, Deserialize)]
@@ -33,19 +33,18 @@ pub async fn synthesize(
     Query(q): Query<HashMap<String, String>>,
     ApiJson(body): ApiJson<SynthesizeBody>,
 ) -> ApiResult<Response> {
-    only_params(&q, &["format"])?;
-    let loaded = state.tenant_space(&id, &tenant).await?;
-    let space = loaded.space.clone();
-    let format = q.get("format").map(String::as_str).unwrap_or("json");
-    check_format(
-        format,
-        space.shape(),
+    let (space, format) = space_in_format(
+        &state,
+        &tenant,
+        &id,
+        &q,
         &[
             ("png", Kind::Image),
             ("obj", Kind::Mesh),
             ("svg", Kind::Polygon),
         ],
-    )?;
+    )
+    .await?;
     let weights = match (body.weights, body.coordinates) {
         (Some(w), None) => {
             space.check_weights(&w)?;
