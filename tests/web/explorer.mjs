@@ -81,6 +81,29 @@ try {
   await page.waitForSelector('#downloads a', { timeout: 30000 });
   check((await page.locator('#downloads a').first().textContent()).includes('animation.png'), 'the animation played and its APNG is offered');
 
+  // A non-linear space: a polygon (JSON file) made by arap at known weights
+  // is found by the cyclic search over SSE, which the page reports as it goes.
+  await page.locator('#spaces li', { hasText: 'demo: polygon' }).click();
+  await page.waitForSelector('#view svg.polygon');
+  const poly = spaces.results.find((s) => s.name.startsWith('demo: polygon'));
+  const made = await (await page.request.post(`${base}/v1/spaces/${poly.id}/synthesize`, { data: { weights: [0.25, 0.45, 0.3] } })).json();
+  const jsonFile = join(outDir, 'target.json');
+  writeFileSync(jsonFile, JSON.stringify(made.object));
+  await page.evaluate(() => {
+    window.jobTexts = [];
+    new MutationObserver(() => window.jobTexts.push(document.querySelector('#job').textContent))
+      .observe(document.querySelector('#job'), { childList: true, characterData: true, subtree: true });
+  });
+  await page.setInputFiles('#file', jsonFile);
+  await page.waitForFunction(() => document.querySelector('#job').dataset.weights, null, { timeout: 120000 });
+  const texts = await page.evaluate(() => window.jobTexts);
+  const polyFound = JSON.parse(await page.locator('#job').getAttribute('data-weights'));
+  check(texts.some((t) => /enqueued|processing/.test(t)) && /succeeded · cyclic/.test(texts.at(-1)),
+    `the arap analysis went through the SSE states to success: ${texts.at(-1)}`);
+  check(polyFound.every((w, i) => Math.abs(w - [0.25, 0.45, 0.3][i]) < 1e-4), `arap weights found: ${polyFound.map((w) => w.toFixed(6))}`);
+  await page.waitForSelector('#approx svg.polygon');
+  await page.screenshot({ path: join(outDir, 'polygon-analysis.png') });
+
   // Polygons draw as SVG, meshes in the mesh viewer, and both react to the picker.
   for (const [name, selector] of [['demo: polygon', '#view svg.polygon'], ['demo: height', '#view canvas.mesh']]) {
     await page.locator('#spaces li', { hasText: name }).click();

@@ -116,8 +116,11 @@ async function selectSpace(id) {
   document.querySelectorAll('#spaces li').forEach((li) => li.classList.toggle('selected', li.dataset.id === id));
   $('compare').hidden = true;
   $('job').textContent = '';
+  delete $('job').dataset.weights;
+  delete $('job').dataset.status;
   $('downloads').replaceChildren();
   buildPicker(s.base_count);
+  drawKeys();
   const w = Array(s.base_count).fill(0);
   if (s.base_count >= 3) w.fill(1 / 3, 0, 3); else w.fill(1 / s.base_count);
   setWeights(w);
@@ -270,6 +273,8 @@ async function analyse(file) {
   const s = state.space;
   if (!s) throw new Error('choose a space first');
   const object = await objectFromFile(file);
+  delete $('job').dataset.weights;
+  $('compare').hidden = true;
   const job = await api('POST', `/v1/spaces/${s.id}/analyses`, { object, method: $('method').value });
   const bar = $('job-progress');
   bar.hidden = false;
