@@ -64,8 +64,10 @@ impl Mount {
     }
 
     /// What the kernel does after an I/O error: read-only at once.
-    fn abort(&self) {
-        assert!(run("mount", &["-o", "remount,abort"], self.path()));
+    /// False where the kernel does not offer `abort` (then the read-only
+    /// half is skipped, and says so).
+    fn abort(&self) -> bool {
+        run("mount", &["-o", "remount,abort"], self.path())
     }
 
     /// The operator's fix: unmount, check, mount again.
@@ -187,7 +189,11 @@ async fn a_full_or_read_only_disk_answers_503_and_recovers() {
     // ever been: an aborted ext4 still lets a write into blocks a file
     // already owns reach the page cache (and be lost), but it refuses every
     // write that needs new blocks, so this one must fail.
-    mount.abort();
+    if !mount.abort() {
+        eprintln!("SKIPPED (read-only half): this kernel refuses `mount -o remount,abort`");
+        app.stop().await;
+        return;
+    }
     for seed in [9.0, 10.0] {
         let r = app
             .client
