@@ -103,14 +103,15 @@ pub fn grid_faces(side: usize) -> Vec<[usize; 3]> {
     faces
 }
 
-/// A 3-D height field z = h(x, y) on [-1, 1]^2.
+/// A 3-D height field over [-1, 1]^2 with the height on y, glTF's and
+/// OBJ's up axis, so that exports stand upright in Blender and three.js.
 fn height_field(h: impl Fn(f64, f64) -> f64) -> Vec<[f64; 3]> {
     let n = MESH_SIDE;
     (0..n * n)
         .map(|k| {
             let x = 2.0 * (k % n) as f64 / (n - 1) as f64 - 1.0;
-            let y = 2.0 * (k / n) as f64 / (n - 1) as f64 - 1.0;
-            [x, y, h(x, y)]
+            let z = 2.0 * (k / n) as f64 / (n - 1) as f64 - 1.0;
+            [x, h(x, z), z]
         })
         .collect()
 }

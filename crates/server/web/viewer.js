@@ -79,7 +79,7 @@ function meshView(el) {
   c.width = 300;
   c.height = 300;
   el.append(c);
-  const view = { canvas: c, yaw: 0.5, pitch: 0.9, object: null, gl: null };
+  const view = { canvas: c, yaw: 0, pitch: 0, object: null, gl: null, posed: false };
   view.gl = c.getContext('webgl', { antialias: true, preserveDrawingBuffer: true });
   if (view.gl) setupGl(view);
   let drag = null;
@@ -98,6 +98,12 @@ function meshView(el) {
 
 function drawMesh(el, object) {
   const view = meshView(el);
+  // 2-D meshes face the viewer; 3-D ones are seen from a little above.
+  if (!view.posed) {
+    const solid = object.vertices[0].length > 2;
+    [view.yaw, view.pitch] = solid ? [0.6, 0.5] : [0, 0];
+    view.posed = true;
+  }
   view.object = object;
   render(view);
 }
@@ -110,13 +116,13 @@ function normalised(vertices) {
   return v.map((p) => p.map((x, k) => (x - c[k]) / r));
 }
 
-/** Rotation (yaw about z, then pitch about x) applied to p. */
+/** Y up, as in glTF and OBJ: yaw about y, then pitch about x (positive
+ * pitch looks from above). View space: x right, y up, z towards the viewer. */
 function turn(view, [x, y, z]) {
   const [cy, sy, cp, sp] = [Math.cos(view.yaw), Math.sin(view.yaw), Math.cos(view.pitch), Math.sin(view.pitch)];
-  const x1 = cy * x - sy * y;
-  const y1 = sy * x + cy * y;
-  // Pitch tips the far side up: z (height) points up the screen.
-  return [x1, cp * y1 + sp * z, -sp * y1 + cp * z];
+  const x1 = cy * x + sy * z;
+  const z1 = -sy * x + cy * z;
+  return [x1, cp * y - sp * z1, sp * y + cp * z1];
 }
 
 /** Flat-shaded triangles in view space: positions and a shade per vertex. */
