@@ -37,9 +37,7 @@ pub(crate) fn annealing(run: &mut Run) -> Result<Outcome> {
         // D = m(C_(i-1), B_k, x), eq. 5.34.
         let dd = match run.morph_distance(&cur, run.space.base(k), x, &mut cand) {
             Ok(v) => v,
-            Err(CoreError::BudgetExhausted) => {
-                break run.budget.exhausted.unwrap_or(Stop::MaxEvaluations)
-            }
+            Err(CoreError::BudgetExhausted) => break run.budget_stop(),
             Err(e) => return Err(e),
         };
         // p = exp(-(d(C, D) - d(C, C_(i-1))) / kT), eq. 5.35 (always for a better D).

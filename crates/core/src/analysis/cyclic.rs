@@ -58,7 +58,7 @@ pub(crate) fn cyclic(run: &mut Run) -> Result<Outcome> {
         cycles += 1;
         run.progress.step = cycles;
         if out_of_budget {
-            break run.budget.exhausted.unwrap_or(Stop::MaxEvaluations);
+            break run.budget_stop();
         }
         if before - d <= run.options.tolerance * scale {
             break Stop::Converged;

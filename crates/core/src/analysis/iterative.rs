@@ -71,6 +71,11 @@ impl<'a> Run<'a> {
         );
     }
 
+    /// Why the run stopped once the budget ran out (evaluations or time).
+    pub fn budget_stop(&self) -> Stop {
+        self.budget.exhausted.unwrap_or(Stop::MaxEvaluations)
+    }
+
     /// The report of the phase begun last.
     pub fn end(&self, name: &'static str, distance: f64, steps: u64) -> PhaseReport {
         PhaseReport {

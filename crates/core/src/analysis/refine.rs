@@ -41,18 +41,9 @@ fn levenberg_marquardt(run: &mut Run, weights: &[f64], scale: f64, l1: bool) -> 
     run.begin("refine");
     let dim = run.space.dimension();
     let mut x: Vec<f64> = weights[1..].to_vec();
-    let budget_stop = |run: &Run| run.budget.exhausted.unwrap_or(Stop::MaxEvaluations);
     let (mut obj, mut d) = match run.synthesis_distance(&weights_from_coordinates(&x)) {
         Ok(v) => v,
-        Err(CoreError::BudgetExhausted) => {
-            let report = run.end("refine", f64::INFINITY, 0);
-            return Ok(Outcome {
-                weights: weights.to_vec(),
-                distance: f64::INFINITY,
-                stop: budget_stop(run),
-                report,
-            });
-        }
+        Err(CoreError::BudgetExhausted) => return Ok(unstarted(run, weights)),
         Err(e) => return Err(e),
     };
     run.offer(d, &weights_from_coordinates(&x));
@@ -71,7 +62,7 @@ fn levenberg_marquardt(run: &mut Run, weights: &[f64], scale: f64, l1: bool) -> 
             xp[j] += h;
             let (op, _) = match run.synthesis_distance(&weights_from_coordinates(&xp)) {
                 Ok(v) => v,
-                Err(CoreError::BudgetExhausted) => break 'outer budget_stop(run),
+                Err(CoreError::BudgetExhausted) => break 'outer run.budget_stop(),
                 Err(e) => return Err(e),
             };
             for (r, (a, b)) in op.iter().zip(&obj).enumerate() {
@@ -107,7 +98,7 @@ fn levenberg_marquardt(run: &mut Run, weights: &[f64], scale: f64, l1: bool) -> 
             let xn: Vec<f64> = x.iter().zip(delta.iter()).map(|(a, b)| a + b).collect();
             let (on, dn) = match run.synthesis_distance(&weights_from_coordinates(&xn)) {
                 Ok(v) => v,
-                Err(CoreError::BudgetExhausted) => break 'outer budget_stop(run),
+                Err(CoreError::BudgetExhausted) => break 'outer run.budget_stop(),
                 Err(e) => return Err(e),
             };
             if dn < d {
@@ -130,13 +121,28 @@ fn levenberg_marquardt(run: &mut Run, weights: &[f64], scale: f64, l1: bool) -> 
             break Stop::Converged;
         }
     };
-    let report = run.end("refine", d, steps);
-    Ok(Outcome {
-        weights: weights_from_coordinates(&x),
+    Ok(ended(run, &x, d, stop, steps))
+}
+
+/// The outcome when the budget ran out before the first synthesis: the
+/// weights as they came, at an unknown (infinite) distance.
+fn unstarted(run: &Run, weights: &[f64]) -> Outcome {
+    Outcome {
+        weights: weights.to_vec(),
+        distance: f64::INFINITY,
+        stop: run.budget_stop(),
+        report: run.end("refine", f64::INFINITY, 0),
+    }
+}
+
+/// The outcome at coordinates `x` and distance `d` after `steps` steps.
+fn ended(run: &Run, x: &[f64], d: f64, stop: Stop, steps: u64) -> Outcome {
+    Outcome {
+        weights: weights_from_coordinates(x),
         distance: d,
         stop,
-        report,
-    })
+        report: run.end("refine", d, steps),
+    }
 }
 
 /// Coordinate Brent searches with Powell's extra direction.
@@ -146,15 +152,7 @@ fn powell(run: &mut Run, weights: &[f64], scale: f64) -> Result<Outcome> {
     let mut x: Vec<f64> = weights[1..].to_vec();
     let (_, mut d) = match run.synthesis_distance(&weights_from_coordinates(&x)) {
         Ok(v) => v,
-        Err(CoreError::BudgetExhausted) => {
-            let report = run.end("refine", f64::INFINITY, 0);
-            return Ok(Outcome {
-                weights: weights.to_vec(),
-                distance: f64::INFINITY,
-                stop: run.budget.exhausted.unwrap_or(Stop::MaxEvaluations),
-                report,
-            });
-        }
+        Err(CoreError::BudgetExhausted) => return Ok(unstarted(run, weights)),
         Err(e) => return Err(e),
     };
     run.offer(d, &weights_from_coordinates(&x));
@@ -197,9 +195,7 @@ fn powell(run: &mut Run, weights: &[f64], scale: f64) -> Result<Outcome> {
                         }
                     }
                 }
-                Err(CoreError::BudgetExhausted) => {
-                    break 'outer run.budget.exhausted.unwrap_or(Stop::MaxEvaluations)
-                }
+                Err(CoreError::BudgetExhausted) => break 'outer run.budget_stop(),
                 Err(e) => return Err(e),
             }
         }
@@ -211,13 +207,7 @@ fn powell(run: &mut Run, weights: &[f64], scale: f64) -> Result<Outcome> {
             break Stop::Converged;
         }
     };
-    let report = run.end("refine", d, sweeps);
-    Ok(Outcome {
-        weights: weights_from_coordinates(&x),
-        distance: d,
-        stop,
-        report,
-    })
+    Ok(ended(run, &x, d, stop, sweeps))
 }
 
 /// Brent along x + s dir, from the trial points 0 and h. Returns the best
