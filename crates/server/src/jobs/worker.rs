@@ -213,48 +213,50 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
                 .set_canceled_progress(&job.id, &progress)
                 .await?;
         }
-        Ok(Err(e)) => {
-            let err = serde_json::to_string(&ApiError::from(e).problem()).unwrap_or_default();
-            state
-                .store
-                .finish(
-                    &job.id,
-                    job.attempt,
-                    "failed",
-                    Some(&progress),
-                    None,
-                    Some(&err),
-                )
-                .await?;
-        }
+        Ok(Err(e)) => fail(state, &job, &progress, ApiError::from(e)).await?,
         // A panic may be transient (or a bug that always fires): retry with
         // exponential backoff, then fail; it never takes the server down.
         Err(join) => {
             tracing::error!(job = %job.id, attempt = job.attempt, error = %join, "analysis panicked");
-            let err = serde_json::to_string(&ApiError::Internal(String::new()).problem())
-                .unwrap_or_default();
+            let internal = ApiError::Internal(String::new());
             if job.attempt < state.config.max_attempts {
                 let backoff = 2f64.powi(job.attempt as i32 - 1).min(60.0);
                 state
                     .store
-                    .retry(&job.id, job.attempt, backoff, &err)
+                    .retry(&job.id, job.attempt, backoff, &problem_json(&internal))
                     .await?;
             } else {
-                state
-                    .store
-                    .finish(
-                        &job.id,
-                        job.attempt,
-                        "failed",
-                        Some(&progress),
-                        None,
-                        Some(&err),
-                    )
-                    .await?;
+                fail(state, &job, &progress, internal).await?;
             }
         }
     }
     Ok(())
+}
+
+/// The problem+json an attempt ended with, as stored with the job.
+fn problem_json(e: &ApiError) -> String {
+    serde_json::to_string(&e.problem()).unwrap_or_default()
+}
+
+/// Ends the attempt `failed` with `error` (fenced by its attempt).
+async fn fail(
+    state: &AppState,
+    job: &ClaimedJob,
+    progress: &str,
+    error: ApiError,
+) -> Result<(), sqlx::Error> {
+    state
+        .store
+        .finish(
+            &job.id,
+            job.attempt,
+            "failed",
+            Some(progress),
+            None,
+            Some(&problem_json(&error)),
+        )
+        .await
+        .map(|_| ())
 }
 
 /// Stores M the first time a job built it, so a restart does not rebuild it.
