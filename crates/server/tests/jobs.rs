@@ -10,34 +10,8 @@ use serde_json::{json, Value};
 
 /// An arap space of a `n x n` grid strip and three deformations of it.
 async fn arap_space(app: &TestApp, n: usize) -> (String, Vec<Vec<[f64; 2]>>) {
-    let mut faces = vec![];
-    for j in 0..n - 1 {
-        for i in 0..n - 1 {
-            let v = j * n + i;
-            faces.push([v, v + 1, v + n + 1]);
-            faces.push([v, v + n + 1, v + n]);
-        }
-    }
-    let grid: Vec<[f64; 2]> = (0..n * n)
-        .map(|k| {
-            [
-                2.0 * (k % n) as f64 / (n - 1) as f64,
-                (k / n) as f64 / (n - 1) as f64,
-            ]
-        })
-        .collect();
-    let bend = |a: f64| {
-        grid.iter()
-            .map(|p| {
-                [
-                    p[0] * (a * p[0]).cos() - p[1] * (a * p[0]).sin(),
-                    p[0] * (a * p[0]).sin() + p[1] * (a * p[0]).cos(),
-                ]
-            })
-            .collect::<Vec<_>>()
-    };
-    let shear: Vec<[f64; 2]> = grid.iter().map(|p| [p[0] + 0.3 * p[1], p[1]]).collect();
-    let bases = vec![grid.clone(), bend(0.4), shear];
+    let d = (n - 1) as f64;
+    let (bases, faces) = common::bent_strip(n, (2.0, d), d, 0.4, 0.3);
     let space = app
         .create_space(json!({"kind": "mesh", "morph": "arap", "bases": bases.iter().map(|b| json!({"vertices": b, "faces": faces})).collect::<Vec<_>>()}))
         .await;

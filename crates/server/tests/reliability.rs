@@ -50,29 +50,8 @@ fn start_binary(db: &str) -> (Child, String) {
 }
 
 fn mesh_space() -> Value {
-    let n = 12;
-    let mut faces = vec![];
-    for j in 0..n - 1 {
-        for i in 0..n - 1 {
-            let v = j * n + i;
-            faces.push([v, v + 1, v + n + 1]);
-            faces.push([v, v + n + 1, v + n]);
-        }
-    }
-    let grid: Vec<[f64; 2]> = (0..n * n)
-        .map(|k| [(k % n) as f64 / 5.0, (k / n) as f64 / 10.0])
-        .collect();
-    let bent: Vec<[f64; 2]> = grid
-        .iter()
-        .map(|p| {
-            [
-                p[0] * (0.3 * p[0]).cos() - p[1] * (0.3 * p[0]).sin(),
-                p[0] * (0.3 * p[0]).sin() + p[1] * (0.3 * p[0]).cos(),
-            ]
-        })
-        .collect();
-    let shear: Vec<[f64; 2]> = grid.iter().map(|p| [p[0] + 0.2 * p[1], p[1]]).collect();
-    let bases: Vec<Value> = [grid, bent, shear]
+    let (strip, faces) = common::bent_strip(12, (1.0, 5.0), 10.0, 0.3, 0.2);
+    let bases: Vec<Value> = strip
         .iter()
         .map(|b| json!({"vertices": b, "faces": faces}))
         .collect();

@@ -40,6 +40,35 @@ pub fn tool_ready(ready: bool, what: &str) -> bool {
     ready
 }
 
+/// Three 2-D mesh bases on an `n x n` vertex grid whose vertex (i, j) sits
+/// at (sx i / dx, j / dy): the grid, the grid bent by `bend` radians per unit
+/// of x, and the grid sheared by `shear`; with the grid's faces.
+pub fn bent_strip(
+    n: usize,
+    (sx, dx): (f64, f64),
+    dy: f64,
+    bend: f64,
+    shear: f64,
+) -> (Vec<Vec<[f64; 2]>>, Vec<[usize; 3]>) {
+    let grid: Vec<[f64; 2]> = (0..n * n)
+        .map(|k| [sx * (k % n) as f64 / dx, (k / n) as f64 / dy])
+        .collect();
+    let bent = grid
+        .iter()
+        .map(|p| {
+            [
+                p[0] * (bend * p[0]).cos() - p[1] * (bend * p[0]).sin(),
+                p[0] * (bend * p[0]).sin() + p[1] * (bend * p[0]).cos(),
+            ]
+        })
+        .collect();
+    let sheared = grid.iter().map(|p| [p[0] + shear * p[1], p[1]]).collect();
+    (
+        vec![grid, bent, sheared],
+        morphspace_server::demo::grid_faces(n),
+    )
+}
+
 /// A fresh temp directory and a database URL inside it.
 pub fn temp_database() -> (tempfile::TempDir, String) {
     let dir = tempfile::tempdir().unwrap();
