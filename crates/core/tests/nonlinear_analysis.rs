@@ -114,44 +114,37 @@ fn nonlinear_spaces() -> Vec<(String, Space)> {
         .collect();
     let poly: Vec<f64> = vec![0.0, 0.0, 2.0, 0.0, 2.2, 0.8, 1.0, 1.4, 0.3, 1.0];
     for n in [3, 4, 6] {
-        let amount = |k: usize| 0.15 + 0.1 * k as f64;
-        let m2: Vec<Object> = (0..n)
-            .map(|k| {
-                let v = if k == 0 {
-                    p2.clone()
-                } else {
-                    deform(&p2, 2, k - 1, amount(k))
-                };
-                Object::mesh(2, v, faces.clone()).unwrap()
-            })
+        // B0 and n - 1 deformations of it, each a little stronger.
+        let family = |base: &[f64], dim: usize| -> Vec<Vec<f64>> {
+            (0..n)
+                .map(|k| {
+                    if k == 0 {
+                        base.to_vec()
+                    } else {
+                        deform(base, dim, k - 1, 0.15 + 0.1 * k as f64)
+                    }
+                })
+                .collect()
+        };
+        let m2: Vec<Object> = family(&p2, 2)
+            .into_iter()
+            .map(|v| Object::mesh(2, v, faces.clone()).unwrap())
             .collect();
         out.push((
             format!("arap 2-D n={n}"),
             Space::new(m2, morph::by_name("arap").unwrap(), Arc::new(L2)).unwrap(),
         ));
-        let m3: Vec<Object> = (0..n)
-            .map(|k| {
-                let v = if k == 0 {
-                    p3.clone()
-                } else {
-                    deform(&p3, 3, k - 1, amount(k))
-                };
-                Object::mesh(3, v, faces.clone()).unwrap()
-            })
+        let m3: Vec<Object> = family(&p3, 3)
+            .into_iter()
+            .map(|v| Object::mesh(3, v, faces.clone()).unwrap())
             .collect();
         out.push((
             format!("arap 3-D n={n}"),
             Space::new(m3, morph::by_name("arap").unwrap(), Arc::new(L2)).unwrap(),
         ));
-        let pg: Vec<Object> = (0..n)
-            .map(|k| {
-                let v = if k == 0 {
-                    poly.clone()
-                } else {
-                    deform(&poly, 2, k - 1, amount(k))
-                };
-                Object::new(Shape::Polygon { points: 5 }, v).unwrap()
-            })
+        let pg: Vec<Object> = family(&poly, 2)
+            .into_iter()
+            .map(|v| Object::new(Shape::Polygon { points: 5 }, v).unwrap())
             .collect();
         out.push((
             format!("intrinsic n={n}"),
