@@ -42,6 +42,20 @@ async fn load(url: String, body: Option<serde_json::Value>) -> f64 {
     total as f64 / SECONDS
 }
 
+/// Registers a vector space of `bases` and returns its id.
+async fn vector_space(client: &reqwest::Client, url: &str, bases: &[serde_json::Value]) -> String {
+    let space: serde_json::Value = client
+        .post(format!("{url}/v1/spaces"))
+        .json(&json!({ "kind": "vector", "bases": bases }))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    space["id"].as_str().unwrap().to_string()
+}
+
 fn main() {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
@@ -57,16 +71,8 @@ fn main() {
             .map(|i| json!({ "values": (0..64).map(|k| ((i * 64 + k) as f64 * 0.37).sin()).collect::<Vec<_>>() }))
             .collect();
         let client = reqwest::Client::new();
-        let space: serde_json::Value = client
-            .post(format!("{url}/v1/spaces"))
-            .json(&json!({ "kind": "vector", "bases": bases }))
-            .send()
-            .await
-            .unwrap()
-            .json()
-            .await
-            .unwrap();
-        let id = space["id"].as_str().unwrap();
+        let id = vector_space(&client, &url, &bases).await;
+        let id = id.as_str();
         let body = json!({ "weights": [0.3, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1] });
         // Warm up both paths, then measure each endpoint in turn.
         load(format!("{url}/healthz"), None).await;
@@ -97,16 +103,8 @@ fn main() {
             config.max_queue = i64::MAX;
             let server = morphspace_server::start(config).await.unwrap();
             let url = server.url();
-            let space: serde_json::Value = client
-                .post(format!("{url}/v1/spaces"))
-                .json(&json!({ "kind": "vector", "bases": bases }))
-                .send()
-                .await
-                .unwrap()
-                .json()
-                .await
-                .unwrap();
-            let id = space["id"].as_str().unwrap();
+            let id = vector_space(&client, &url, &bases).await;
+            let id = id.as_str();
             let object = json!({ "object": { "values": vec![0.25; 64] } });
             let rate = load(format!("{url}/v1/spaces/{id}/analyses"), Some(object)).await;
             println!("POST analyses, synchronous={sync:?}   {rate:>10.0} req/s");
