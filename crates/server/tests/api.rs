@@ -55,13 +55,7 @@ async fn served_spec_is_the_committed_file() {
 async fn register_synthesize_and_analyse_a_vector_space() {
     let app = spawn_app(2).await;
     let bases = random_bases(1, 5, 40);
-    let r = app
-        .client
-        .post(format!("{}/v1/spaces", app.url))
-        .json(&vector_space(&bases))
-        .send()
-        .await
-        .unwrap();
+    let r = app.post_json("/v1/spaces", &vector_space(&bases)).await;
     assert_eq!(r.status(), 201);
     let location = r.headers()["location"].to_str().unwrap().to_string();
     let (_, space) = app.checked("post", "/v1/spaces", r).await;

@@ -154,12 +154,8 @@ async fn a_full_or_read_only_disk_answers_503_and_recovers() {
     let filler = fill(mount.path());
     for attempt in 0..2 {
         let r = app
-            .client
-            .post(format!("{}/v1/spaces", app.url))
-            .json(&big_space(attempt as f64))
-            .send()
-            .await
-            .unwrap();
+            .post_json("/v1/spaces", &big_space(attempt as f64))
+            .await;
         assert_eq!(r.headers()["retry-after"], "1");
         let (s, p) = app.checked("post", "/v1/spaces", r).await;
         assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{p}");
@@ -195,13 +191,7 @@ async fn a_full_or_read_only_disk_answers_503_and_recovers() {
         return;
     }
     for seed in [9.0, 10.0] {
-        let r = app
-            .client
-            .post(format!("{}/v1/spaces", app.url))
-            .json(&space_of(150_000, seed))
-            .send()
-            .await
-            .unwrap();
+        let r = app.post_json("/v1/spaces", &space_of(150_000, seed)).await;
         let (s, p) = app.checked("post", "/v1/spaces", r).await;
         assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{p}");
         assert_eq!(p["code"], "storage_unavailable");

@@ -120,27 +120,26 @@ impl TestApp {
         (self.dir, self.database)
     }
 
-    /// POSTs JSON and returns status and body (JSON or problem+json),
-    /// checked against the spec for `template`.
-    pub async fn post(&self, template: &str, path: &str, body: &Value) -> (StatusCode, Value) {
-        let r = self
-            .client
+    /// POSTs `body` as JSON to `path`.
+    pub async fn post_json(&self, path: &str, body: &Value) -> Response {
+        self.client
             .post(format!("{}{path}", self.url))
             .json(body)
             .send()
             .await
-            .unwrap();
+            .unwrap()
+    }
+
+    /// POSTs JSON and returns status and body (JSON or problem+json),
+    /// checked against the spec for `template`.
+    pub async fn post(&self, template: &str, path: &str, body: &Value) -> (StatusCode, Value) {
+        let r = self.post_json(path, body).await;
         self.checked("post", template, r).await
     }
 
     /// GETs and returns status and JSON body, checked against the spec.
     pub async fn get(&self, template: &str, path: &str) -> (StatusCode, Value) {
-        let r = self
-            .client
-            .get(format!("{}{path}", self.url))
-            .send()
-            .await
-            .unwrap();
+        let r = self.get_raw(path).await;
         self.checked("get", template, r).await
     }
 
@@ -156,13 +155,7 @@ impl TestApp {
     /// POSTs JSON to `path` and returns status, content type and bytes
     /// (for non-JSON answers: PNG, SVG, glTF).
     pub async fn post_raw(&self, path: &str, body: &Value) -> (u16, String, Vec<u8>) {
-        let r = self
-            .client
-            .post(format!("{}{path}", self.url))
-            .json(body)
-            .send()
-            .await
-            .unwrap();
+        let r = self.post_json(path, body).await;
         let status = r.status().as_u16();
         let ctype = r.headers()["content-type"].to_str().unwrap().to_string();
         (status, ctype, r.bytes().await.unwrap().to_vec())
