@@ -20,6 +20,12 @@ fn space(bases: Vec<Object>) -> Space {
     Space::new(bases, Arc::new(Linear), Arc::new(L2)).unwrap()
 }
 
+/// `method` with default options and no control, unwrapped.
+fn analyze(s: &Space, c: &[f64], method: Method) -> morphspace_core::Analysis {
+    s.analyze(c, method, &Options::default(), &Control::none())
+        .unwrap()
+}
+
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
@@ -226,22 +232,8 @@ fn least_squares_and_projection_match_an_independent_solve() {
             *x += noise * rng.gen_range(-1.0..1.0);
         }
         let (x_ref, r_ref) = independent_lstsq(&s, &c);
-        let ls = s
-            .analyze(
-                &c,
-                Method::LeastSquares,
-                &Options::default(),
-                &Control::none(),
-            )
-            .unwrap();
-        let pr = s
-            .analyze(
-                &c,
-                Method::Projection,
-                &Options::default(),
-                &Control::none(),
-            )
-            .unwrap();
+        let ls = analyze(&s, &c, Method::LeastSquares);
+        let pr = analyze(&s, &c, Method::Projection);
         let scale = 1.0 + max_abs(&x_ref);
         assert!(
             max_abs_diff(&ls.coordinates, &x_ref) / scale < 1e-9,
@@ -341,9 +333,7 @@ fn quality_of_orthogonal_dependent_and_repeated_bases() {
         let c: Vec<f64> = (0..9).map(|_| rng.gen_range(-1.0..1.0)).collect();
         let (_, r_ref) = independent_lstsq(s, &c);
         for method in [Method::LeastSquares, Method::Projection] {
-            let a = s
-                .analyze(&c, method, &Options::default(), &Control::none())
-                .unwrap();
+            let a = analyze(s, &c, method);
             assert!(
                 (a.distance - r_ref).abs() < 1e-6 * (1.0 + r_ref),
                 "{method}: {} vs {r_ref}",
@@ -521,22 +511,8 @@ fn precomputation_is_cached_and_restorable() {
     restored.restore_gram(&g);
     restored.restore_projection_matrix(&pm.entries(), evals);
     let c = s.synthesize(&[0.1, 0.2, 0.3, 0.4]).unwrap().values;
-    let a = s
-        .analyze(
-            &c,
-            Method::Projection,
-            &Options::default(),
-            &Control::none(),
-        )
-        .unwrap();
-    let b = restored
-        .analyze(
-            &c,
-            Method::Projection,
-            &Options::default(),
-            &Control::none(),
-        )
-        .unwrap();
+    let a = analyze(&s, &c, Method::Projection);
+    let b = analyze(&restored, &c, Method::Projection);
     assert_eq!(a.coordinates, b.coordinates);
     assert_eq!(restored.linear_factor().entries(), g);
 }
