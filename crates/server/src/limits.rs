@@ -41,12 +41,12 @@ impl RateLimit {
     }
 
     /// Takes one request for `key`, or the whole seconds to wait (at least 1).
-    fn take(&self, key: &str) -> Result<(), u32> {
+    fn take(&self, key: &String) -> Result<(), u32> {
         // The key set grows with clients; forget those whose bucket is full.
         if self.limiter.len() > 10_000 {
             self.limiter.retain_recent();
         }
-        self.limiter.check_key(&key.to_string()).map_err(|not| {
+        self.limiter.check_key(key).map_err(|not| {
             let wait = not.wait_time_from(self.clock.now());
             wait.as_secs_f64().ceil().max(1.0) as u32
         })

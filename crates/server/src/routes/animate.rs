@@ -186,8 +186,7 @@ pub async fn animate(
     let count = frame_count(&curve, &body, space.shape().len())?;
     let cost = count * space.base_count() * space.shape().len();
     let s = space.clone();
-    let c = curve.clone();
-    let frames = compute(cost, move || render(&s, &c, &key_weights, count)).await??;
+    let frames = compute(cost, move || render(&s, &curve, &key_weights, count)).await??;
     if frames.morph_calls > 0 {
         state.metrics.morphs("animation", frames.morph_calls);
     }
