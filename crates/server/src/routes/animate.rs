@@ -6,9 +6,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use axum::extract::{Path, Query, State};
-use axum::http::header;
 use axum::response::{IntoResponse, Response};
-use axum::Json;
 use morphspace_core::curve::{Curve, Interpolation};
 use morphspace_core::{Kind, Shape, Space};
 use serde::Deserialize;
@@ -18,7 +16,7 @@ use crate::app::{compute, ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{gltf, json::encode, png, svg};
 use crate::error::{ApiError, ApiResult};
-use crate::routes::space_in_format;
+use crate::routes::{space_in_format, Encoded};
 
 /// Most frames one request may ask for.
 pub const MAX_FRAMES: usize = 1000;
@@ -185,39 +183,62 @@ pub async fn animate(
     let (curve, key_weights) = curve(&space, &body)?;
     let count = frame_count(&curve, &body, space.shape().len())?;
     let cost = count * space.base_count() * space.shape().len();
-    let s = space.clone();
-    let frames = compute(cost, move || render(&s, &curve, &key_weights, count)).await??;
-    if frames.morph_calls > 0 {
-        state.metrics.morphs("animation", frames.morph_calls);
-    }
-    let shape = space.shape();
-    Ok(match format {
-        "png" => {
-            let bytes = png::encode_animation(shape, &frames.values, &frames.times)
-                .map_err(ApiError::Internal)?;
-            ([(header::CONTENT_TYPE, "image/apng")], bytes).into_response()
-        }
-        "svg" => (
-            [(header::CONTENT_TYPE, "image/svg+xml")],
-            svg::polygon_animation(&frames.values, &frames.times),
-        )
-            .into_response(),
-        "glb" => glb_response(animation_glb(&space, &frames)),
-        _ => Json(json!({
-            "frames": frames.times.iter().zip(&frames.weights).zip(&frames.values).map(|((t, w), v)| json!({
-                "time": t,
-                "weights": w,
-                "coordinates": w[1..],
-                "object": encode(shape, v),
-            })).collect::<Vec<_>>(),
-            "morph_calls": frames.morph_calls,
-        }))
-        .into_response(),
+    let format = format.to_owned();
+    let (morph_calls, body) = compute(cost, move || -> ApiResult<_> {
+        let frames = render(&space, &curve, &key_weights, count)?;
+        let shape = space.shape();
+        let body = match format.as_str() {
+            "png" => Encoded {
+                content_type: "image/apng",
+                bytes: png::encode_animation(shape, &frames.values, &frames.times)
+                    .map_err(ApiError::Internal)?,
+            },
+            "svg" => Encoded {
+                content_type: "image/svg+xml",
+                bytes: svg::polygon_animation(&frames.values, &frames.times).into_bytes(),
+            },
+            "glb" => Encoded {
+                content_type: GLB,
+                bytes: animation_glb(&space, &frames),
+            },
+            _ => Encoded::json(&json!({
+                "frames": frames.times.iter().zip(&frames.weights).zip(&frames.values).map(|((t, w), v)| json!({
+                    "time": t,
+                    "weights": w,
+                    "coordinates": w[1..],
+                    "object": encode(shape, v),
+                })).collect::<Vec<_>>(),
+                "morph_calls": frames.morph_calls,
+            }))?,
+        };
+        Ok((frames.morph_calls, body))
     })
+    .await??;
+    if morph_calls > 0 {
+        state.metrics.morphs("animation", morph_calls);
+    }
+    Ok(body.into_response())
 }
 
-fn glb_response(bytes: Vec<u8>) -> Response {
-    ([(header::CONTENT_TYPE, "model/gltf-binary")], bytes).into_response()
+/// The media type of .glb files.
+const GLB: &str = "model/gltf-binary";
+
+/// A linear mesh space as glTF: B0 with the targets B1..B(n-1), at `weights`.
+fn basis_mesh<'a>(
+    space: &'a Space,
+    dim: usize,
+    faces: &'a [[u32; 3]],
+    weights: Vec<f64>,
+) -> gltf::MorphMesh<'a> {
+    let bases: Vec<&[f64]> = space.bases().iter().map(Vec::as_slice).collect();
+    gltf::MorphMesh {
+        dim,
+        faces,
+        base: bases[0],
+        targets: bases[1..].to_vec(),
+        target_names: (1..bases.len()).map(|i| format!("B{i}")).collect(),
+        weights,
+    }
 }
 
 /// A linear space: B0 with targets B1..B(n-1) and the curve's coordinates
@@ -230,15 +251,7 @@ fn animation_glb(space: &Space, frames: &Frames) -> Vec<u8> {
     let t0 = frames.times[0];
     let times: Vec<f64> = frames.times.iter().map(|t| t - t0).collect();
     if space.is_linear() {
-        let bases: Vec<&[f64]> = space.bases().iter().map(Vec::as_slice).collect();
-        let mesh = gltf::MorphMesh {
-            dim: *dim,
-            faces,
-            base: bases[0],
-            targets: bases[1..].to_vec(),
-            target_names: (1..bases.len()).map(|i| format!("B{i}")).collect(),
-            weights: frames.weights[0][1..].to_vec(),
-        };
+        let mesh = basis_mesh(space, *dim, faces, frames.weights[0][1..].to_vec());
         let anim = gltf::WeightsAnimation {
             name: "curve".into(),
             times,
@@ -300,17 +313,13 @@ pub async fn export(
     let (dim, faces) = (*dim, faces.clone());
     let cost = space.base_count() * space.shape().len();
     let bytes = compute(cost, move || {
-        let bases: Vec<&[f64]> = space.bases().iter().map(Vec::as_slice).collect();
-        let mesh = gltf::MorphMesh {
-            dim,
-            faces: &faces,
-            base: bases[0],
-            targets: bases[1..].to_vec(),
-            target_names: (1..bases.len()).map(|i| format!("B{i}")).collect(),
-            weights: vec![0.0; bases.len() - 1],
-        };
+        let mesh = basis_mesh(&space, dim, &faces, vec![0.0; space.dimension()]);
         gltf::write(&mesh, None)
     })
     .await?;
-    Ok(glb_response(bytes))
+    Ok(Encoded {
+        content_type: GLB,
+        bytes,
+    }
+    .into_response())
 }

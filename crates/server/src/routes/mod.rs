@@ -39,6 +39,34 @@ pub fn paging(q: &HashMap<String, String>) -> ApiResult<(i64, i64)> {
     ))
 }
 
+/// An encoded body with its media type: formats are encoded on the
+/// computation's thread (PNG compression, glTF and large JSON cost as much as
+/// the synthesis), and only handed to the runtime as bytes.
+pub struct Encoded {
+    pub content_type: &'static str,
+    pub bytes: Vec<u8>,
+}
+
+impl Encoded {
+    /// `v` as `application/json`.
+    pub fn json(v: &Value) -> ApiResult<Encoded> {
+        Ok(Encoded {
+            content_type: "application/json",
+            bytes: serde_json::to_vec(v).map_err(|e| ApiError::Internal(e.to_string()))?,
+        })
+    }
+}
+
+impl axum::response::IntoResponse for Encoded {
+    fn into_response(self) -> axum::response::Response {
+        (
+            [(axum::http::header::CONTENT_TYPE, self.content_type)],
+            self.bytes,
+        )
+            .into_response()
+    }
+}
+
 /// The space of a `?format=` request (the only query parameter allowed) and
 /// the checked format: `json` or one of `formats`.
 pub async fn space_in_format<'q>(

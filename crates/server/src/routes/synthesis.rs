@@ -3,9 +3,7 @@
 use std::collections::HashMap;
 
 use axum::extract::{Path, Query, State};
-use axum::http::header;
 use axum::response::{IntoResponse, Response};
-use axum::Json;
 use morphspace_core::{Kind, Shape};
 use serde::Deserialize;
 use serde_json::json;
@@ -14,7 +12,7 @@ use crate::app::{compute, ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{json::encode, obj, png, svg};
 use crate::error::{ApiError, ApiResult};
-use crate::routes::space_in_format;
+use crate::routes::{space_in_format, Encoded};
 
 /// Body: exactly one of `weights` (n) or `coordinates` (n - 1).
 #[derive(Debug, Deserialize)]
@@ -59,39 +57,40 @@ pub async fn synthesize(
         }
     };
     let cost = space.base_count() * space.shape().len();
-    let s = space.clone();
-    let w = weights.clone();
-    let synth = compute(cost, move || s.synthesize(&w)).await??;
-    if synth.morph_calls > 0 {
-        state.metrics.morphs("synthesis", synth.morph_calls);
-    }
-    let shape = space.shape();
-    Ok(match format {
-        "png" => {
-            let bytes = png::encode(shape, &synth.values).map_err(ApiError::Internal)?;
-            ([(header::CONTENT_TYPE, "image/png")], bytes).into_response()
-        }
-        "obj" => {
-            let Shape::Mesh { dim, faces, .. } = shape else {
-                unreachable!("checked above")
-            };
-            (
-                [(header::CONTENT_TYPE, "model/obj")],
-                obj::write(*dim, &synth.values, faces),
-            )
-                .into_response()
-        }
-        "svg" => (
-            [(header::CONTENT_TYPE, "image/svg+xml")],
-            svg::polygon(&synth.values),
-        )
-            .into_response(),
-        _ => Json(json!({
-            "object": encode(shape, &synth.values),
-            "coordinates": weights[1..],
-            "weights": weights,
-            "morph_calls": synth.morph_calls,
-        }))
-        .into_response(),
+    let format = format.to_owned();
+    let (morph_calls, body) = compute(cost, move || -> ApiResult<_> {
+        let synth = space.synthesize(&weights)?;
+        let shape = space.shape();
+        let body = match format.as_str() {
+            "png" => Encoded {
+                content_type: "image/png",
+                bytes: png::encode(shape, &synth.values).map_err(ApiError::Internal)?,
+            },
+            "obj" => {
+                let Shape::Mesh { dim, faces, .. } = shape else {
+                    unreachable!("checked by space_in_format")
+                };
+                Encoded {
+                    content_type: "model/obj",
+                    bytes: obj::write(*dim, &synth.values, faces).into_bytes(),
+                }
+            }
+            "svg" => Encoded {
+                content_type: "image/svg+xml",
+                bytes: svg::polygon(&synth.values).into_bytes(),
+            },
+            _ => Encoded::json(&json!({
+                "object": encode(shape, &synth.values),
+                "coordinates": weights[1..],
+                "weights": weights,
+                "morph_calls": synth.morph_calls,
+            }))?,
+        };
+        Ok((synth.morph_calls, body))
     })
+    .await??;
+    if morph_calls > 0 {
+        state.metrics.morphs("synthesis", morph_calls);
+    }
+    Ok(body.into_response())
 }
