@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex, RwLock};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use axum::extract::rejection::JsonRejection;
@@ -16,6 +16,7 @@ use morphspace_core::{Kind, Object, Space};
 use tokio::sync::Notify;
 
 use crate::codec::json::shape_from_json;
+use crate::compute::Cost;
 use crate::config::Config;
 use crate::error::{ApiError, ApiResult};
 use crate::routes;
@@ -33,7 +34,8 @@ pub struct LoadedSpace {
 pub struct AppState {
     pub store: Store,
     pub config: Config,
-    spaces: RwLock<HashMap<String, Arc<LoadedSpace>>>,
+    /// Loaded spaces, bounded by `--cache-bytes`.
+    pub spaces: crate::cache::SpaceCache,
     /// Wakes idle workers when a job is enqueued.
     pub wake: Notify,
     /// Cancel flags of running jobs, by job id.
@@ -46,6 +48,8 @@ pub struct AppState {
     pub keys: crate::auth::Keys,
     /// The per-tenant rate limit, if one is set.
     pub rate_limit: Option<crate::limits::RateLimit>,
+    /// The bounded pool of request-time computations.
+    pub compute: crate::compute::ComputePool,
 }
 
 impl AppState {
@@ -53,13 +57,18 @@ impl AppState {
     pub fn new(store: Store, config: Config) -> Self {
         AppState {
             store,
-            spaces: RwLock::new(HashMap::new()),
+            spaces: crate::cache::SpaceCache::new(config.cache_bytes),
             wake: Notify::new(),
             running: Mutex::new(HashMap::new()),
             instance: uuid::Uuid::new_v4().to_string(),
             metrics: Default::default(),
             keys: crate::auth::Keys::parse(config.api_keys.as_deref()),
             rate_limit: crate::limits::RateLimit::new(config.rate_limit, config.burst()),
+            compute: crate::compute::ComputePool::new(
+                config.compute_thread_count(),
+                config.compute_queue,
+                config.max_inflight_bytes,
+            ),
             config,
         }
     }
@@ -67,20 +76,25 @@ impl AppState {
     /// A space by id: from the cache, or loaded from the store with its
     /// stored precomputation (Gram matrix, M), so nothing is recomputed.
     pub async fn space(&self, id: &str) -> ApiResult<Arc<LoadedSpace>> {
-        if let Some(s) = self.spaces.read().expect("space cache lock").get(id) {
-            return Ok(s.clone());
+        if let Some(s) = self.spaces.get(id) {
+            return Ok(s);
         }
         let row = self
             .store
             .space(id)
             .await?
             .ok_or_else(|| ApiError::not_found("space", id))?;
+        let size = (row.base_count * row.object_size).max(0) as usize;
         let bases = self.store.bases(id).await?;
-        let loaded = Arc::new(build_loaded(row, bases)?);
-        self.spaces
-            .write()
-            .expect("space cache lock")
-            .insert(id.to_string(), loaded.clone());
+        // Rebuilding the space (an `arap` factorisation, a triangulation) is
+        // CPU work: it runs in the pool like any other.
+        let cost = Cost::new(size * 8, size * 8);
+        let loaded = Arc::new(
+            self.compute
+                .run(cost, move |_| build_loaded(row, bases))
+                .await??,
+        );
+        self.spaces.insert(loaded.clone());
         Ok(loaded)
     }
 
@@ -100,16 +114,13 @@ impl AppState {
     /// Caches a space just created.
     pub fn cache_space(&self, loaded: LoadedSpace) -> Arc<LoadedSpace> {
         let loaded = Arc::new(loaded);
-        self.spaces
-            .write()
-            .expect("space cache lock")
-            .insert(loaded.row.id.clone(), loaded.clone());
+        self.spaces.insert(loaded.clone());
         loaded
     }
 
     /// Drops a space from the cache.
     pub fn forget_space(&self, id: &str) {
-        self.spaces.write().expect("space cache lock").remove(id);
+        self.spaces.remove(id);
     }
 
     /// Flags a running job to stop.
@@ -117,6 +128,22 @@ impl AppState {
         if let Some(f) = self.running.lock().expect("running lock").get(job_id) {
             f.store(true, Ordering::Relaxed);
         }
+    }
+}
+
+impl LoadedSpace {
+    /// Bytes it holds in memory: bases, Gram matrix and M.
+    pub fn bytes(&self) -> usize {
+        let f = std::mem::size_of::<f64>();
+        let n = self.space.base_count();
+        self.space
+            .bases()
+            .iter()
+            .map(|b| b.len() * f)
+            .sum::<usize>()
+            + self.row.gram.as_ref().map_or(0, Vec::len)
+            + self.row.projection.as_ref().map_or(0, Vec::len)
+            + n * n * f
     }
 }
 
@@ -247,18 +274,51 @@ async fn log_request(req: Request, next: Next) -> Response {
 }
 
 /// `Json<T>` whose rejections are problem+json: 400 malformed, 415 wrong
-/// content type, 413 too large, 422 wrong shape (naming the path).
+/// content type, 413 too large, 422 wrong shape (naming the path). The body
+/// is read on the runtime but parsed in the compute pool: parsing 64 MiB of
+/// JSON is hundreds of milliseconds of CPU that would stall every other
+/// request on that runtime thread.
 pub struct ApiJson<T>(pub T);
 
-impl<S, T> FromRequest<S> for ApiJson<T>
+/// Bytes of working memory a JSON body of `len` bytes may take to parse:
+/// numbers in a `serde_json::Value` tree take about 20 times their text.
+pub fn json_parse_bytes(len: usize) -> usize {
+    len.saturating_mul(20)
+}
+
+impl<T> FromRequest<Arc<AppState>> for ApiJson<T>
 where
-    axum::Json<T>: FromRequest<S, Rejection = JsonRejection>,
-    S: Send + Sync,
+    T: serde::de::DeserializeOwned + Send + 'static,
 {
     type Rejection = ApiError;
 
-    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        match axum::Json::<T>::from_request(req, state).await {
+    async fn from_request(req: Request, state: &Arc<AppState>) -> Result<Self, Self::Rejection> {
+        if !is_json(req.headers()) {
+            return Err(ApiError::client(
+                StatusCode::UNSUPPORTED_MEDIA_TYPE,
+                "unsupported_media_type",
+                "send the body as `Content-Type: application/json`",
+            ));
+        }
+        let bytes = axum::body::Bytes::from_request(req, state)
+            .await
+            .map_err(|rej| {
+                if rej.status() == StatusCode::PAYLOAD_TOO_LARGE {
+                    ApiError::client(
+                        StatusCode::PAYLOAD_TOO_LARGE,
+                        "payload_too_large",
+                        "the body exceeds the configured size limit (see --max-body)",
+                    )
+                } else {
+                    ApiError::client(StatusCode::BAD_REQUEST, "bad_request", rej.body_text())
+                }
+            })?;
+        let cost = Cost::new(bytes.len() * 8, json_parse_bytes(bytes.len()));
+        let parsed = state
+            .compute
+            .run(cost, move |_| axum::Json::<T>::from_bytes(&bytes))
+            .await?;
+        match parsed {
             Ok(axum::Json(v)) => Ok(ApiJson(v)),
             Err(rej) => Err(match rej {
                 JsonRejection::JsonDataError(e) => ApiError::client(
@@ -272,16 +332,6 @@ where
                 JsonRejection::JsonSyntaxError(e) => {
                     ApiError::client(StatusCode::BAD_REQUEST, "malformed_json", e.body_text())
                 }
-                JsonRejection::MissingJsonContentType(_) => ApiError::client(
-                    StatusCode::UNSUPPORTED_MEDIA_TYPE,
-                    "unsupported_media_type",
-                    "send the body as `Content-Type: application/json`",
-                ),
-                other if other.status() == StatusCode::PAYLOAD_TOO_LARGE => ApiError::client(
-                    StatusCode::PAYLOAD_TOO_LARGE,
-                    "payload_too_large",
-                    "the body exceeds the configured size limit (see --max-body)".to_string(),
-                ),
                 other => {
                     ApiError::client(StatusCode::BAD_REQUEST, "bad_request", other.body_text())
                 }
@@ -290,21 +340,23 @@ where
     }
 }
 
+/// `application/json` or any `application/*+json`, as axum's `Json` accepts.
+fn is_json(headers: &axum::http::HeaderMap) -> bool {
+    let Some(ct) = headers
+        .get(axum::http::header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+    else {
+        return false;
+    };
+    let essence = ct
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
+    essence == "application/json"
+        || (essence.starts_with("application/") && essence.ends_with("+json"))
+}
+
 /// State extractor alias for handlers.
 pub type AppS = State<Arc<AppState>>;
-
-/// Runs CPU work off the async runtime unless it is small enough that a
-/// thread hand-off would cost more than the work (about 64k scalar ops).
-pub async fn compute<T: Send + 'static>(
-    cost: usize,
-    f: impl FnOnce() -> T + Send + 'static,
-) -> ApiResult<T> {
-    const INLINE_MAX: usize = 1 << 16;
-    if cost <= INLINE_MAX {
-        Ok(f())
-    } else {
-        tokio::task::spawn_blocking(f)
-            .await
-            .map_err(|e| ApiError::Internal(format!("computation panicked: {e}")))
-    }
-}

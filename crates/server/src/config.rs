@@ -99,6 +99,48 @@ pub struct Config {
     /// `space_quota_exceeded`.
     #[arg(long, env = "MORPHSPACE_MAX_SPACES", default_value_t = 10_000)]
     pub max_spaces: i64,
+    /// Values (f64 numbers) one object may hold; a PNG is checked against it
+    /// from its header, before its pixels are decoded. Beyond: 413.
+    #[arg(long, env = "MORPHSPACE_MAX_OBJECT_VALUES", default_value_t = 1 << 25)]
+    pub max_object_values: usize,
+    /// Values all bases of one space may hold together. Beyond: 413.
+    #[arg(long, env = "MORPHSPACE_MAX_SPACE_VALUES", default_value_t = 1 << 27)]
+    pub max_space_values: usize,
+    /// Bytes of bases and precomputation the in-memory space cache keeps;
+    /// the least recently used spaces beyond it are dropped (and reloaded
+    /// from the database when asked for).
+    #[arg(long, env = "MORPHSPACE_CACHE_BYTES", default_value_t = 4 << 30)]
+    pub cache_bytes: usize,
+    /// Request-time computations run at once (default: the number of cores).
+    #[arg(long, env = "MORPHSPACE_COMPUTE_THREADS")]
+    pub compute_threads: Option<usize>,
+    /// Computations that may wait for a thread; beyond, 503 `compute_busy`.
+    #[arg(long, env = "MORPHSPACE_COMPUTE_QUEUE", default_value_t = 64)]
+    pub compute_queue: usize,
+    /// Estimated working memory, in bytes, of all request-time computations
+    /// at once; a request waits for its share, and one larger than all of it
+    /// is refused 413.
+    #[arg(long, env = "MORPHSPACE_MAX_INFLIGHT_BYTES", default_value_t = 8 << 30)]
+    pub max_inflight_bytes: usize,
+    /// Longest `max_seconds` an analysis may ask for; beyond, 422.
+    #[arg(long, env = "MORPHSPACE_MAX_JOB_SECONDS", default_value_t = 3600.0)]
+    pub max_job_seconds: f64,
+    /// Seconds a connection may take to send a request's headers.
+    #[arg(long, env = "MORPHSPACE_HEADER_TIMEOUT", default_value_t = 10.0)]
+    pub header_timeout: f64,
+    /// Seconds a connection may sit with no request in flight and no bytes
+    /// moving before it is closed (keep-alive idle, or a client that stops
+    /// reading its response).
+    #[arg(long, env = "MORPHSPACE_IDLE_TIMEOUT", default_value_t = 60.0)]
+    pub idle_timeout: f64,
+    /// Open connections at most (default: the file-descriptor limit less a
+    /// reserve for the database and the pool); beyond, new ones are closed.
+    #[arg(long, env = "MORPHSPACE_MAX_CONNECTIONS")]
+    pub max_connections: Option<usize>,
+    /// Serve `/metrics` on this address instead of the API's (an operator
+    /// endpoint: it counts every tenant's jobs).
+    #[arg(long, env = "MORPHSPACE_METRICS_BIND")]
+    pub metrics_bind: Option<String>,
     /// Register the example spaces (polygons, images, a mesh family) if absent.
     #[arg(long, env = "MORPHSPACE_DEMO")]
     pub demo: bool,
@@ -131,6 +173,17 @@ impl Config {
             rate_limit: 0,
             rate_burst: 0,
             max_spaces: 10_000,
+            max_object_values: 1 << 25,
+            max_space_values: 1 << 27,
+            cache_bytes: 4 << 30,
+            compute_threads: None,
+            compute_queue: 64,
+            max_inflight_bytes: 8 << 30,
+            max_job_seconds: 3600.0,
+            header_timeout: 10.0,
+            idle_timeout: 60.0,
+            max_connections: None,
+            metrics_bind: None,
             demo: false,
             api_keys: None,
             log_format: LogFormat::Text,
@@ -144,6 +197,15 @@ impl Config {
         } else {
             self.rate_burst
         }
+    }
+
+    /// Request-time computations run at once.
+    pub fn compute_thread_count(&self) -> usize {
+        self.compute_threads.unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(2)
+        })
     }
 
     /// Workers to run, at least 0 (0 runs no jobs: an API-only process).

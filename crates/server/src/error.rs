@@ -84,6 +84,19 @@ impl ApiError {
         }
     }
 
+    /// 413 naming a field whose decoded size is beyond a configured bound.
+    pub fn too_large(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        let field = field.into();
+        let reason = reason.into();
+        ApiError::Client {
+            status: StatusCode::PAYLOAD_TOO_LARGE,
+            code: "too_many_values",
+            detail: format!("{field}: {reason}"),
+            field: Some(field),
+            retry_after: None,
+        }
+    }
+
     /// 404 for an unknown id.
     pub fn not_found(what: &str, id: &str) -> Self {
         ApiError::client(
@@ -207,6 +220,28 @@ impl IntoResponse for ApiError {
                 .insert(header::RETRY_AFTER, HeaderValue::from(secs));
         }
         resp
+    }
+}
+
+/// 422 `non_finite_result` naming the input that led there, when a
+/// computed object has a value that is not finite (or beyond the core's
+/// value bound): a 200 with `null` or `NaN` in it would be a silent lie.
+pub fn finite_result(values: &[f64], input: &str) -> ApiResult<()> {
+    match values
+        .iter()
+        .position(|x| !x.is_finite() || x.abs() > morphspace_core::object::MAX_ABS_VALUE)
+    {
+        None => Ok(()),
+        Some(i) => Err(ApiError::Client {
+            status: StatusCode::UNPROCESSABLE_ENTITY,
+            code: "non_finite_result",
+            detail: format!(
+                "{input}: the result is not finite (value {i} is {}); use smaller weights or t",
+                values[i]
+            ),
+            field: Some(input.to_string()),
+            retry_after: None,
+        }),
     }
 }
 

@@ -5,7 +5,9 @@
 
 pub mod app;
 pub mod auth;
+pub mod cache;
 pub mod codec;
+pub mod compute;
 pub mod config;
 pub mod demo;
 pub mod error;

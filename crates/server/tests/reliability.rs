@@ -308,6 +308,9 @@ async fn a_locked_database_answers_503_and_recovers() {
         !p["detail"].as_str().unwrap().contains("locked"),
         "the cause is logged, not shown"
     );
+    // Not ready: a write cannot take the database (it used to say ok here).
+    let r = client.get(format!("{url}/readyz")).send().await.unwrap();
+    assert_eq!(r.status(), 503);
     // Reads still work under the lock (WAL), and writes once it clears.
     assert_eq!(
         client
@@ -319,6 +322,8 @@ async fn a_locked_database_answers_503_and_recovers() {
         200
     );
     sqlx::query("ROLLBACK").execute(&mut other).await.unwrap();
+    let r = client.get(format!("{url}/readyz")).send().await.unwrap();
+    assert_eq!(r.status(), 200);
     let r = client
         .post(format!("{url}/v1/spaces"))
         .json(&body)

@@ -9,7 +9,27 @@ use serde_json::{json, Map, Value};
 use crate::error::{ApiError, ApiResult};
 
 /// Decodes one object of `kind` from its JSON form; `field` prefixes errors.
-pub fn decode(kind: Kind, v: &Value, field: &str) -> ApiResult<Object> {
+/// An object of more than `max_values` numbers is refused with 413 before
+/// anything is allocated for it: a PNG by its header, a PLY by its element
+/// counts, an OBJ as it is read.
+pub fn decode(kind: Kind, v: &Value, field: &str, max_values: usize) -> ApiResult<Object> {
+    let object = decode_unchecked(kind, v, field, max_values)?;
+    within(object.values().len(), max_values, field)?;
+    Ok(object)
+}
+
+/// 413 when `count` values are more than `max`.
+pub fn within(count: usize, max: usize, field: &str) -> ApiResult<()> {
+    if count > max {
+        return Err(ApiError::too_large(
+            field,
+            format!("{count} values, more than the {max} an object may hold (--max-object-values)"),
+        ));
+    }
+    Ok(())
+}
+
+fn decode_unchecked(kind: Kind, v: &Value, field: &str, max_values: usize) -> ApiResult<Object> {
     let obj = v.as_object().ok_or_else(|| {
         ApiError::invalid(field, format!("expected a {kind} object (a JSON object)"))
     })?;
@@ -29,6 +49,9 @@ pub fn decode(kind: Kind, v: &Value, field: &str) -> ApiResult<Object> {
                 let bytes = base64::engine::general_purpose::STANDARD
                     .decode(b64.trim())
                     .map_err(|e| ApiError::invalid(at("png"), format!("not valid base64: {e}")))?;
+                let values = super::png::header_values(&bytes)
+                    .map_err(|r| ApiError::invalid(at("png"), r))?;
+                within(values, max_values, &at("png"))?;
                 return super::png::decode(&bytes).map_err(|r| ApiError::invalid(at("png"), r));
             }
             only(obj, &["width", "height", "channels", "pixels"], field)?;
@@ -56,8 +79,12 @@ pub fn decode(kind: Kind, v: &Value, field: &str) -> ApiResult<Object> {
                 let text = text
                     .as_str()
                     .ok_or_else(|| ApiError::invalid(at("obj"), "expected OBJ text"))?;
-                let (coords, faces) =
-                    super::obj::parse(text).map_err(|r| ApiError::invalid(at("obj"), r))?;
+                let (coords, faces) = super::obj::parse(text, max_values).map_err(|r| match r {
+                    super::DecodeError::TooLarge(n) => within(n, max_values, &at("obj"))
+                        .err()
+                        .unwrap_or_else(|| ApiError::invalid(at("obj"), "too large")),
+                    super::DecodeError::Invalid(r) => ApiError::invalid(at("obj"), r),
+                })?;
                 return Object::mesh(3, coords, faces.into()).map_err(core);
             }
             if let Some(text) = obj.get("ply") {
@@ -79,7 +106,12 @@ pub fn decode(kind: Kind, v: &Value, field: &str) -> ApiResult<Object> {
                         })?
                 };
                 let (coords, faces) =
-                    super::ply::parse(&bytes).map_err(|r| ApiError::invalid(at("ply"), r))?;
+                    super::ply::parse(&bytes, max_values).map_err(|r| match r {
+                        super::DecodeError::TooLarge(n) => within(n, max_values, &at("ply"))
+                            .err()
+                            .unwrap_or_else(|| ApiError::invalid(at("ply"), "too large")),
+                        super::DecodeError::Invalid(r) => ApiError::invalid(at("ply"), r),
+                    })?;
                 return Object::mesh(3, coords, faces.into()).map_err(core);
             }
             only(obj, &["vertices", "faces"], field)?;

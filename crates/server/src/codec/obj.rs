@@ -4,9 +4,13 @@
 //! model (in order of first use by a face), while a space needs the file's
 //! vertex order, which is the correspondence between bases.
 
+use super::DecodeError;
+
 /// Reads `v x y z` and `f a b c ...` lines (indices may be `a/b/c`, negative
 /// means relative); polygons are fanned into triangles. Other lines are ignored.
-pub fn parse(text: &str) -> Result<(Vec<f64>, Vec<[u32; 3]>), String> {
+/// More than `max_values` coordinates, or more triangles than that, is
+/// `TooLarge`, found before they are kept.
+pub fn parse(text: &str, max_values: usize) -> Result<(Vec<f64>, Vec<[u32; 3]>), DecodeError> {
     let mut coords = Vec::new();
     let mut faces = Vec::new();
     for (ln, line) in text.lines().enumerate() {
@@ -21,7 +25,10 @@ pub fn parse(text: &str) -> Result<(Vec<f64>, Vec<[u32; 3]>), String> {
                     })
                     .collect::<Result<_, _>>()?;
                 if xyz.len() != 3 {
-                    return Err(format!("line {}: a vertex needs 3 coordinates", ln + 1));
+                    return Err(format!("line {}: a vertex needs 3 coordinates", ln + 1).into());
+                }
+                if coords.len() + 3 > max_values {
+                    return Err(DecodeError::TooLarge(coords.len() + 3));
                 }
                 coords.extend(xyz);
             }
@@ -44,7 +51,10 @@ pub fn parse(text: &str) -> Result<(Vec<f64>, Vec<[u32; 3]>), String> {
                     })
                     .collect::<Result<_, _>>()?;
                 if idx.len() < 3 {
-                    return Err(format!("line {}: a face needs at least 3 vertices", ln + 1));
+                    return Err(format!("line {}: a face needs at least 3 vertices", ln + 1).into());
+                }
+                if faces.len() + idx.len() > max_values {
+                    return Err(DecodeError::TooLarge(faces.len() + idx.len()));
                 }
                 for k in 1..idx.len() - 1 {
                     faces.push([idx[0], idx[k], idx[k + 1]]);
@@ -79,16 +89,19 @@ mod tests {
     #[test]
     fn round_trip_keeps_order_and_fans_quads() {
         let text = "# quad\nv 0 0 0\nv 1 0 0\nv 1 1 0.5\nv 0 1 0\nf 1/1/1 2/2/2 3/3/3 -1\n";
-        let (c, f) = parse(text).unwrap();
+        let (c, f) = parse(text, usize::MAX).unwrap();
         assert_eq!(
             c,
             vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.5, 0.0, 1.0, 0.0]
         );
         assert_eq!(f, vec![[0, 1, 2], [0, 2, 3]]);
-        let again = parse(&write(3, &c, &f)).unwrap();
+        let again = parse(&write(3, &c, &f), usize::MAX).unwrap();
         assert_eq!(again, (c, f));
-        assert!(parse("v 0 0 0\nf 1 2 3\n")
-            .unwrap_err()
-            .contains("refers to no vertex"));
+        assert!(matches!(
+            parse("v 0 0 0\nf 1 2 3\n", usize::MAX),
+            Err(DecodeError::Invalid(r)) if r.contains("refers to no vertex")
+        ));
+        // 4 vertices are 12 values: one fewer allowed refuses the fourth.
+        assert_eq!(parse(text, 11), Err(DecodeError::TooLarge(12)));
     }
 }

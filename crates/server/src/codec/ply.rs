@@ -1,7 +1,9 @@
 //! PLY meshes (ASCII or binary) through ply-rs-bw: vertex x, y, z and faces.
 
-use ply_rs_bw::parser::Parser;
-use ply_rs_bw::ply::{DefaultElement, Property};
+use ply_rs_bw::parser::{Parser, Reader};
+use ply_rs_bw::ply::{Property, PropertyAccess, PropertyAccessResult};
+
+use super::DecodeError;
 
 fn scalar(p: &Property) -> Option<f64> {
     Some(match p {
@@ -17,55 +19,148 @@ fn scalar(p: &Property) -> Option<f64> {
     })
 }
 
-fn indices(p: &Property) -> Option<Vec<i64>> {
+fn indices(p: Property) -> Option<Vec<i64>> {
     Some(match p {
-        Property::ListChar(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListUChar(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListShort(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListUShort(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListInt(v) => v.iter().map(|&x| x as i64).collect(),
-        Property::ListUInt(v) => v.iter().map(|&x| x as i64).collect(),
+        Property::ListChar(v) => v.into_iter().map(|x| x as i64).collect(),
+        Property::ListUChar(v) => v.into_iter().map(|x| x as i64).collect(),
+        Property::ListShort(v) => v.into_iter().map(|x| x as i64).collect(),
+        Property::ListUShort(v) => v.into_iter().map(|x| x as i64).collect(),
+        Property::ListInt(v) => v.into_iter().map(|x| x as i64).collect(),
+        Property::ListUInt(v) => v.into_iter().map(|x| x as i64).collect(),
         _ => return None,
     })
 }
 
-/// Reads positions (3-D) and triangles (polygons fanned) from PLY bytes,
-/// keeping the file's vertex order.
-pub fn parse(bytes: &[u8]) -> Result<(Vec<f64>, Vec<[u32; 3]>), String> {
-    let ply = Parser::<DefaultElement>::new()
-        .read_ply(&mut std::io::Cursor::new(bytes))
-        .map_err(|e| format!("not a readable PLY file: {e}"))?;
-    let verts = ply.payload.get("vertex").ok_or("no `vertex` element")?;
-    let mut coords = Vec::with_capacity(verts.len() * 3);
-    for (i, v) in verts.iter().enumerate() {
-        for k in ["x", "y", "z"] {
-            let x = v
-                .get(k)
-                .and_then(scalar)
-                .ok_or_else(|| format!("vertex {i} has no numeric `{k}`"))?;
-            coords.push(x);
+/// A vertex as read: x, y, z and which of them were present. Kept compact
+/// (32 bytes) rather than ply-rs's map per element, which cost a 64 MB
+/// binary PLY 1.5 GB of memory.
+#[derive(Default)]
+struct Vertex {
+    xyz: [f64; 3],
+    seen: u8,
+}
+
+impl PropertyAccess for Vertex {
+    fn new() -> Self {
+        Vertex::default()
+    }
+    fn set_property(&mut self, name: &str, p: Property) -> PropertyAccessResult {
+        let k = match name {
+            "x" => 0,
+            "y" => 1,
+            "z" => 2,
+            _ => return PropertyAccessResult::Ignored,
+        };
+        match scalar(&p) {
+            Some(x) => {
+                self.xyz[k] = x;
+                self.seen |= 1 << k;
+                PropertyAccessResult::Set
+            }
+            None => PropertyAccessResult::Ignored,
         }
     }
-    let n = verts.len() as i64;
-    let mut faces = Vec::new();
-    for (i, f) in ply
-        .payload
-        .get("face")
-        .map(Vec::as_slice)
-        .unwrap_or(&[])
-        .iter()
-        .enumerate()
-    {
-        let idx = f
-            .get("vertex_indices")
-            .or_else(|| f.get("vertex_index"))
-            .and_then(indices)
-            .ok_or_else(|| format!("face {i} has no `vertex_indices` list"))?;
-        if idx.len() < 3 || idx.iter().any(|&x| x < 0 || x >= n) {
-            return Err(format!("face {i} needs at least 3 indices below {n}"));
+}
+
+/// A face as read: its vertex indices.
+#[derive(Default)]
+struct Face(Option<Vec<i64>>);
+
+impl PropertyAccess for Face {
+    fn new() -> Self {
+        Face::default()
+    }
+    fn set_property(&mut self, name: &str, p: Property) -> PropertyAccessResult {
+        if name == "vertex_indices" || name == "vertex_index" {
+            self.0 = indices(p);
         }
-        for k in 1..idx.len() - 1 {
-            faces.push([idx[0] as u32, idx[k] as u32, idx[k + 1] as u32]);
+        PropertyAccessResult::Ignored
+    }
+}
+
+/// Any other element: read past, kept as nothing.
+struct Skip;
+
+impl PropertyAccess for Skip {
+    fn new() -> Self {
+        Skip
+    }
+}
+
+/// Reads positions (3-D) and triangles (polygons fanned) from PLY bytes,
+/// keeping the file's vertex order. The header's element counts are checked
+/// first: more than `max_values` coordinates or triangles is `TooLarge`,
+/// and a count the bytes cannot hold (each element takes at least one) is
+/// invalid, so a header cannot make us allocate for data that is not there.
+pub fn parse(bytes: &[u8], max_values: usize) -> Result<(Vec<f64>, Vec<[u32; 3]>), DecodeError> {
+    let bad = |e: ply_rs_bw::parser::ParseError| {
+        DecodeError::Invalid(format!("not a readable PLY file: {e}"))
+    };
+    let mut reader = Reader::new(std::io::Cursor::new(bytes));
+    let header = Parser::<Skip>::new()
+        .read_header(&mut reader)
+        .map_err(bad)?;
+    for el in header.elements.values() {
+        if el.count > bytes.len() {
+            return Err(format!(
+                "the header declares {} `{}` elements, more than its {} bytes can hold",
+                el.count,
+                el.name,
+                bytes.len()
+            )
+            .into());
+        }
+    }
+    let vertex_count = header
+        .elements
+        .get("vertex")
+        .ok_or("no `vertex` element")?
+        .count;
+    if vertex_count.saturating_mul(3) > max_values {
+        return Err(DecodeError::TooLarge(vertex_count.saturating_mul(3)));
+    }
+    let mut coords = Vec::new();
+    let mut faces = Vec::new();
+    for el in header.elements.values() {
+        match el.name.as_str() {
+            "vertex" => {
+                let verts = Parser::<Vertex>::new()
+                    .read_payload_for_element(&mut reader, el, &header)
+                    .map_err(bad)?;
+                coords.reserve_exact(verts.len() * 3);
+                for (i, v) in verts.iter().enumerate() {
+                    if let Some(k) = (0..3).find(|k| v.seen & (1 << k) == 0) {
+                        return Err(
+                            format!("vertex {i} has no numeric `{}`", ["x", "y", "z"][k]).into(),
+                        );
+                    }
+                    coords.extend_from_slice(&v.xyz);
+                }
+            }
+            "face" => {
+                let fs = Parser::<Face>::new()
+                    .read_payload_for_element(&mut reader, el, &header)
+                    .map_err(bad)?;
+                let n = vertex_count as i64;
+                for (i, f) in fs.into_iter().enumerate() {
+                    let idx =
+                        f.0.ok_or_else(|| format!("face {i} has no `vertex_indices` list"))?;
+                    if idx.len() < 3 || idx.iter().any(|&x| x < 0 || x >= n) {
+                        return Err(format!("face {i} needs at least 3 indices below {n}").into());
+                    }
+                    if faces.len() + idx.len() > max_values {
+                        return Err(DecodeError::TooLarge(faces.len() + idx.len()));
+                    }
+                    for k in 1..idx.len() - 1 {
+                        faces.push([idx[0] as u32, idx[k] as u32, idx[k + 1] as u32]);
+                    }
+                }
+            }
+            _ => {
+                Parser::<Skip>::new()
+                    .read_payload_for_element(&mut reader, el, &header)
+                    .map_err(bad)?;
+            }
         }
     }
     Ok((coords, faces))
@@ -76,10 +171,19 @@ mod tests {
     #[test]
     fn reads_ascii_with_a_quad() {
         let text = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0.25\n0 1 0\n4 0 1 2 3\n";
-        let (c, f) = super::parse(text.as_bytes()).unwrap();
+        let (c, f) = super::parse(text.as_bytes(), usize::MAX).unwrap();
         assert_eq!(c.len(), 12);
         assert_eq!(c[8], 0.25);
         assert_eq!(f, vec![[0, 1, 2], [0, 2, 3]]);
-        assert!(super::parse(b"ply\nformat ascii 1.0\nend_header\n").is_err());
+        assert!(super::parse(b"ply\nformat ascii 1.0\nend_header\n", usize::MAX).is_err());
+        assert_eq!(
+            super::parse(text.as_bytes(), 11),
+            Err(super::DecodeError::TooLarge(12))
+        );
+        let lying = text.replace("element vertex 4", "element vertex 4000000000");
+        assert!(matches!(
+            super::parse(lying.as_bytes(), usize::MAX),
+            Err(super::DecodeError::Invalid(_))
+        ));
     }
 }

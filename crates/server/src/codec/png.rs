@@ -21,6 +21,28 @@ pub fn decode(bytes: &[u8]) -> Result<Object, String> {
     Object::image(w, h, channels, pixels).map_err(|e| e.to_string())
 }
 
+/// The values a PNG decodes to (width x height x channels, as [`decode`]
+/// makes them), read from its IHDR chunk alone: a 166 KB file can declare
+/// 16000 x 16000 pixels, and this is what is checked against the bounds
+/// before a byte of pixels is allocated.
+pub fn header_values(bytes: &[u8]) -> Result<usize, String> {
+    const SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
+    if bytes.len() < 26 || &bytes[..8] != SIGNATURE || &bytes[12..16] != b"IHDR" {
+        return Err("not a PNG image: no PNG signature and IHDR chunk".into());
+    }
+    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().expect("4 bytes")) as usize;
+    let (w, h) = (be(16), be(20));
+    // Colour type: 0 grey, 2 RGB, 3 palette (RGB, or RGBA with tRNS), 4 grey
+    // and alpha, 6 RGBA; decode() keeps grey as 1 channel, alpha as 4.
+    let channels = match bytes[25] {
+        0 => 1,
+        2 => 3,
+        3 | 4 | 6 => 4,
+        c => return Err(format!("not a PNG image: colour type {c}")),
+    };
+    Ok(w.saturating_mul(h).saturating_mul(channels))
+}
+
 /// Width, height and channels of an image shape.
 fn dims(shape: &Shape) -> Result<(u32, u32, usize), String> {
     match shape {

@@ -11,6 +11,7 @@ use serde_json::Value;
 use crate::app::{ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::json::decode;
+use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult};
 use crate::routes::jobs::job_json;
 
@@ -33,10 +34,18 @@ pub async fn submit(
 ) -> ApiResult<Response> {
     let loaded = state.tenant_space(&id, &tenant).await?;
     let space = &loaded.space;
-    let object = decode(space.shape().kind(), &body.object, "object")?;
-    space
-        .check_object(&object)
-        .map_err(|e| ApiError::from(e.within("object")))?;
+    let max = state.config.max_object_values;
+    let size = space.shape().len();
+    let (kind, s, target) = (space.shape().kind(), space.clone(), body.object);
+    let object = state
+        .compute
+        .run(Cost::new(size * 8, size * 16), move |_| -> ApiResult<_> {
+            let object = decode(kind, &target, "object", max)?;
+            s.check_object(&object)
+                .map_err(|e| ApiError::from(e.within("object")))?;
+            Ok(object)
+        })
+        .await??;
     let name = body.method.as_deref().unwrap_or("auto");
     let method = Method::parse(name).ok_or_else(|| {
         ApiError::invalid(

@@ -12,10 +12,11 @@ use morphspace_core::{Kind, Shape, Space};
 use serde::Deserialize;
 use serde_json::json;
 
-use crate::app::{compute, ApiJson, AppS};
+use crate::app::{ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{gltf, json::encode, png, svg};
-use crate::error::{ApiError, ApiResult};
+use crate::compute::Cost;
+use crate::error::{finite_result, ApiError, ApiResult};
 use crate::routes::{space_in_format, Encoded};
 
 /// Most frames one request may ask for.
@@ -68,6 +69,14 @@ fn curve(space: &Space, body: &AnimateBody) -> ApiResult<(Curve, Vec<Vec<f64>>)>
             }
             other => other.into(),
         };
+        if let Some(w) = k.weights.as_ref().or(k.coordinates.as_ref()) {
+            let which = if k.weights.is_some() {
+                "weights"
+            } else {
+                "coordinates"
+            };
+            crate::routes::synthesis::bounded(w, &format!("keyframes[{i}].{which}"))?;
+        }
         let (coords, weights) = match (&k.weights, &k.coordinates) {
             (Some(w), None) => (space.coordinates_from_weights(w).map_err(at)?, w.clone()),
             (None, Some(c)) => (c.clone(), space.weights_from_coordinates(c).map_err(at)?),
@@ -184,8 +193,12 @@ pub async fn animate(
     let count = frame_count(&curve, &body, space.shape().len())?;
     let cost = count * space.base_count() * space.shape().len();
     let format = format.to_owned();
-    let (morph_calls, body) = compute(cost, move || -> ApiResult<_> {
+    let bytes = count * space.shape().len() * 8 * 2;
+    let (morph_calls, body) = state.compute.run(Cost::new(cost, bytes), move |_| -> ApiResult<_> {
         let frames = render(&space, &curve, &key_weights, count)?;
+        for f in &frames.values {
+            finite_result(f, "keyframes")?;
+        }
         let shape = space.shape();
         let body = match format.as_str() {
             "png" => Encoded {
@@ -312,11 +325,13 @@ pub async fn export(
     }
     let (dim, faces) = (*dim, faces.clone());
     let cost = space.base_count() * space.shape().len();
-    let bytes = compute(cost, move || {
-        let mesh = basis_mesh(&space, dim, &faces, vec![0.0; space.dimension()]);
-        gltf::write(&mesh, None)
-    })
-    .await?;
+    let bytes = state
+        .compute
+        .run(Cost::new(cost, cost * 8), move |_| {
+            let mesh = basis_mesh(&space, dim, &faces, vec![0.0; space.dimension()]);
+            gltf::write(&mesh, None)
+        })
+        .await?;
     Ok(Encoded {
         content_type: GLB,
         bytes,

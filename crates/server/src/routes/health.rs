@@ -18,9 +18,15 @@ pub async fn healthz() -> Json<serde_json::Value> {
     Json(json!({ "status": "ok" }))
 }
 
-/// `GET /readyz`: readiness, the database answers.
+/// `GET /readyz`: readiness, a write can take the database within a second
+/// (a database that reads but cannot be written, because its write lock is
+/// held or its disk is full, is not ready: every registration and job would
+/// fail).
 pub async fn readyz(State(state): AppS) -> ApiResult<Json<serde_json::Value>> {
-    sqlx::query("SELECT 1").execute(state.store.pool()).await?;
+    state
+        .store
+        .can_write(std::time::Duration::from_secs(1))
+        .await?;
     Ok(Json(json!({ "status": "ok" })))
 }
 

@@ -1,14 +1,22 @@
 //! `POST /v1/morph`: one two-object morph m(A, B, t).
 
 use axum::extract::State;
-use axum::Json;
 use morphspace_core::Kind;
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::app::{compute, ApiJson, AppS};
+use axum::response::{IntoResponse, Response};
+
+use crate::app::{ApiJson, AppS};
 use crate::codec::json::{decode, encode};
-use crate::error::{ApiError, ApiResult};
+use crate::compute::Cost;
+use crate::error::{finite_result, ApiError, ApiResult};
+use crate::routes::Encoded;
+
+/// Largest |t| accepted: a morph parameter a million times past its bases
+/// is already far beyond any use, and bounding it keeps results finite for
+/// objects within the core's value bound.
+pub const MAX_T: f64 = 1e6;
 
 /// Body of `POST /v1/morph`.
 #[derive(Debug, Deserialize)]
@@ -22,10 +30,7 @@ pub struct MorphBody {
 }
 
 /// Handler.
-pub async fn morph(
-    State(_state): AppS,
-    ApiJson(body): ApiJson<MorphBody>,
-) -> ApiResult<Json<Value>> {
+pub async fn morph(State(state): AppS, ApiJson(body): ApiJson<MorphBody>) -> ApiResult<Response> {
     let kind = Kind::parse(&body.kind)
         .ok_or_else(|| ApiError::invalid("kind", format!("unknown kind `{}`", body.kind)))?;
     let name = body.morph.unwrap_or_else(|| "linear".into());
@@ -38,22 +43,32 @@ pub async fn morph(
             ),
         )
     })?;
-    if !body.t.is_finite() {
-        return Err(ApiError::invalid("t", "must be a finite number"));
+    if !body.t.is_finite() || body.t.abs() > MAX_T {
+        return Err(ApiError::invalid(
+            "t",
+            format!("must be a finite number in [-{MAX_T:e}, {MAX_T:e}]"),
+        ));
     }
-    let a = decode(kind, &body.a, "a")?;
-    let b = decode(kind, &body.b, "b")?;
-    if let Some((field, reason)) = a.shape().mismatch(b.shape()) {
-        return Err(ApiError::invalid(format!("b.{field}"), reason));
-    }
-    morph
-        .supports(a.shape())
-        .map_err(|e| ApiError::from(e.within("morph")))?;
+    let max = state.config.max_object_values;
     let t = body.t;
-    let shape = a.shape().clone();
-    let out = compute(shape.len(), move || {
-        morph.morph(a.shape(), a.values(), b.values(), t)
-    })
-    .await??;
-    Ok(Json(json!({ "object": encode(&shape, &out) })))
+    let (a, b) = (body.a, body.b);
+    // Unknown sizes until decoded: the JSON itself bounds them, and the
+    // parse already waited for memory for its 20x tree.
+    let body = state
+        .compute
+        .run(Cost::new(1 << 20, 0), move |_| -> ApiResult<_> {
+            let a = decode(kind, &a, "a", max)?;
+            let b = decode(kind, &b, "b", max)?;
+            if let Some((field, reason)) = a.shape().mismatch(b.shape()) {
+                return Err(ApiError::invalid(format!("b.{field}"), reason));
+            }
+            morph
+                .supports(a.shape())
+                .map_err(|e| ApiError::from(e.within("morph")))?;
+            let out = morph.morph(a.shape(), a.values(), b.values(), t)?;
+            finite_result(&out, "t")?;
+            Encoded::json(&json!({ "object": encode(a.shape(), &out) }))
+        })
+        .await??;
+    Ok(body.into_response())
 }

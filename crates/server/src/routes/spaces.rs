@@ -9,13 +9,14 @@ use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
 use morphspace_core::align::pca_align;
-use morphspace_core::{Control, Kind, Space};
+use morphspace_core::{CoreError, Kind, Space};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::app::{compute, ApiJson, AppS, LoadedSpace};
+use crate::app::{ApiJson, AppS, LoadedSpace};
 use crate::auth::Tenant;
 use crate::codec::json::{decode, encode, shape_to_json};
+use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult};
 use crate::routes::{only_params, page, paging};
 use crate::store::{sqlite::now, to_blob, SpaceRow};
@@ -49,6 +50,46 @@ fn precompute_cost(space: &Space) -> f64 {
         let per_scalar = if space.is_linear() { 3.0 } else { 60.0 };
         d * d * size * 15.0 * per_scalar
     }
+}
+
+/// The values an object's JSON form declares, read without decoding it: a
+/// PNG's from its header (the first 33 bytes of its base64), an OBJ or PLY
+/// text's at most one per two bytes, and arrays by their length.
+fn declared_values(v: &Value) -> usize {
+    use base64::Engine;
+    let len = |k: &str| v.get(k).and_then(Value::as_array).map_or(0, Vec::len);
+    if let Some(png) = v.get("png").and_then(Value::as_str) {
+        let head = png.trim().get(..44).unwrap_or("");
+        return base64::engine::general_purpose::STANDARD
+            .decode(head)
+            .ok()
+            .and_then(|h| crate::codec::png::header_values(&h).ok())
+            .unwrap_or(0);
+    }
+    if let Some(text) = v
+        .get("obj")
+        .or_else(|| v.get("ply"))
+        .and_then(Value::as_str)
+    {
+        return text.len() / 2;
+    }
+    let points = |k: &str| {
+        v.get(k).and_then(Value::as_array).map_or(0, |a| {
+            a.iter().map(|p| p.as_array().map_or(1, Vec::len)).sum()
+        })
+    };
+    len("values") + len("pixels") + points("points") + points("vertices")
+}
+
+/// 413 when the bases so far hold more than `max` values together.
+fn space_within(count: usize, max: usize, field: &str) -> ApiResult<()> {
+    if count > max {
+        return Err(ApiError::too_large(
+            field,
+            format!("the bases up to here hold {count} values, more than the {max} a space may hold (--max-space-values)"),
+        ));
+    }
+    Ok(())
 }
 
 /// Longest accepted space name.
@@ -119,48 +160,76 @@ pub async fn create(
             ),
         ));
     }
-    let mut objects = body
-        .bases
-        .iter()
-        .enumerate()
-        .map(|(i, v)| decode(kind, v, &format!("bases[{i}]")))
-        .collect::<ApiResult<Vec<_>>>()?;
+    let max_object = state.config.max_object_values;
+    let max_space = state.config.max_space_values;
+    // Bounded before anything is decoded: a PNG's size from its header, any
+    // other form from its numbers.
+    let mut declared = 0usize;
+    for (i, v) in body.bases.iter().enumerate() {
+        let field = format!("bases[{i}]");
+        let n = declared_values(v);
+        crate::codec::json::within(n, max_object, &field)?;
+        declared = declared.saturating_add(n);
+        space_within(declared, max_space, &field)?;
+    }
     let align = body.align.unwrap_or_else(|| "none".into());
-    let alignment = match align.as_str() {
-        "none" => None,
-        "pca" => {
-            let mut transforms = Vec::with_capacity(objects.len());
-            for o in objects.iter_mut() {
-                let (aligned, t) = pca_align(o)?;
-                *o = aligned;
-                transforms.push(json!({ "rotation": t.rotation, "translation": t.translation }));
-            }
-            Some(Value::Array(transforms).to_string())
-        }
-        other => {
-            return Err(ApiError::invalid(
-                "align",
-                format!("unknown alignment `{other}`; expected none or pca"),
-            ))
-        }
-    };
-    let space = Space::new(objects, morph, distance)?;
-    let cost = precompute_cost(&space);
-    if cost > MAX_PRECOMPUTE {
+    if !matches!(align.as_str(), "none" | "pca") {
         return Err(ApiError::invalid(
-            "bases",
-            format!(
-                "registering this space needs about {cost:.1e} scalar operations (n^2 x size{}), more than the limit {MAX_PRECOMPUTE:.1e}; use fewer or smaller bases",
-                if space.is_linear() && space.distance().is_l2() { "" } else { " x line-search evaluations" }
-            ),
+            "align",
+            format!("unknown alignment `{align}`; expected none or pca"),
         ));
     }
-    let cost = cost as usize;
-    let space = Arc::new(space);
-    let s = space.clone();
-    // Registration-time work, done once: quality (and so the Gram matrix for
-    // linear l2 spaces, or the black-box M otherwise).
-    let quality = compute(cost, move || s.quality(&Control::none())).await??;
+    // Decoding, alignment, building the space and its precomputation are
+    // CPU work of up to seconds: all of it runs in the compute pool, and
+    // stops when the request goes away (its control is canceled).
+    let work = Cost::new(declared.saturating_mul(64), declared.saturating_mul(8 * 3));
+    let bases = body.bases;
+    let align_by = align.clone();
+    let (space, quality, alignment) = state
+        .compute
+        .run(work, move |ctl| -> ApiResult<_> {
+            let mut objects = Vec::with_capacity(bases.len());
+            let mut total = 0usize;
+            for (i, v) in bases.iter().enumerate() {
+                if ctl.is_canceled() {
+                    return Err(CoreError::Canceled.into());
+                }
+                let field = format!("bases[{i}]");
+                let o = decode(kind, v, &field, max_object)?;
+                total += o.values().len();
+                space_within(total, max_space, &field)?;
+                objects.push(o);
+            }
+            drop(bases);
+            let alignment = if align_by == "pca" {
+                let mut transforms = Vec::with_capacity(objects.len());
+                for o in objects.iter_mut() {
+                    let (aligned, t) = pca_align(o)?;
+                    *o = aligned;
+                    transforms
+                        .push(json!({ "rotation": t.rotation, "translation": t.translation }));
+                }
+                Some(Value::Array(transforms).to_string())
+            } else {
+                None
+            };
+            let space = Space::new(objects, morph, distance)?;
+            let cost = precompute_cost(&space);
+            if cost > MAX_PRECOMPUTE {
+                return Err(ApiError::invalid(
+                    "bases",
+                    format!(
+                        "registering this space needs about {cost:.1e} scalar operations (n^2 x size{}), more than the limit {MAX_PRECOMPUTE:.1e}; use fewer or smaller bases",
+                        if space.is_linear() && space.distance().is_l2() { "" } else { " x line-search evaluations" }
+                    ),
+                ));
+            }
+            // Registration-time work, done once: quality (and so the Gram
+            // matrix for linear l2 spaces, or the black-box M otherwise).
+            let quality = space.quality(ctl)?;
+            Ok((Arc::new(space), quality, alignment))
+        })
+        .await??;
     let gram = (space.is_linear() && space.distance().is_l2())
         .then(|| to_blob(&space.linear_factor().entries()));
     let pm = space.cached_projection_matrix();
@@ -189,7 +258,10 @@ pub async fn create(
         tenant: tenant.0,
         created_at: now(),
     };
-    state.store.insert_space(&row, space.bases()).await?;
+    // The write runs on a task of its own: once begun it commits whole even
+    // if this request is cut off, and the cache below only ever holds what
+    // was committed.
+    state.store.insert_space(row.clone(), space.clone()).await?;
     let loaded = state.cache_space(LoadedSpace {
         projection_saved: AtomicBool::new(row.projection.is_some()),
         row,

@@ -1,7 +1,12 @@
 //! SQLite through sqlx: WAL, a busy timeout, migrations at start.
 
 use std::str::FromStr;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
+
+use futures_util::future::BoxFuture;
+use morphspace_core::Space;
 
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
 use sqlx::{QueryBuilder, Sqlite, SqliteConnection, SqlitePool};
@@ -78,6 +83,15 @@ pub struct Store {
     pool: SqlitePool,
 }
 
+/// Marks a write as no longer wanted when its caller's future is dropped.
+struct Abandon(Arc<AtomicBool>);
+
+impl Drop for Abandon {
+    fn drop(&mut self) {
+        self.0.store(false, Ordering::Relaxed);
+    }
+}
+
 /// Seconds since the Unix epoch, for lease and backoff times.
 pub fn unix_now() -> f64 {
     std::time::SystemTime::now()
@@ -141,44 +155,76 @@ impl Store {
     }
 
     /// Runs `f` in a write transaction (`BEGIN IMMEDIATE`, so the write lock
-    /// is taken, or waited for, up front). On any error it rolls back on the
-    /// same connection before that goes back to the pool: after SQLITE_FULL
-    /// or an I/O error a failed COMMIT may leave its transaction open (SQLite
-    /// says it "might or might not" roll back), and a pooled connection
-    /// inside a stale transaction served old snapshots to later reads (the
-    /// storage-fault test caught it). A connection whose rollback fails for
-    /// another reason than "no transaction is active" is closed instead.
-    async fn write_transaction<T>(
+    /// is taken, or waited for, up front), on a task of its own: a request
+    /// cut off mid-write (a closed socket, `--request-timeout`) drops only
+    /// its wait for the answer, never the transaction, so a write that has
+    /// begun commits whole or rolls back whole. A dropped future used to hand
+    /// its connection back to the pool inside an open transaction, which held
+    /// the write lock for every tenant until a restart.
+    ///
+    /// On any error it rolls back on the same connection before that goes
+    /// back to the pool: after SQLITE_FULL or an I/O error a failed COMMIT may
+    /// leave its transaction open (SQLite says it "might or might not" roll
+    /// back), and a pooled connection inside a stale transaction served old
+    /// snapshots to later reads (the storage-fault test caught it). A
+    /// connection whose rollback fails for another reason than "no
+    /// transaction is active" is closed instead.
+    async fn write_transaction<T: Send + 'static>(
         &self,
-        f: impl AsyncFnOnce(&mut SqliteConnection) -> Result<T, sqlx::Error>,
+        f: impl for<'c> FnOnce(&'c mut SqliteConnection) -> BoxFuture<'c, Result<T, sqlx::Error>>
+            + Send
+            + 'static,
     ) -> Result<T, sqlx::Error> {
-        let mut conn = self.pool.acquire().await?;
-        sqlx::query("BEGIN IMMEDIATE").execute(&mut *conn).await?;
-        let result = match f(&mut conn).await {
-            Ok(v) => sqlx::query("COMMIT").execute(&mut *conn).await.map(|_| v),
-            Err(e) => Err(e),
-        };
-        if result.is_err() {
-            match sqlx::query("ROLLBACK").execute(&mut *conn).await {
-                Ok(_) => {}
-                Err(sqlx::Error::Database(d))
-                    if d.message().contains("no transaction is active") => {}
-                Err(e) => {
-                    tracing::warn!(error = %e, "rollback failed; closing the connection");
-                    let _ = conn.close().await;
+        let pool = self.pool.clone();
+        let wanted = Arc::new(AtomicBool::new(true));
+        let _abandon = Abandon(wanted.clone());
+        let task = tokio::spawn(async move {
+            let mut conn = pool.acquire().await?;
+            sqlx::query("BEGIN IMMEDIATE").execute(&mut *conn).await?;
+            // A write whose request went away while it waited for the lock
+            // is not begun: nobody will hear of it, and it would only keep
+            // the writes queued behind it waiting.
+            if !wanted.load(Ordering::Relaxed) {
+                sqlx::query("ROLLBACK").execute(&mut *conn).await?;
+                return Err(sqlx::Error::PoolClosed);
+            }
+            let result = match f(&mut conn).await {
+                Ok(v) => sqlx::query("COMMIT").execute(&mut *conn).await.map(|_| v),
+                Err(e) => Err(e),
+            };
+            if result.is_err() {
+                match sqlx::query("ROLLBACK").execute(&mut *conn).await {
+                    Ok(_) => {}
+                    Err(sqlx::Error::Database(d))
+                        if d.message().contains("no transaction is active") => {}
+                    Err(e) => {
+                        tracing::warn!(error = %e, "rollback failed; closing the connection");
+                        let _ = conn.close().await;
+                    }
                 }
             }
-        }
-        result
+            result
+        });
+        task.await
+            .map_err(|e| sqlx::Error::Protocol(format!("write task ended: {e}")))?
+    }
+
+    /// Whether a write could take the database's write lock within `within`:
+    /// readiness means writes work, not only reads. The probe begins and
+    /// rolls back an empty write transaction on its own task, so giving up on
+    /// it early leaves nothing open.
+    pub async fn can_write(&self, within: Duration) -> Result<(), sqlx::Error> {
+        let probe = self.write_transaction(|tx| {
+            Box::pin(async move { sqlx::query("SELECT 1").execute(&mut *tx).await.map(|_| ()) })
+        });
+        tokio::time::timeout(within, probe)
+            .await
+            .map_err(|_| sqlx::Error::PoolTimedOut)?
     }
 
     /// Stores a space and its bases in one transaction.
-    pub async fn insert_space(
-        &self,
-        row: &SpaceRow,
-        bases: &[Vec<f64>],
-    ) -> Result<(), sqlx::Error> {
-        self.write_transaction(async |tx| {
+    pub async fn insert_space(&self, row: SpaceRow, space: Arc<Space>) -> Result<(), sqlx::Error> {
+        self.write_transaction(move |tx| Box::pin(async move {
         sqlx::query(
             "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, tenant, created_at)
              VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -201,7 +247,7 @@ impl Store {
         .bind(&row.created_at)
         .execute(&mut *tx)
         .await?;
-        for (i, b) in bases.iter().enumerate() {
+        for (i, b) in space.bases().iter().enumerate() {
             sqlx::query("INSERT INTO bases (space_id, idx, data) VALUES (?, ?, ?)")
                 .bind(&row.id)
                 .bind(i as i64)
@@ -210,7 +256,7 @@ impl Store {
                 .await?;
         }
         Ok(())
-        })
+        }))
         .await
     }
 
@@ -282,10 +328,11 @@ impl Store {
         id: &str,
         tenant: &str,
     ) -> Result<Option<Vec<String>>, sqlx::Error> {
-        self.write_transaction(async |tx| {
+        let (id, tenant) = (id.to_string(), tenant.to_string());
+        self.write_transaction(move |tx| Box::pin(async move {
         let gone = sqlx::query("DELETE FROM spaces WHERE id = ? AND tenant = ?")
-            .bind(id)
-            .bind(tenant)
+            .bind(&id)
+            .bind(&tenant)
             .execute(&mut *tx)
             .await?
             .rows_affected();
@@ -299,11 +346,11 @@ impl Store {
              WHERE space_id = ? AND status IN ('enqueued', 'processing') RETURNING id",
         )
         .bind(now())
-        .bind(id)
+        .bind(&id)
         .fetch_all(&mut *tx)
         .await?;
         Ok(Some(canceled.into_iter().map(|(i,)| i).collect()))
-        })
+        }))
         .await
     }
 
