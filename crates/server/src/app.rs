@@ -220,16 +220,22 @@ pub fn router(state: Arc<AppState>) -> Router {
             state.clone(),
             crate::auth::authenticate,
         ));
-    Router::new()
+    let open = Router::new()
         .route("/", get(routes::ui::index))
         .route("/ui/app.js", get(routes::ui::app_js))
         .route("/ui/viewer.js", get(routes::ui::viewer_js))
         .route("/ui/style.css", get(routes::ui::style))
         .route("/healthz", get(routes::health::healthz))
         .route("/readyz", get(routes::health::readyz))
-        .route("/openapi.yaml", get(routes::health::openapi))
-        .route("/metrics", get(crate::metrics::render))
-        .merge(v1)
+        .route("/openapi.yaml", get(routes::health::openapi));
+    // An operator endpoint (it counts every tenant's jobs): on the API's
+    // address only when `--metrics-bind` does not give it one of its own.
+    let open = if state.config.metrics_bind.is_none() {
+        open.route("/metrics", get(crate::metrics::render))
+    } else {
+        open
+    };
+    open.merge(v1)
         .route_layer(middleware::from_fn_with_state(
             state.clone(),
             crate::metrics::track,

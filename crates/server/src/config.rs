@@ -141,6 +141,13 @@ pub struct Config {
     /// endpoint: it counts every tenant's jobs).
     #[arg(long, env = "MORPHSPACE_METRICS_BIND")]
     pub metrics_bind: Option<String>,
+    /// Seconds an Idempotency-Key and its kept response are remembered.
+    #[arg(
+        long,
+        env = "MORPHSPACE_IDEMPOTENCY_RETENTION",
+        default_value_t = 86_400.0
+    )]
+    pub idempotency_retention: f64,
     /// Register the example spaces (polygons, images, a mesh family) if absent.
     #[arg(long, env = "MORPHSPACE_DEMO")]
     pub demo: bool,
@@ -184,6 +191,7 @@ impl Config {
             idle_timeout: 60.0,
             max_connections: None,
             metrics_bind: None,
+            idempotency_retention: 86_400.0,
             demo: false,
             api_keys: None,
             log_format: LogFormat::Text,

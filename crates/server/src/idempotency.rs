@@ -2,6 +2,11 @@
 //! idempotency draft): a retry gets the first response again, the same key
 //! with a different request is a 422, a retry while the first is still being
 //! handled is a 409. Server errors are not kept, so the client may retry them.
+//!
+//! A key lives `--idempotency-retention` seconds (default 24 h, as the IETF
+//! draft suggests); a request cut off before its response was kept frees
+//! its key at once, and a key left `in_progress` by a process that died is
+//! taken over after the request timeout plus 30 s.
 
 use std::sync::Arc;
 
@@ -14,7 +19,7 @@ use sha2::{Digest, Sha256};
 
 use crate::app::AppState;
 use crate::error::ApiError;
-use crate::store::sqlite::now;
+use crate::store::sqlite::unix_now;
 
 /// Header names.
 const KEY: &str = "idempotency-key";
@@ -22,15 +27,47 @@ const REPLAYED: &str = "idempotent-replayed";
 /// Longest accepted key.
 const MAX_KEY: usize = 255;
 
-/// A kept request and, once done, its response.
-#[derive(sqlx::FromRow)]
-struct Kept {
-    fingerprint: String,
-    state: String,
-    status: Option<i64>,
-    location: Option<String>,
-    content_type: Option<String>,
-    body: Option<Vec<u8>>,
+/// Frees the key if the request goes away (a closed socket, the request
+/// timeout) before its response was kept: otherwise the key would answer
+/// 409 to every retry, for good.
+struct ReleaseOnDrop {
+    store: crate::store::Store,
+    key: Option<String>,
+}
+
+impl Drop for ReleaseOnDrop {
+    fn drop(&mut self) {
+        if let Some(key) = self.key.take() {
+            let store = self.store.clone();
+            tokio::spawn(async move {
+                if let Err(e) = store.idempotency_release(&key).await {
+                    tracing::warn!(error = %e, "could not release an idempotency key; it expires on its own");
+                }
+            });
+        }
+    }
+}
+
+/// Seconds a key may stay `in_progress` before another request with it
+/// takes it over: longer than any request may run (the request timeout),
+/// with a margin for the write that keeps its response.
+pub fn in_progress_bound(config: &crate::config::Config) -> f64 {
+    config.request_timeout + 30.0
+}
+
+/// Forgets keys older than the retention period, once a minute, until the
+/// process ends.
+pub async fn expire_keys(state: Arc<AppState>) {
+    let mut every = tokio::time::interval(std::time::Duration::from_secs(60));
+    loop {
+        every.tick().await;
+        let before = unix_now() - state.config.idempotency_retention;
+        match state.store.idempotency_expire(before).await {
+            Ok(n) if n > 0 => tracing::debug!(expired = n, "idempotency keys expired"),
+            Ok(_) => {}
+            Err(e) => tracing::warn!(error = %e, "could not expire idempotency keys"),
+        }
+    }
 }
 
 /// The middleware, for routes that create resources.
@@ -78,48 +115,28 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
     h.update(b"\n");
     h.update(&bytes);
     let fingerprint: String = h.finalize().iter().map(|b| format!("{b:02x}")).collect();
-    let pool = state.store.pool();
-    let inserted = sqlx::query(
-        "INSERT INTO idempotency (key, fingerprint, state, created_at) VALUES (?, ?, 'in_progress', ?)
-         ON CONFLICT (key) DO NOTHING",
-    )
-    .bind(&key)
-    .bind(&fingerprint)
-    .bind(now())
-    .execute(pool)
-    .await?
-    .rows_affected()
-        == 1;
-    if !inserted {
-        let row: Option<Kept> = sqlx::query_as(
-            "SELECT fingerprint, state, status, location, content_type, body FROM idempotency WHERE key = ?",
-        )
-        .bind(&key)
-        .fetch_optional(pool)
-        .await?;
-        let Some(Kept {
-            fingerprint: fp,
-            state: st,
-            status,
-            location,
-            content_type: ctype,
-            body,
-        }) = row
-        else {
+    let stale_before = unix_now() - in_progress_bound(&state.config);
+    let store = &state.store;
+    if !store
+        .idempotency_claim(&key, &fingerprint, stale_before)
+        .await?
+    {
+        let Some(kept) = store.idempotency_kept(&key).await? else {
             return Err(ApiError::client(
                 StatusCode::CONFLICT,
                 "request_in_progress",
                 "retry the request",
-            ));
+            )
+            .retry_after(1));
         };
-        if fp != fingerprint {
+        if kept.fingerprint != fingerprint {
             return Err(ApiError::client(
                 StatusCode::UNPROCESSABLE_ENTITY,
                 "idempotency_key_reused",
                 "this Idempotency-Key was used for a different request",
             ));
         }
-        if st == "in_progress" {
+        if kept.state == "in_progress" {
             return Err(ApiError::client(
                 StatusCode::CONFLICT,
                 "request_in_progress",
@@ -127,27 +144,33 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
             )
             .retry_after(1));
         }
-        let mut r = Response::new(Body::from(body.unwrap_or_default()));
+        let mut r = Response::new(Body::from(kept.body.unwrap_or_default()));
         *r.status_mut() =
-            StatusCode::from_u16(status.unwrap_or(200) as u16).unwrap_or(StatusCode::OK);
+            StatusCode::from_u16(kept.status.unwrap_or(200) as u16).unwrap_or(StatusCode::OK);
         let hs = r.headers_mut();
-        if let Some(l) = location.and_then(|l| HeaderValue::from_str(&l).ok()) {
+        if let Some(l) = kept.location.and_then(|l| HeaderValue::from_str(&l).ok()) {
             hs.insert(header::LOCATION, l);
         }
-        if let Some(c) = ctype.and_then(|c| HeaderValue::from_str(&c).ok()) {
+        if let Some(c) = kept
+            .content_type
+            .and_then(|c| HeaderValue::from_str(&c).ok())
+        {
             hs.insert(header::CONTENT_TYPE, c);
         }
         hs.insert(REPLAYED, HeaderValue::from_static("true"));
         return Ok(r);
     }
+    let mut guard = ReleaseOnDrop {
+        store: store.clone(),
+        key: Some(key.clone()),
+    };
     let resp = next
         .run(Request::from_parts(parts, Body::from(bytes)))
         .await;
     if resp.status().is_server_error() {
-        sqlx::query("DELETE FROM idempotency WHERE key = ?")
-            .bind(&key)
-            .execute(pool)
-            .await?;
+        // Not kept, so that the client may retry at once.
+        store.idempotency_release(&key).await?;
+        guard.key = None;
         return Ok(resp);
     }
     let (rparts, rbody) = resp.into_parts();
@@ -161,13 +184,15 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
             .and_then(|v| v.to_str().ok())
             .map(str::to_string)
     };
-    sqlx::query("UPDATE idempotency SET state = 'done', status = ?, location = ?, content_type = ?, body = ? WHERE key = ?")
-        .bind(rparts.status.as_u16() as i64)
-        .bind(hv(header::LOCATION))
-        .bind(hv(header::CONTENT_TYPE))
-        .bind(rbytes.to_vec())
-        .bind(&key)
-        .execute(pool)
+    store
+        .idempotency_done(
+            &key,
+            rparts.status.as_u16(),
+            hv(header::LOCATION),
+            hv(header::CONTENT_TYPE),
+            rbytes.to_vec(),
+        )
         .await?;
+    guard.key = None;
     Ok(Response::from_parts(rparts, Body::from(rbytes)))
 }

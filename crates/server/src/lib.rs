@@ -16,6 +16,7 @@ pub mod jobs;
 pub mod limits;
 pub mod metrics;
 pub mod routes;
+pub mod serve;
 pub mod store;
 
 use std::net::SocketAddr;
@@ -36,6 +37,8 @@ pub struct Server {
     stop: watch::Sender<bool>,
     http: JoinHandle<()>,
     workers: Vec<JoinHandle<()>>,
+    expiry: JoinHandle<()>,
+    metrics: Option<JoinHandle<()>>,
 }
 
 /// Opens the database, runs migrations, binds and starts serving and
@@ -62,22 +65,33 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
             .map_err(|e| format!("registering the demo spaces: {e:?}"))?;
         tracing::info!(added, "demo spaces registered");
     }
+    let expiry = tokio::spawn(idempotency::expire_keys(state.clone()));
     let router = app::router(state.clone());
-    let mut http_stop = stopped.clone();
-    let http = tokio::spawn(async move {
-        let shutdown = async move {
-            let _ = http_stop.wait_for(|s| *s).await;
-        };
-        if let Err(e) = axum::serve(
-            listener,
-            router.into_make_service_with_connect_info::<std::net::SocketAddr>(),
-        )
-        .with_graceful_shutdown(shutdown)
-        .await
-        {
-            tracing::error!(error = %e, "server error");
+    let fd_limit = serve::raise_fd_limit();
+    let limits = serve::ConnLimits {
+        header_timeout: std::time::Duration::from_secs_f64(config.header_timeout.max(0.001)),
+        idle_timeout: std::time::Duration::from_secs_f64(config.idle_timeout.max(0.001)),
+        max_connections: config
+            .max_connections
+            .unwrap_or_else(|| serve::default_max_connections(fd_limit)),
+    };
+    let http = tokio::spawn(serve::serve(listener, router, limits, stopped.clone()));
+    let metrics = match &config.metrics_bind {
+        Some(bind) => {
+            let listener = tokio::net::TcpListener::bind(bind).await?;
+            tracing::info!(addr = %listener.local_addr()?, "metrics on their own address");
+            let router = axum::Router::new()
+                .route("/metrics", axum::routing::get(metrics::render))
+                .with_state(state.clone());
+            Some(tokio::spawn(serve::serve(
+                listener,
+                router,
+                limits,
+                stopped.clone(),
+            )))
         }
-    });
+        None => None,
+    };
     tracing::info!(%addr, database = %config.database, workers = config.worker_count(), "morphspace listening on http://{addr}");
     Ok(Server {
         addr,
@@ -85,6 +99,8 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         stop,
         http,
         workers,
+        expiry,
+        metrics,
     })
 }
 
@@ -100,6 +116,10 @@ impl Server {
     pub async fn shutdown(self) {
         let _ = self.stop.send(true);
         let _ = self.http.await;
+        if let Some(m) = self.metrics {
+            let _ = m.await;
+        }
+        self.expiry.abort();
         let grace = std::time::Duration::from_secs_f64(self.state.config.shutdown_grace);
         let deadline = tokio::time::Instant::now() + grace;
         for mut w in self.workers {

@@ -759,7 +759,7 @@ async fn idempotency_keys_replay_refuse_reuse_and_report_in_progress() {
         (s.as_u16(), p["code"].as_str()),
         (422, Some("idempotency_key_reused"))
     );
-    sqlx::query("INSERT INTO idempotency (key, fingerprint, state, created_at) VALUES (':k2', 'x', 'in_progress', 'now')")
+    sqlx::query("INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix) VALUES (':k2', 'x', 'in_progress', 'now', CAST(strftime('%s', 'now') AS REAL))")
         .execute(app.server.as_ref().unwrap().state.store.pool())
         .await
         .unwrap();

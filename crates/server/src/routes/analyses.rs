@@ -57,7 +57,21 @@ pub async fn submit(
         )
     })?;
     let method = space.resolve_method(method)?;
-    let options = crate::jobs::options::parse(method, body.options.as_ref())?;
+    let mut options = crate::jobs::options::parse(method, body.options.as_ref())?;
+    // A server-wide cap on a job's time: one tenant's `max_seconds: 1e9`
+    // would otherwise hold a worker for good. Asked beyond it is a 422; the
+    // default is lowered to it.
+    let cap = state.config.max_job_seconds;
+    let asked = body.options.as_ref().and_then(|o| o.get("max_seconds"));
+    if options.max_seconds > cap {
+        if asked.is_some() {
+            return Err(ApiError::invalid(
+                "options.max_seconds",
+                format!("at most {cap} s on this service (--max-job-seconds)"),
+            ));
+        }
+        options.max_seconds = cap;
+    }
     let options = crate::jobs::options::to_json(&options).to_string();
     if state.store.unfinished_jobs(&tenant.0).await? >= state.config.max_queue {
         return Err(ApiError::client(

@@ -340,7 +340,7 @@ impl Store {
             return Ok(None);
         }
         let canceled: Vec<(String,)> = sqlx::query_as(
-            "UPDATE jobs SET status = 'canceled', finished_at = ?,
+            "UPDATE jobs SET status = 'canceled', finished_at = ?, target = X'',
                  error = json_object('type', 'urn:morphspace:problem:space_deleted', 'title', 'Canceled', 'status', 409,
                                      'detail', 'the space was deleted', 'code', 'space_deleted')
              WHERE space_id = ? AND status IN ('enqueued', 'processing') RETURNING id",
@@ -434,25 +434,35 @@ impl Store {
         Ok((rows, total))
     }
 
-    /// Takes the oldest job that is enqueued (and past its backoff) or whose
-    /// lease has expired, and leases it to `owner` for `lease` seconds. The
+    /// Takes a job that is enqueued (and past its backoff) or whose lease
+    /// has expired, and leases it to `owner` for `lease` seconds. The
     /// returned attempt number fences all of this attempt's later writes.
+    ///
+    /// Claims are fair across tenants: the job taken is the oldest of the
+    /// tenant with the fewest jobs running now, so one tenant's queue of long
+    /// jobs delays another's next job by at most one job's length, not by
+    /// the whole queue. Within a tenant the order stays first in, first out.
     pub async fn claim(&self, owner: &str, lease: f64) -> Result<Option<ClaimedJob>, sqlx::Error> {
         let t = unix_now();
         let row: Option<(String, String, String, String, Vec<u8>, i64)> = sqlx::query_as(
-            "UPDATE jobs SET status = 'processing', started_at = ?, attempts = attempts + 1,
-                 lease_owner = ?, lease_expires = ?
-             WHERE seq = (SELECT seq FROM jobs
-                          WHERE (status = 'enqueued' AND (not_before IS NULL OR not_before <= ?))
-                             OR (status = 'processing' AND (lease_expires IS NULL OR lease_expires < ?))
-                          ORDER BY seq LIMIT 1)
+            "WITH running AS (
+                 SELECT tenant, COUNT(*) AS n FROM jobs
+                 WHERE status = 'processing' AND lease_expires >= ?1 GROUP BY tenant),
+             next AS (
+                 SELECT tenant, MIN(seq) AS seq FROM jobs
+                 WHERE (status = 'enqueued' AND (not_before IS NULL OR not_before <= ?1))
+                    OR (status = 'processing' AND (lease_expires IS NULL OR lease_expires < ?1))
+                 GROUP BY tenant)
+             UPDATE jobs SET status = 'processing', started_at = ?2, attempts = attempts + 1,
+                 lease_owner = ?3, lease_expires = ?4
+             WHERE seq = (SELECT next.seq FROM next LEFT JOIN running ON running.tenant = next.tenant
+                          ORDER BY COALESCE(running.n, 0), next.seq LIMIT 1)
              RETURNING id, space_id, method, options, target, attempts",
         )
+        .bind(t)
         .bind(now())
         .bind(owner)
         .bind(t + lease)
-        .bind(t)
-        .bind(t)
         .fetch_optional(&self.pool)
         .await?;
         Ok(row.map(
@@ -559,7 +569,7 @@ impl Store {
     ) -> Result<bool, sqlx::Error> {
         let n = sqlx::query(
             "UPDATE jobs SET status = ?, progress = COALESCE(?, progress), result = ?, error = ?, finished_at = ?,
-                 lease_owner = NULL, lease_expires = NULL
+                 lease_owner = NULL, lease_expires = NULL, target = X''
              WHERE id = ? AND attempts = ? AND status = 'processing'",
         )
         .bind(status)
@@ -579,7 +589,7 @@ impl Store {
     /// change, and whether it changed (false: it had already finished).
     pub async fn cancel(&self, id: &str) -> Result<Option<(JobRow, bool)>, sqlx::Error> {
         let changed: Option<JobRow> = sqlx::query_as(&format!(
-            "UPDATE jobs SET status = 'canceled', finished_at = ?,
+            "UPDATE jobs SET status = 'canceled', finished_at = ?, target = X'',
                  error = json_object('type', 'urn:morphspace:problem:canceled', 'title', 'Canceled', 'status', 409,
                                      'detail', 'the job was canceled on request', 'code', 'canceled')
              WHERE id = ? AND status IN ('enqueued', 'processing') RETURNING {JOB_COLUMNS}"
@@ -592,5 +602,95 @@ impl Store {
             Some(row) => Ok(Some((row, true))),
             None => Ok(self.job(id).await?.map(|r| (r, false))),
         }
+    }
+}
+
+/// A kept Idempotency-Key: its request's fingerprint and, once done, the
+/// response.
+#[derive(Debug, sqlx::FromRow)]
+pub struct KeptResponse {
+    pub fingerprint: String,
+    pub state: String,
+    pub status: Option<i64>,
+    pub location: Option<String>,
+    pub content_type: Option<String>,
+    pub body: Option<Vec<u8>>,
+}
+
+impl Store {
+    /// Takes `key` for a request now being handled: true when it was free,
+    /// or held `in_progress` since before `stale_before` (a request that was
+    /// cut off without releasing it, or a process that died).
+    pub async fn idempotency_claim(
+        &self,
+        key: &str,
+        fingerprint: &str,
+        stale_before: f64,
+    ) -> Result<bool, sqlx::Error> {
+        let n = sqlx::query(
+            "INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix)
+             VALUES (?1, ?2, 'in_progress', ?3, ?4)
+             ON CONFLICT (key) DO UPDATE SET fingerprint = excluded.fingerprint,
+                 created_at = excluded.created_at, created_unix = excluded.created_unix
+             WHERE idempotency.state = 'in_progress' AND idempotency.created_unix < ?5",
+        )
+        .bind(key)
+        .bind(fingerprint)
+        .bind(now())
+        .bind(unix_now())
+        .bind(stale_before)
+        .execute(&self.pool)
+        .await?
+        .rows_affected();
+        Ok(n == 1)
+    }
+
+    /// The kept state of `key`.
+    pub async fn idempotency_kept(&self, key: &str) -> Result<Option<KeptResponse>, sqlx::Error> {
+        sqlx::query_as(
+            "SELECT fingerprint, state, status, location, content_type, body FROM idempotency WHERE key = ?",
+        )
+        .bind(key)
+        .fetch_optional(&self.pool)
+        .await
+    }
+
+    /// Keeps the response of the request holding `key`.
+    pub async fn idempotency_done(
+        &self,
+        key: &str,
+        status: u16,
+        location: Option<String>,
+        content_type: Option<String>,
+        body: Vec<u8>,
+    ) -> Result<(), sqlx::Error> {
+        sqlx::query("UPDATE idempotency SET state = 'done', status = ?, location = ?, content_type = ?, body = ? WHERE key = ?")
+            .bind(status as i64)
+            .bind(location)
+            .bind(content_type)
+            .bind(body)
+            .bind(key)
+            .execute(&self.pool)
+            .await
+            .map(|_| ())
+    }
+
+    /// Frees `key` while it is still `in_progress` (its request ended
+    /// without a response to keep).
+    pub async fn idempotency_release(&self, key: &str) -> Result<(), sqlx::Error> {
+        sqlx::query("DELETE FROM idempotency WHERE key = ? AND state = 'in_progress'")
+            .bind(key)
+            .execute(&self.pool)
+            .await
+            .map(|_| ())
+    }
+
+    /// Forgets every key taken before `before` (seconds since the epoch).
+    pub async fn idempotency_expire(&self, before: f64) -> Result<u64, sqlx::Error> {
+        sqlx::query("DELETE FROM idempotency WHERE created_unix < ?")
+            .bind(before)
+            .execute(&self.pool)
+            .await
+            .map(|r| r.rows_affected())
     }
 }
