@@ -187,6 +187,7 @@ paths:
             image/svg+xml:
               schema: { type: string }
         '400': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
         '404': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
@@ -275,6 +276,7 @@ paths:
                 properties:
                   object: { $ref: '#/components/schemas/Object' }
         '400': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
   /v1/spaces/{id}/analyses:
@@ -444,7 +446,7 @@ components:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     Problem:
-      description: An RFC 9457 problem. A 503 with Retry-After means the database is locked, read-only or full (storage_unavailable) or the request took longer than --request-timeout (request_timeout); retry.
+      description: "An RFC 9457 problem. A 503 with Retry-After means the database is locked, read-only or full (storage_unavailable), the request took longer than --request-timeout (request_timeout), or the compute pool's queue is full (compute_busy); retry. A 413 is a body beyond --max-body (payload_too_large), an object or space beyond --max-object-values or --max-space-values (too_many_values, checked from a PNG's or PLY's header before decoding), or a request whose working memory exceeds --max-inflight-bytes (too_much_memory). A 422 non_finite_result means the computed object is not finite (or beyond 1e150), naming the input that led there; weights, coordinates and t are bounded to [-1e6, 1e6]."
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }

@@ -8,6 +8,7 @@
 //! its key at once, and a key left `in_progress` by a process that died is
 //! taken over after the request timeout plus 30 s.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use axum::body::{to_bytes, Body};
@@ -29,23 +30,39 @@ const MAX_KEY: usize = 255;
 
 /// Frees the key if the request goes away (a closed socket, the request
 /// timeout) before its response was kept: otherwise the key would answer
-/// 409 to every retry, for good.
+/// 409 to every retry, for good. The claim itself runs on a task of its own
+/// (it may wait for the write lock), so the key is freed whichever of the
+/// two ends first: the guard frees a key already claimed, and the claim
+/// frees the key it took for a request that is gone.
 struct ReleaseOnDrop {
     store: crate::store::Store,
-    key: Option<String>,
+    key: String,
+    claimed: Arc<AtomicBool>,
+    wanted: Arc<AtomicBool>,
+}
+
+impl ReleaseOnDrop {
+    /// The response was kept: nothing to free.
+    fn disarm(&self) {
+        self.claimed.store(false, Ordering::SeqCst);
+    }
 }
 
 impl Drop for ReleaseOnDrop {
     fn drop(&mut self) {
-        if let Some(key) = self.key.take() {
-            let store = self.store.clone();
-            tokio::spawn(async move {
-                if let Err(e) = store.idempotency_release(&key).await {
-                    tracing::warn!(error = %e, "could not release an idempotency key; it expires on its own");
-                }
-            });
+        self.wanted.store(false, Ordering::SeqCst);
+        if self.claimed.load(Ordering::SeqCst) {
+            release(self.store.clone(), self.key.clone());
         }
     }
+}
+
+fn release(store: crate::store::Store, key: String) {
+    tokio::spawn(async move {
+        if let Err(e) = store.idempotency_release(&key).await {
+            tracing::warn!(error = %e, "could not release an idempotency key; it expires on its own");
+        }
+    });
 }
 
 /// Seconds a key may stay `in_progress` before another request with it
@@ -117,10 +134,30 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
     let fingerprint: String = h.finalize().iter().map(|b| format!("{b:02x}")).collect();
     let stale_before = unix_now() - in_progress_bound(&state.config);
     let store = &state.store;
-    if !store
-        .idempotency_claim(&key, &fingerprint, stale_before)
-        .await?
-    {
+    let guard = ReleaseOnDrop {
+        store: store.clone(),
+        key: key.clone(),
+        claimed: Arc::new(AtomicBool::new(false)),
+        wanted: Arc::new(AtomicBool::new(true)),
+    };
+    let claim = {
+        let (store, key, fp) = (store.clone(), key.clone(), fingerprint.clone());
+        let (claimed, wanted) = (guard.claimed.clone(), guard.wanted.clone());
+        tokio::spawn(async move {
+            let took = store.idempotency_claim(&key, &fp, stale_before).await?;
+            if took {
+                claimed.store(true, Ordering::SeqCst);
+                if !wanted.load(Ordering::SeqCst) {
+                    release(store, key);
+                }
+            }
+            Ok::<bool, sqlx::Error>(took)
+        })
+    };
+    let took = claim
+        .await
+        .map_err(|e| ApiError::Internal(format!("idempotency claim: {e}")))??;
+    if !took {
         let Some(kept) = store.idempotency_kept(&key).await? else {
             return Err(ApiError::client(
                 StatusCode::CONFLICT,
@@ -160,17 +197,13 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
         hs.insert(REPLAYED, HeaderValue::from_static("true"));
         return Ok(r);
     }
-    let mut guard = ReleaseOnDrop {
-        store: store.clone(),
-        key: Some(key.clone()),
-    };
     let resp = next
         .run(Request::from_parts(parts, Body::from(bytes)))
         .await;
     if resp.status().is_server_error() {
         // Not kept, so that the client may retry at once.
         store.idempotency_release(&key).await?;
-        guard.key = None;
+        guard.disarm();
         return Ok(resp);
     }
     let (rparts, rbody) = resp.into_parts();
@@ -193,6 +226,6 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
             rbytes.to_vec(),
         )
         .await?;
-    guard.key = None;
+    guard.disarm();
     Ok(Response::from_parts(rparts, Body::from(rbytes)))
 }

@@ -9,9 +9,10 @@
 //! - a connection with no handler running and no byte moving either way for
 //!   `--idle-timeout` seconds is closed: an idle keep-alive connection, and a
 //!   client that stops reading its response (its buffered response is freed);
-//! - beyond `--max-connections` open connections a new one is closed at
-//!   once, so that the process never runs out of file descriptors (`accept`
-//!   failing with EMFILE stalled every client, `/healthz` included).
+//! - at `--max-connections` open connections a new one evicts the
+//!   connection idle longest (or, with none idle, is closed at once), so
+//!   that the process never runs out of file descriptors (`accept` failing
+//!   with EMFILE stalled every client, `/healthz` included).
 //!
 //! Bodies are bounded by `--max-body` and whole requests by
 //! `--request-timeout` (both in the router).
@@ -28,7 +29,7 @@ use axum::Router;
 use hyper_util::rt::{TokioIo, TokioTimer};
 use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::{watch, Semaphore};
+use tokio::sync::watch;
 use tower_service::Service;
 
 /// The limits of the accept loop.
@@ -128,15 +129,35 @@ impl Drop for Handling {
     }
 }
 
+/// The open connections, so that a new one at the cap can evict the one
+/// that has been idle longest.
+#[derive(Default)]
+struct Registry {
+    next: u64,
+    open: std::collections::HashMap<u64, Arc<Handle>>,
+}
+
+/// What the accept loop holds of a connection.
+struct Handle {
+    activity: Arc<Activity>,
+    close: tokio::sync::Notify,
+}
+
 /// Serves `router` on `listener` until `stop` turns true, then lets open
 /// connections finish their requests (graceful shutdown) and returns.
+///
+/// At `max_connections`, a new connection evicts the open one that has sat
+/// idle (no handler running) the longest; with none idle, the new one is
+/// closed. So idle sockets, however many a client opens, never lock out a
+/// client that has a request to make.
 pub async fn serve(
     listener: TcpListener,
     router: Router,
     limits: ConnLimits,
     mut stop: watch::Receiver<bool>,
 ) {
-    let open = Arc::new(Semaphore::new(limits.max_connections.max(1)));
+    let registry = Arc::new(std::sync::Mutex::new(Registry::default()));
+    let closed = Arc::new(tokio::sync::Notify::new());
     loop {
         let (stream, peer) = tokio::select! {
             r = listener.accept() => match r {
@@ -150,23 +171,64 @@ pub async fn serve(
             },
             _ = stopped(&mut stop) => break,
         };
-        let Ok(permit) = open.clone().try_acquire_owned() else {
-            tracing::warn!(%peer, max = limits.max_connections, "too many open connections; closing a new one");
-            drop(stream);
-            continue;
+        let activity = Arc::new(Activity {
+            born: Instant::now(),
+            last_io_ms: AtomicU64::new(0),
+            handlers: AtomicUsize::new(0),
+        });
+        let handle = Arc::new(Handle {
+            activity: activity.clone(),
+            close: tokio::sync::Notify::new(),
+        });
+        let id = {
+            let mut reg = registry.lock().expect("connection registry");
+            if reg.open.len() >= limits.max_connections.max(1) {
+                let victim = reg
+                    .open
+                    .values()
+                    .filter(|h| h.activity.handlers.load(Ordering::Relaxed) == 0)
+                    .max_by_key(|h| h.activity.quiet_for())
+                    .cloned();
+                match victim {
+                    Some(v) => v.close.notify_one(),
+                    None => {
+                        tracing::warn!(%peer, max = limits.max_connections, "every connection is busy; closing a new one");
+                        continue;
+                    }
+                }
+            }
+            reg.next += 1;
+            let id = reg.next;
+            reg.open.insert(id, handle.clone());
+            id
         };
         let _ = stream.set_nodelay(true);
         let router = router.clone();
         let stop = stop.clone();
+        let (registry, closed) = (registry.clone(), closed.clone());
         tokio::spawn(async move {
-            connection(stream, peer, router, limits, stop).await;
-            drop(permit);
+            connection(stream, peer, router, limits, stop, handle).await;
+            registry
+                .lock()
+                .expect("connection registry")
+                .open
+                .remove(&id);
+            closed.notify_waiters();
         });
     }
     // Wait for the open connections to finish (each shuts down gracefully).
-    let _ = open
-        .acquire_many(limits.max_connections.max(1) as u32)
-        .await;
+    loop {
+        let wait = closed.notified();
+        if registry
+            .lock()
+            .expect("connection registry")
+            .open
+            .is_empty()
+        {
+            return;
+        }
+        let _ = tokio::time::timeout(Duration::from_millis(100), wait).await;
+    }
 }
 
 async fn connection(
@@ -175,12 +237,9 @@ async fn connection(
     router: Router,
     limits: ConnLimits,
     mut stop: watch::Receiver<bool>,
+    handle: Arc<Handle>,
 ) {
-    let activity = Arc::new(Activity {
-        born: Instant::now(),
-        last_io_ms: AtomicU64::new(0),
-        handlers: AtomicUsize::new(0),
-    });
+    let activity = handle.activity.clone();
     let io = TokioIo::new(Watched {
         inner: stream,
         activity: activity.clone(),
@@ -223,6 +282,10 @@ async fn connection(
                     tracing::debug!(%peer, "closing an idle connection");
                     return;
                 }
+            }
+            _ = handle.close.notified() => {
+                tracing::debug!(%peer, "closing an idle connection to make room for a new one");
+                return;
             }
             _ = stopped(&mut stop), if !stopping => {
                 stopping = true;

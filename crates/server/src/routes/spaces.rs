@@ -53,8 +53,9 @@ fn precompute_cost(space: &Space) -> f64 {
 }
 
 /// The values an object's JSON form declares, read without decoding it: a
-/// PNG's from its header (the first 33 bytes of its base64), an OBJ or PLY
-/// text's at most one per two bytes, and arrays by their length.
+/// PNG's from its header (the first 33 bytes of its base64), arrays by their
+/// length. OBJ and PLY count as 0 here: their decoders check the bound
+/// themselves (a PLY from its header, an OBJ as it reads).
 fn declared_values(v: &Value) -> usize {
     use base64::Engine;
     let len = |k: &str| v.get(k).and_then(Value::as_array).map_or(0, Vec::len);
@@ -65,13 +66,6 @@ fn declared_values(v: &Value) -> usize {
             .ok()
             .and_then(|h| crate::codec::png::header_values(&h).ok())
             .unwrap_or(0);
-    }
-    if let Some(text) = v
-        .get("obj")
-        .or_else(|| v.get("ply"))
-        .and_then(Value::as_str)
-    {
-        return text.len() / 2;
     }
     let points = |k: &str| {
         v.get(k).and_then(Value::as_array).map_or(0, |a| {
