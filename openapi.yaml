@@ -434,8 +434,8 @@ components:
       name: from
       in: query
       required: false
-      description: Cursor; the `next` of the previous page.
-      schema: { type: integer, format: int64, minimum: 0, maximum: 9223372036854775807, default: 0 }
+      description: Cursor, the `next` of the previous page (opaque, tenant-local, stable across restarts); absent for the first page.
+      schema: { type: string, pattern: '^[A-Za-z0-9_-]{11}$' }
   responses:
     Limited:
       description: The tenant's rate limit (--rate-limit) is reached (code rate_limited); retry after the Retry-After seconds.
@@ -653,8 +653,8 @@ components:
         results: { type: array, items: { $ref: '#/components/schemas/Space' } }
         total: { type: integer }
         limit: { type: integer }
-        from: { type: integer }
-        next: { type: integer, nullable: true }
+        from: { type: string, nullable: true, description: 'The cursor this page was asked from; null for the first page.' }
+        next: { type: string, nullable: true, description: 'Cursor of the next page; null on the last.' }
     SynthesizeRequest:
       type: object
       additionalProperties: false
@@ -863,5 +863,5 @@ components:
         results: { type: array, items: { $ref: '#/components/schemas/Job' } }
         total: { type: integer }
         limit: { type: integer }
-        from: { type: integer }
-        next: { type: integer, nullable: true }
+        from: { type: string, nullable: true, description: 'The cursor this page was asked from; null for the first page.' }
+        next: { type: string, nullable: true, description: 'Cursor of the next page; null on the last.' }

@@ -50,19 +50,25 @@ pub struct AppState {
     pub rate_limit: Option<crate::limits::RateLimit>,
     /// The bounded pool of request-time computations.
     pub compute: crate::compute::ComputePool,
+    /// Failed authentications by client IP.
+    pub auth_failures: crate::limits::AuthFailures,
+    /// The database's key of list cursors.
+    cursor_key: Vec<u8>,
 }
 
 impl AppState {
     /// New state over an open store.
-    pub fn new(store: Store, config: Config) -> Self {
+    pub fn new(store: Store, config: Config, cursor_key: Vec<u8>, keys: crate::auth::Keys) -> Self {
         AppState {
+            cursor_key,
             store,
             spaces: crate::cache::SpaceCache::new(config.cache_bytes),
             wake: Notify::new(),
             running: Mutex::new(HashMap::new()),
             instance: uuid::Uuid::new_v4().to_string(),
             metrics: Default::default(),
-            keys: crate::auth::Keys::parse(config.api_keys.as_deref()),
+            keys,
+            auth_failures: Default::default(),
             rate_limit: crate::limits::RateLimit::new(config.rate_limit, config.burst()),
             compute: crate::compute::ComputePool::new(
                 config.compute_thread_count(),
@@ -121,6 +127,17 @@ impl AppState {
     /// Drops a space from the cache.
     pub fn forget_space(&self, id: &str) {
         self.spaces.remove(id);
+    }
+
+    /// The list cursors of `tenant`.
+    pub fn cursors<'a>(
+        &'a self,
+        tenant: &'a crate::auth::Tenant,
+    ) -> crate::routes::cursor::Cursors<'a> {
+        crate::routes::cursor::Cursors {
+            key: &self.cursor_key,
+            tenant: &tenant.0,
+        }
     }
 
     /// Flags a running job to stop.

@@ -24,16 +24,23 @@ pub struct Tenant(pub String);
 pub struct Keys(Vec<[u8; 32]>);
 
 impl Keys {
-    /// Parses a comma-separated list of keys.
-    pub fn parse(list: Option<&str>) -> Keys {
-        Keys(
-            list.unwrap_or("")
-                .split(',')
-                .map(str::trim)
-                .filter(|k| !k.is_empty())
-                .map(digest)
-                .collect(),
-        )
+    /// Parses a comma-separated list of keys. A list given but holding no
+    /// key (`--api-keys ' , '`) is an error: running open by a typo would
+    /// expose every tenant's data.
+    pub fn parse(list: Option<&str>) -> Result<Keys, String> {
+        let Some(list) = list else {
+            return Ok(Keys::default());
+        };
+        let keys: Vec<[u8; 32]> = list
+            .split(',')
+            .map(str::trim)
+            .filter(|k| !k.is_empty())
+            .map(digest)
+            .collect();
+        if keys.is_empty() {
+            return Err("--api-keys is set but holds no key; unset it to run open".into());
+        }
+        Ok(Keys(keys))
     }
 
     /// Whether the service runs open.
@@ -63,6 +70,16 @@ impl Keys {
     }
 }
 
+/// The credentials of an `Authorization: Bearer <token>` header. The scheme
+/// is case-insensitive (RFC 9110, 11.1), and any run of spaces may follow it.
+fn bearer(value: &str) -> Option<&str> {
+    let (scheme, rest) = value.split_once(' ')?;
+    scheme
+        .eq_ignore_ascii_case("bearer")
+        .then(|| rest.trim())
+        .filter(|k| !k.is_empty())
+}
+
 /// A tenant's id: the first 8 bytes of its key's digest, in hex.
 fn tenant_id(digest: &[u8; 32]) -> String {
     digest[..8].iter().map(|b| format!("{b:02x}")).collect()
@@ -85,11 +102,25 @@ pub async fn authenticate(
             .headers()
             .get(header::AUTHORIZATION)
             .and_then(|v| v.to_str().ok())
-            .and_then(|v| v.strip_prefix("Bearer "))
-            .map(str::trim);
+            .and_then(bearer);
         match presented.and_then(|k| state.keys.tenant_of(k)) {
             Some(t) => t,
             None => {
+                // Guessing keys is rate-limited per client IP, whether or not
+                // a rate limit is configured for tenants.
+                let ip = req
+                    .extensions()
+                    .get::<axum::extract::ConnectInfo<std::net::SocketAddr>>()
+                    .map(|c| c.0.ip());
+                if let Some(wait) = ip.and_then(|ip| state.auth_failures.refuse(ip)) {
+                    return ApiError::client(
+                        StatusCode::TOO_MANY_REQUESTS,
+                        "rate_limited",
+                        format!("too many failed authentications from this address; retry after {wait} s"),
+                    )
+                    .retry_after(wait)
+                    .into_response();
+                }
                 let mut r = ApiError::client(
                     StatusCode::UNAUTHORIZED,
                     "unauthorized",
@@ -115,5 +146,22 @@ impl<S: Send + Sync> FromRequestParts<S> for Tenant {
             .get::<Tenant>()
             .cloned()
             .ok_or_else(|| ApiError::Internal("no tenant: the auth layer is missing".into()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bearer_scheme_is_case_insensitive_and_an_empty_key_list_is_an_error() {
+        assert_eq!(bearer("Bearer k1"), Some("k1"));
+        assert_eq!(bearer("bearer  k1 "), Some("k1"));
+        assert_eq!(bearer("BEARER k1"), Some("k1"));
+        assert_eq!(bearer("Basic k1"), None);
+        assert_eq!(bearer("Bearer "), None);
+        assert!(Keys::parse(Some(" , ")).is_err());
+        assert!(Keys::parse(None).unwrap().is_open());
+        assert!(!Keys::parse(Some("a,b")).unwrap().is_open());
     }
 }

@@ -32,6 +32,8 @@ pub use config::Config;
 pub struct Server {
     /// The bound address (useful with port 0).
     pub addr: SocketAddr,
+    /// The address of `/metrics`, when `--metrics-bind` gave it its own.
+    pub metrics_addr: Option<SocketAddr>,
     /// Shared state (tests use its store).
     pub state: Arc<AppState>,
     stop: watch::Sender<bool>,
@@ -45,12 +47,17 @@ pub struct Server {
 /// working. Returns once the socket is listening. Jobs left `processing` by a
 /// process that died are reclaimed by any worker once their lease expires.
 pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error + Send + Sync>> {
+    let keys = auth::Keys::parse(config.api_keys.as_deref())?;
     let busy = std::time::Duration::from_secs_f64(config.busy_timeout.max(0.0));
     let store = store::Store::open_with(&config.database, config.synchronous, busy).await?;
     let listener = tokio::net::TcpListener::bind(&config.bind).await?;
     let addr = listener.local_addr()?;
     let (stop, stopped) = watch::channel(false);
-    let state = Arc::new(AppState::new(store, config.clone()));
+    let cursor_key = store
+        .setting("cursor_key")
+        .await?
+        .ok_or("no cursor_key setting")?;
+    let state = Arc::new(AppState::new(store, config.clone(), cursor_key, keys));
     let workers = (0..config.worker_count())
         .map(|i| tokio::spawn(jobs::worker::run(state.clone(), i, stopped.clone())))
         .collect();
@@ -76,9 +83,11 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
             .unwrap_or_else(|| serve::default_max_connections(fd_limit)),
     };
     let http = tokio::spawn(serve::serve(listener, router, limits, stopped.clone()));
+    let mut metrics_addr = None;
     let metrics = match &config.metrics_bind {
         Some(bind) => {
             let listener = tokio::net::TcpListener::bind(bind).await?;
+            metrics_addr = Some(listener.local_addr()?);
             tracing::info!(addr = %listener.local_addr()?, "metrics on their own address");
             let router = axum::Router::new()
                 .route("/metrics", axum::routing::get(metrics::render))
@@ -95,6 +104,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
     tracing::info!(%addr, database = %config.database, workers = config.worker_count(), "morphspace listening on http://{addr}");
     Ok(Server {
         addr,
+        metrics_addr,
         state,
         stop,
         http,

@@ -53,6 +53,41 @@ impl RateLimit {
     }
 }
 
+/// Failed authentications per client IP: 10 a minute with a burst of 20,
+/// then 429 until the bucket refills. Always on when keys are configured,
+/// so that keys cannot be guessed at line rate.
+pub struct AuthFailures {
+    limiter: governor::DefaultKeyedRateLimiter<std::net::IpAddr>,
+    clock: DefaultClock,
+}
+
+impl Default for AuthFailures {
+    fn default() -> Self {
+        let quota = Quota::per_minute(NonZeroU32::new(10).expect("10"))
+            .allow_burst(NonZeroU32::new(20).expect("20"));
+        AuthFailures {
+            limiter: RateLimiter::keyed(quota),
+            clock: DefaultClock::default(),
+        }
+    }
+}
+
+impl AuthFailures {
+    /// Counts a failure from `ip`; `Some(seconds to wait)` when it is one
+    /// too many.
+    pub fn refuse(&self, ip: std::net::IpAddr) -> Option<u32> {
+        if self.limiter.len() > 10_000 {
+            self.limiter.retain_recent();
+        }
+        self.limiter.check_key(&ip).err().map(|not| {
+            not.wait_time_from(self.clock.now())
+                .as_secs_f64()
+                .ceil()
+                .max(1.0) as u32
+        })
+    }
+}
+
 /// Middleware after auth: refuses with 429 `rate_limited` beyond the quota.
 pub async fn rate_limit(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
     let Some(limit) = &state.rate_limit else {

@@ -291,11 +291,14 @@ async fn lists_page_with_a_cursor() {
         ids.push(app.create_space(vector_space(&random_bases(i, 2, 3))).await["id"].clone());
     }
     let mut seen = vec![];
-    let mut from = 0;
+    let mut from = String::new();
     loop {
-        let (s, page) = app
-            .get("/v1/spaces", &format!("/v1/spaces?limit=2&from={from}"))
-            .await;
+        let query = if from.is_empty() {
+            "/v1/spaces?limit=2".to_string()
+        } else {
+            format!("/v1/spaces?limit=2&from={from}")
+        };
+        let (s, page) = app.get("/v1/spaces", &query).await;
         assert_eq!(s, 200);
         assert_eq!(page["total"], 5);
         assert_eq!(page["limit"], 2);
@@ -306,8 +309,8 @@ async fn lists_page_with_a_cursor() {
                 .iter()
                 .map(|s| s["id"].clone()),
         );
-        match page["next"].as_i64() {
-            Some(n) => from = n,
+        match page["next"].as_str() {
+            Some(n) => from = n.to_string(),
             None => break,
         }
     }

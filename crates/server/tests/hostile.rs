@@ -435,3 +435,113 @@ async fn one_tenants_queue_of_long_jobs_does_not_starve_another() {
     eprintln!("beta's job done {done:?} after submission behind alpha's 50 one-second jobs");
     assert!(done < Duration::from_millis(2500), "{done:?}");
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn small_leaks_are_closed_cursors_metrics_bearer_and_key_guessing() {
+    // An explicitly empty key list is a start-up error, not an open service.
+    let (dir, db) = temp_database();
+    let mut config = morphspace_server::Config::for_database(db.clone());
+    config.api_keys = Some(" , ".into());
+    assert!(morphspace_server::start(config).await.is_err());
+    let app = spawn_with(dir, db, |c| {
+        c.api_keys = Some("alpha,beta".into());
+        c.metrics_bind = Some("127.0.0.1:0".into());
+    })
+    .await;
+    let client = &app.client;
+    let url = &app.url;
+    // The scheme is case-insensitive.
+    for scheme in ["Bearer", "bearer", "BEARER"] {
+        let r = client
+            .get(format!("{url}/v1/spaces"))
+            .header("authorization", format!("{scheme} alpha"))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 200, "{scheme}");
+    }
+    // Cursors: alpha writes 3 spaces, beta 5 in between, alpha pages.
+    let create = |key: &'static str| {
+        client
+            .post(format!("{url}/v1/spaces"))
+            .bearer_auth(key)
+            .json(&json!({"kind": "vector", "bases": [vector(&[0.0]), vector(&[1.0])]}))
+            .send()
+    };
+    assert_eq!(create("alpha").await.unwrap().status(), 201);
+    for _ in 0..5 {
+        assert_eq!(create("beta").await.unwrap().status(), 201);
+    }
+    assert_eq!(create("alpha").await.unwrap().status(), 201);
+    assert_eq!(create("alpha").await.unwrap().status(), 201);
+    let page: Value = client
+        .get(format!("{url}/v1/spaces?limit=1"))
+        .bearer_auth("alpha")
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let next = page["next"].as_str().unwrap().to_string();
+    assert!(next.parse::<i64>().is_err(), "opaque: {next}");
+    let p2: Value = client
+        .get(format!("{url}/v1/spaces?limit=5&from={next}"))
+        .bearer_auth("alpha")
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(p2["results"].as_array().unwrap().len(), 2);
+    // Under beta the same cursor means nothing of alpha's.
+    let r = client
+        .get(format!("{url}/v1/spaces?limit=5&from={next}"))
+        .bearer_auth("beta")
+        .send()
+        .await
+        .unwrap();
+    let status = r.status().as_u16();
+    let body: Value = r.json().await.unwrap();
+    assert!(
+        status == 422
+            || body["results"]
+                .as_array()
+                .is_some_and(|r| r.iter().all(|s| s["id"] != p2["results"][0]["id"]))
+    );
+    // /metrics is served on its own address only.
+    assert_eq!(app.get_raw("/metrics").await.status(), 404);
+    let metrics = app.server.as_ref().unwrap().metrics_addr.unwrap();
+    let r = client
+        .get(format!("http://{metrics}/metrics"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    // Guessing keys: after a burst of failures, 429 with Retry-After.
+    let mut limited = None;
+    for i in 0..40 {
+        let r = client
+            .get(format!("{url}/v1/spaces"))
+            .bearer_auth(format!("guess-{i}"))
+            .send()
+            .await
+            .unwrap();
+        if r.status() == 429 {
+            assert!(r.headers().contains_key("retry-after"));
+            limited = Some(i);
+            break;
+        }
+        assert_eq!(r.status(), 401);
+    }
+    assert!(limited.is_some_and(|i| i >= 20), "{limited:?}");
+    // A valid key still works from that address.
+    let r = client
+        .get(format!("{url}/v1/spaces"))
+        .bearer_auth("alpha")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+}

@@ -69,7 +69,8 @@ pub async fn list(
     Query(q): Query<HashMap<String, String>>,
 ) -> ApiResult<Json<Value>> {
     only_params(&q, &["status", "space_id", "limit", "from"])?;
-    let (limit, from) = paging(&q)?;
+    let cursors = state.cursors(&tenant);
+    let (limit, from) = paging(&q, &cursors)?;
     if let Some(s) = q.get("status") {
         if !STATUSES.contains(&s.as_str()) {
             return Err(ApiError::invalid(
@@ -82,7 +83,7 @@ pub async fn list(
         }
     }
     let filter = JobFilter {
-        tenant: Some(tenant.0),
+        tenant: Some(tenant.0.clone()),
         status: q.get("status").cloned(),
         space_id: q.get("space_id").cloned(),
     };
@@ -93,7 +94,8 @@ pub async fn list(
         &seqs,
         total,
         limit,
-        from,
+        q.get("from"),
+        &cursors,
     )))
 }
 

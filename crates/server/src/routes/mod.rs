@@ -2,6 +2,7 @@
 
 pub mod analyses;
 pub mod animate;
+pub mod cursor;
 pub mod health;
 pub mod jobs;
 pub mod morph;
@@ -19,24 +20,27 @@ use crate::error::{ApiError, ApiResult};
 pub const DEFAULT_LIMIT: i64 = 20;
 pub const MAX_LIMIT: i64 = 1000;
 
-/// `limit` and `from` of a list query, checked.
-pub fn paging(q: &HashMap<String, String>) -> ApiResult<(i64, i64)> {
-    let int = |k: &str, default: i64, lo: i64, hi: i64| -> ApiResult<i64> {
-        match q.get(k) {
-            None => Ok(default),
-            Some(v) => v
-                .parse::<i64>()
-                .ok()
-                .filter(|x| (lo..=hi).contains(x))
-                .ok_or_else(|| {
-                    ApiError::invalid(k, format!("expected an integer in {lo}..={hi}, got `{v}`"))
-                }),
-        }
+/// `limit` and `from` of a list query, checked; `from` is an opaque
+/// cursor (see [`cursor`]) turned back into a sequence number.
+pub fn paging(q: &HashMap<String, String>, cursors: &cursor::Cursors) -> ApiResult<(i64, i64)> {
+    let limit = match q.get("limit") {
+        None => DEFAULT_LIMIT,
+        Some(v) => v
+            .parse::<i64>()
+            .ok()
+            .filter(|x| (1..=MAX_LIMIT).contains(x))
+            .ok_or_else(|| {
+                ApiError::invalid(
+                    "limit",
+                    format!("expected an integer in 1..={MAX_LIMIT}, got `{v}`"),
+                )
+            })?,
     };
-    Ok((
-        int("limit", DEFAULT_LIMIT, 1, MAX_LIMIT)?,
-        int("from", 0, 0, i64::MAX)?,
-    ))
+    let from = match q.get("from") {
+        None => 0,
+        Some(c) => cursors.decode(c, "from")?,
+    };
+    Ok((limit, from))
 }
 
 /// An encoded body with its media type: formats are encoded on the
@@ -126,11 +130,18 @@ pub fn only_params(q: &HashMap<String, String>, allowed: &[&str]) -> ApiResult<(
 }
 
 /// The list envelope `{results, total, limit, from, next}`; rows carry their
-/// sequence number, the cursor of `from` and `next`.
-pub fn page(results: Vec<Value>, seqs: &[i64], total: i64, limit: i64, from: i64) -> Value {
+/// sequence number, which `next` hands out as an opaque cursor.
+pub fn page(
+    results: Vec<Value>,
+    seqs: &[i64],
+    total: i64,
+    limit: i64,
+    from: Option<&String>,
+    cursors: &cursor::Cursors,
+) -> Value {
     // One more row than the page was fetched; its seq is the next cursor.
     let next = if seqs.len() as i64 > limit {
-        Some(seqs[limit as usize])
+        Some(cursors.encode(seqs[limit as usize]))
     } else {
         None
     };

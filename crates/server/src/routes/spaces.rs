@@ -297,7 +297,8 @@ pub async fn list(
     Query(q): Query<HashMap<String, String>>,
 ) -> ApiResult<Json<Value>> {
     only_params(&q, &["limit", "from"])?;
-    let (limit, from) = paging(&q)?;
+    let cursors = state.cursors(&tenant);
+    let (limit, from) = paging(&q, &cursors)?;
     let (rows, total) = state.store.spaces(&tenant.0, from, limit + 1).await?;
     let seqs: Vec<i64> = rows.iter().map(|r| r.seq).collect();
     Ok(Json(page(
@@ -305,7 +306,8 @@ pub async fn list(
         &seqs,
         total,
         limit,
-        from,
+        q.get("from"),
+        &cursors,
     )))
 }
 

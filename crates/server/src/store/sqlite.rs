@@ -685,6 +685,14 @@ impl Store {
             .map(|_| ())
     }
 
+    /// A per-database setting (see migration 0007).
+    pub async fn setting(&self, name: &str) -> Result<Option<Vec<u8>>, sqlx::Error> {
+        sqlx::query_scalar("SELECT value FROM settings WHERE name = ?")
+            .bind(name)
+            .fetch_optional(&self.pool)
+            .await
+    }
+
     /// Forgets every key taken before `before` (seconds since the epoch).
     pub async fn idempotency_expire(&self, before: f64) -> Result<u64, sqlx::Error> {
         sqlx::query("DELETE FROM idempotency WHERE created_unix < ?")
