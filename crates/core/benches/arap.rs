@@ -2,6 +2,8 @@
 //! 100k faces: the first call (factor and solve), a cached call, and the two
 //! triangular solves with the cached factor alone, in the same run.
 //!
+//! Also the polygon triangulation at 1k, 10k and 100k points.
+//!
 //! `cargo bench -p morphspace-core --bench arap`; `bench/arap_compare.sh`
 //! runs it beside the numpy/scipy implementation in `bench/arap_scipy.py`.
 
@@ -97,5 +99,27 @@ fn arap(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, arap);
+/// The polygon triangulation `arap` polygons are registered with, at 1k,
+/// 10k and 100k points of a wavy disc: O(n log n) since the inside is marked
+/// by one walk over the faces (a point-in-polygon test per face made 100k
+/// points take 32 s).
+fn triangulation(c: &mut Criterion) {
+    let mut g = c.benchmark_group("triangulate");
+    g.sample_size(10).measurement_time(Duration::from_secs(3));
+    for n in [1_000usize, 10_000, 100_000] {
+        let points: Vec<f64> = (0..n)
+            .flat_map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / n as f64;
+                let r = 1.0 + 0.2 * (7.0 * a).sin();
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
+        g.bench_function(format!("polygon {n} points"), |b| {
+            b.iter(|| black_box(morphspace_core::morph::triangulate(&points).unwrap()))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, arap, triangulation);
 criterion_main!(benches);

@@ -445,3 +445,75 @@ fn the_factor_is_cached_per_source() {
     let shape: &Shape = a.shape();
     assert!(matches!(shape, Shape::Mesh { .. }));
 }
+
+/// Even-odd point-in-polygon, the independent check of the triangulation's
+/// inside/outside marking.
+fn inside_even_odd(points: &[f64], (x, y): (f64, f64)) -> bool {
+    let n = points.len() / 2;
+    let mut inside = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (xi, yi, xj, yj) = (
+            points[2 * i],
+            points[2 * i + 1],
+            points[2 * j],
+            points[2 * j + 1],
+        );
+        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+#[test]
+fn polygon_triangulation_covers_exactly_the_interior() {
+    use morphspace_core::morph::triangulate;
+    // A star with deep notches (non-convex, with faces of the hull outside
+    // the polygon) and a large wavy disc.
+    let star: Vec<f64> = (0..40)
+        .flat_map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 40.0;
+            let r = if k % 2 == 0 { 1.0 } else { 0.3 };
+            [r * a.cos(), r * a.sin()]
+        })
+        .collect();
+    let wavy: Vec<f64> = (0..5000)
+        .flat_map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 5000.0;
+            let r = 1.0 + 0.2 * (7.0 * a).sin();
+            [r * a.cos(), r * a.sin()]
+        })
+        .collect();
+    for points in [star, wavy] {
+        let faces = triangulate(&points).unwrap();
+        let p = |i: u32| (points[2 * i as usize], points[2 * i as usize + 1]);
+        let mut area = 0.0;
+        for f in &faces {
+            let (a, b, c) = (p(f[0]), p(f[1]), p(f[2]));
+            let centroid = ((a.0 + b.0 + c.0) / 3.0, (a.1 + b.1 + c.1) / 3.0);
+            assert!(
+                inside_even_odd(&points, centroid),
+                "a face outside the polygon"
+            );
+            area += ((b.0 - a.0) * (c.1 - a.1) - (c.0 - a.0) * (b.1 - a.1)).abs() / 2.0;
+        }
+        // The faces tile the interior: their area is the shoelace area.
+        let n = points.len() / 2;
+        let shoelace = (0..n)
+            .map(|i| {
+                let (a, b) = (p(i as u32), p(((i + 1) % n) as u32));
+                a.0 * b.1 - b.0 * a.1
+            })
+            .sum::<f64>()
+            .abs()
+            / 2.0;
+        assert!(
+            (area - shoelace).abs() < 1e-12 * shoelace.max(1.0) * n as f64,
+            "{area} vs {shoelace}"
+        );
+        // A triangulation of a simple polygon without added points has n - 2 faces.
+        assert_eq!(faces.len(), n - 2);
+    }
+}

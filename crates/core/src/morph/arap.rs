@@ -915,68 +915,70 @@ pub fn triangulate(points: &[f64]) -> Result<Vec<[u32; 3]>> {
     use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
     let n = points.len() / 2;
     let bad = |r: &str| CoreError::invalid("bases[0].points", r.to_string());
-    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
-    let mut handles = Vec::with_capacity(n);
-    for p in points.chunks(2) {
-        handles.push(
-            cdt.insert(Point2::new(p[0], p[1]))
-                .map_err(|_| bad("points cannot be triangulated"))?,
-        );
-    }
+    // Bulk loading is O(n log n); inserting the points and then the sides
+    // one by one walked the triangulation and took quadratic time on the
+    // (usual) polygon whose points come in order around it.
+    let vertices: Vec<Point2<f64>> = points.chunks(2).map(|p| Point2::new(p[0], p[1])).collect();
+    let sides: Vec<[usize; 2]> = (0..n).map(|i| [i, (i + 1) % n]).collect();
+    let mut crossing = false;
+    let cdt =
+        ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(vertices, sides, |_| {
+            crossing = true
+        })
+        .map_err(|_| bad("points cannot be triangulated"))?;
     if cdt.num_vertices() != n {
         return Err(bad(
             "the polygon repeats a point; `arap` needs distinct points",
         ));
     }
-    for i in 0..n {
-        let (a, b) = (handles[i], handles[(i + 1) % n]);
-        if !cdt.can_add_constraint(a, b) {
-            return Err(bad(
-                "the polygon crosses itself; `arap` needs a simple polygon",
-            ));
-        }
-        cdt.add_constraint(a, b);
+    // A side through another point is split in two by the triangulation: as
+    // much a self-crossing as two sides that cross.
+    if crossing || cdt.num_constraints() != n {
+        return Err(bad(
+            "the polygon crosses itself; `arap` needs a simple polygon",
+        ));
     }
-    let index: HashMap<usize, u32> = handles
-        .iter()
-        .enumerate()
-        .map(|(i, h)| (h.index(), i as u32))
-        .collect();
+    // Bulk loading keeps the vertices in input order.
+    let index = |h: spade::handles::FixedVertexHandle| h.index() as u32;
+    // Inside or outside by parity, as the even-odd rule would say, but found
+    // by one walk over the faces instead of a point-in-polygon test per face
+    // (which made 100k points take 32 s): crossing a constraint edge, that is
+    // a side of the polygon, flips the parity; the faces on the hull start
+    // from the outer face's parity, 0.
+    let mut parity: Vec<Option<bool>> = vec![None; cdt.num_all_faces()];
+    let mut queue = std::collections::VecDeque::new();
+    for f in cdt.inner_faces() {
+        for e in f.adjacent_edges() {
+            if e.rev().face().is_outer() {
+                let p = e.is_constraint_edge();
+                let slot = &mut parity[f.fix().index()];
+                if slot.is_none() {
+                    *slot = Some(p);
+                    queue.push_back(f);
+                }
+            }
+        }
+    }
+    while let Some(f) = queue.pop_front() {
+        let p = parity[f.fix().index()].expect("set when queued");
+        for e in f.adjacent_edges() {
+            if let Some(g) = e.rev().face().as_inner() {
+                let slot = &mut parity[g.fix().index()];
+                if slot.is_none() {
+                    *slot = Some(p ^ e.is_constraint_edge());
+                    queue.push_back(g);
+                }
+            }
+        }
+    }
     let mut faces = Vec::new();
     for f in cdt.inner_faces() {
-        let v = f.vertices().map(|v| index[&v.fix().index()]);
-        let c = v.iter().fold((0.0, 0.0), |(x, y), &i| {
-            (
-                x + points[2 * i as usize] / 3.0,
-                y + points[2 * i as usize + 1] / 3.0,
-            )
-        });
-        if inside(points, c) {
-            faces.push(v);
+        if parity[f.fix().index()] == Some(true) {
+            faces.push(f.vertices().map(|v| index(v.fix())));
         }
     }
     if faces.is_empty() {
         return Err(bad("the polygon has no interior"));
     }
     Ok(faces)
-}
-
-/// Even-odd point-in-polygon test.
-fn inside(points: &[f64], (x, y): (f64, f64)) -> bool {
-    let n = points.len() / 2;
-    let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (xi, yi, xj, yj) = (
-            points[2 * i],
-            points[2 * i + 1],
-            points[2 * j],
-            points[2 * j + 1],
-        );
-        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
 }
