@@ -122,6 +122,20 @@ impl ProjectionMatrix {
     }
 }
 
+/// Line-search evaluations expected per entry of M under l2, and under
+/// other distances (measured means: 12-18 and 24-36).
+pub const LINE_EVALUATIONS_L2: f64 = 16.0;
+pub const LINE_EVALUATIONS: f64 = 34.0;
+
+/// The expected cost of a space's registration-time precomputation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrecomputeEstimate {
+    /// Morph evaluations (0 for a linear l2 space).
+    pub evaluations: f64,
+    /// Seconds on one core.
+    pub seconds: f64,
+}
+
 /// The Gram matrix G[i][j] = <Bi - B0, Bj - B0> of a linear space and its
 /// pseudo-inverse, computed once at registration so that least squares costs
 /// one pass over the bases per query.
@@ -264,6 +278,39 @@ impl Space {
     /// The cached M if it has been built or restored.
     pub fn cached_projection_matrix(&self) -> Option<&ProjectionMatrix> {
         self.projection.get()
+    }
+
+    /// What registering this space will cost: the morph evaluations its
+    /// quality needs and an estimate of the seconds they take, from the
+    /// morph's own cost model.
+    ///
+    /// A linear l2 space needs only its Gram matrix: d(d + 1) / 2 inner
+    /// products of the base differences, at about 1 ns a value. Any other
+    /// space builds M by d (d - 1) line searches (the diagonal is 1 by 5.2),
+    /// each of about [`LINE_EVALUATIONS_L2`] evaluations under l2 (the search
+    /// minimises d^2, nearly a parabola) or [`LINE_EVALUATIONS`] otherwise,
+    /// counts measured on arap, intrinsic and linear spaces.
+    pub fn precompute_estimate(&self) -> PrecomputeEstimate {
+        let d = self.dimension() as f64;
+        let values = self.shape().len();
+        if self.is_linear() && self.distance().is_l2() {
+            return PrecomputeEstimate {
+                evaluations: 0.0,
+                seconds: d * (d + 1.0) / 2.0 * values as f64 * 1e-9,
+            };
+        }
+        let per_search = if self.distance().is_l2() {
+            LINE_EVALUATIONS_L2
+        } else {
+            LINE_EVALUATIONS
+        };
+        let evaluations = d * (d - 1.0) * per_search;
+        // Each evaluation is a morph and a distance (a pass over the values).
+        let each = self.morph().evaluation_seconds(values) + 1e-9 * values as f64;
+        PrecomputeEstimate {
+            evaluations,
+            seconds: evaluations * each,
+        }
     }
 
     /// Basis quality (5.5.3). For a linear morph with l2 it comes from the

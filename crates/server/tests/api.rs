@@ -714,7 +714,7 @@ async fn concurrent_submissions_are_all_accounted_for() {
 #[tokio::test]
 async fn registration_work_is_bounded() {
     let app = spawn_app(0).await;
-    let bases: Vec<Value> = (0..600)
+    let bases: Vec<Value> = (0..1000)
         .map(|i| vector(&vec![i as f64 * 1e-3; 500]))
         .collect();
     let (s, p) = app
@@ -729,7 +729,7 @@ async fn registration_work_is_bounded() {
         (422, Some("bases")),
         "{p}"
     );
-    assert!(p["detail"].as_str().unwrap().contains("scalar operations"));
+    assert!(p["detail"].as_str().unwrap().contains("morph evaluations"));
 }
 
 #[tokio::test]

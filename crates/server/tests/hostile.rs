@@ -545,3 +545,80 @@ async fn small_leaks_are_closed_cursors_metrics_bearer_and_key_guessing() {
         .unwrap();
     assert_eq!(r.status(), 200);
 }
+
+/// An `arap` polygon space of `n` wavy 16-point polygons under l1: about
+/// n^2 x 34 morph evaluations to register.
+fn heavy_arap_space(n: usize) -> Value {
+    let bases: Vec<Value> = (0..n)
+        .map(|k| {
+            let pts: Vec<[f64; 2]> = (0..16)
+                .map(|i| {
+                    let a = i as f64 * std::f64::consts::TAU / 16.0;
+                    let r = 1.0 + 0.01 * k as f64 * (3.0 * a).sin();
+                    [r * a.cos(), r * a.sin()]
+                })
+                .collect();
+            json!({ "points": pts })
+        })
+        .collect();
+    json!({"kind": "polygon", "morph": "arap", "distance": "l1", "bases": bases})
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn abandoned_registrations_stop_and_health_stays_fast_under_load() {
+    let (dir, db) = temp_database();
+    let app = spawn_with(dir, db, |c| c.workers = Some(0)).await;
+    let state = app.server.as_ref().unwrap().state.clone();
+    let body = heavy_arap_space(100);
+    // Four heavy registrations at once (two run, two wait for the pool),
+    // while /healthz is asked every 20 ms.
+    let tasks: Vec<_> = (0..4)
+        .map(|_| {
+            let r = app
+                .client
+                .post(format!("{}/v1/spaces", app.url))
+                .json(&body)
+                .timeout(Duration::from_millis(1500));
+            tokio::spawn(async move { r.send().await.map(|r| r.status().as_u16()) })
+        })
+        .collect();
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    assert_eq!(
+        state.compute.running(),
+        2,
+        "two registrations run, on the pool"
+    );
+    let mut latencies = Vec::new();
+    for _ in 0..50 {
+        let t = Instant::now();
+        let r = app.get_raw("/healthz").await;
+        assert_eq!(r.status(), 200);
+        latencies.push(t.elapsed());
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    latencies.sort();
+    let p99 = latencies[latencies.len() * 99 / 100];
+    eprintln!(
+        "/healthz under 4 registrations: median {:?}, p99 {p99:?}, max {:?}",
+        latencies[25], latencies[49]
+    );
+    assert!(p99 < Duration::from_millis(50), "{latencies:?}");
+    // The clients give up at 1.5 s: their computations stop within 1 s.
+    for t in tasks {
+        assert!(t.await.unwrap().is_err(), "cut off by the client");
+    }
+    let cut = Instant::now();
+    while state.compute.running() > 0 {
+        assert!(
+            cut.elapsed() < Duration::from_secs(1),
+            "abandoned work still running"
+        );
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    eprintln!(
+        "abandoned registrations stopped {:?} after the cut-off",
+        cut.elapsed()
+    );
+    let (_, list) = app.get("/v1/spaces", "/v1/spaces").await;
+    assert_eq!(list["total"], 0);
+}

@@ -804,6 +804,12 @@ impl Arap {
 }
 
 impl Morph for Arap {
+    /// Measured with the factor cached: about 12 us a call (right-hand side
+    /// set-up) and 65 ns a value (rotations and the triangular solves).
+    fn evaluation_seconds(&self, values: usize) -> f64 {
+        1.2e-5 + 6.5e-8 * values as f64
+    }
+
     fn name(&self) -> &'static str {
         "arap"
     }
@@ -873,6 +879,12 @@ impl ArapPolygon {
 }
 
 impl Morph for ArapPolygon {
+    /// Measured with the factor cached: about 12 us a call (right-hand side
+    /// set-up) and 65 ns a value (rotations and the triangular solves).
+    fn evaluation_seconds(&self, values: usize) -> f64 {
+        1.2e-5 + 6.5e-8 * values as f64
+    }
+
     fn name(&self) -> &'static str {
         "arap"
     }

@@ -54,6 +54,11 @@ fn wrap(a: f64) -> f64 {
 }
 
 impl Morph for Intrinsic {
+    /// Measured: about 1 us a call and 37 ns a value.
+    fn evaluation_seconds(&self, values: usize) -> f64 {
+        1e-6 + 3.7e-8 * values as f64
+    }
+
     fn name(&self) -> &'static str {
         "intrinsic"
     }

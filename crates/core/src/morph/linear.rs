@@ -10,6 +10,11 @@ use crate::object::Shape;
 pub struct Linear;
 
 impl Morph for Linear {
+    /// A pass over both objects: about 0.5 ns a value, 50 ns a call.
+    fn evaluation_seconds(&self, values: usize) -> f64 {
+        5e-8 + 5e-10 * values as f64
+    }
+
     fn name(&self) -> &'static str {
         "linear"
     }

@@ -50,6 +50,17 @@ pub trait Morph: Send + Sync + Debug {
         Ok(None)
     }
 
+    /// Seconds one evaluation m(a, b, t) takes for objects of `values`
+    /// numbers, after any factorisation is cached: the cost model that
+    /// registration checks its precomputation against. The default is a
+    /// cautious guess for a morph that does not say (5 us + 50 ns a value);
+    /// the built-in morphs give figures measured on a 2-core machine of this
+    /// project's class (`cargo bench -p morphspace-core --bench cost_model`
+    /// sets the model against measurements).
+    fn evaluation_seconds(&self, values: usize) -> f64 {
+        5e-6 + 5e-8 * values as f64
+    }
+
     /// m(a, b, t) as a new vector.
     fn morph(&self, shape: &Shape, a: &[f64], b: &[f64], t: f64) -> Result<Vec<f64>> {
         let mut out = vec![0.0; a.len()];

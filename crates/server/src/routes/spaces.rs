@@ -33,24 +33,11 @@ pub struct CreateSpace {
     bases: Vec<Value>,
 }
 
-/// Registration-time work we accept (scalar operations), so that no request
-/// runs for minutes: about 2 s of Gram matrix on this class of machine.
-const MAX_PRECOMPUTE: f64 = 8e9;
-
-/// Estimated scalar operations of the precomputation: the Gram matrix for a
-/// linear l2 space, else (n-1)^2 line searches of about 15 evaluations each,
-/// an evaluation costing a few operations a scalar for the linear morph and
-/// some tens (right-hand sides and triangular solves) for non-linear ones.
-fn precompute_cost(space: &Space) -> f64 {
-    let d = space.dimension() as f64;
-    let size = space.shape().len() as f64;
-    if space.is_linear() && space.distance().is_l2() {
-        d * d * size
-    } else {
-        let per_scalar = if space.is_linear() { 3.0 } else { 60.0 };
-        d * d * size * 15.0 * per_scalar
-    }
-}
+/// Registration-time work we accept, in estimated seconds on one core
+/// (the core's cost model, `Space::precompute_estimate`): well inside the
+/// request timeout, so that a registration is refused up front rather than
+/// cut off after a minute of burnt CPU.
+const MAX_PRECOMPUTE_SECONDS: f64 = 10.0;
 
 /// The values an object's JSON form declares, read without decoding it: a
 /// PNG's from its header (the first 33 bytes of its base64), arrays by their
@@ -208,13 +195,13 @@ pub async fn create(
                 None
             };
             let space = Space::new(objects, morph, distance)?;
-            let cost = precompute_cost(&space);
-            if cost > MAX_PRECOMPUTE {
+            let estimate = space.precompute_estimate();
+            if estimate.seconds > MAX_PRECOMPUTE_SECONDS {
                 return Err(ApiError::invalid(
                     "bases",
                     format!(
-                        "registering this space needs about {cost:.1e} scalar operations (n^2 x size{}), more than the limit {MAX_PRECOMPUTE:.1e}; use fewer or smaller bases",
-                        if space.is_linear() && space.distance().is_l2() { "" } else { " x line-search evaluations" }
+                        "registering this space needs about {:.0} s of computation ({:.1e} morph evaluations for M), more than the {MAX_PRECOMPUTE_SECONDS} s allowed; use fewer or smaller bases",
+                        estimate.seconds, estimate.evaluations
                     ),
                 ));
             }
