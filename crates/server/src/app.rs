@@ -303,10 +303,12 @@ async fn log_request(req: Request, next: Next) -> Response {
 /// request on that runtime thread.
 pub struct ApiJson<T>(pub T);
 
-/// Bytes of working memory a JSON body of `len` bytes may take to parse:
-/// numbers in a `serde_json::Value` tree take about 20 times their text.
+/// Bytes of working memory a JSON body of `len` bytes may take to parse.
+/// Objects stream into flat `f64`s (`codec::wire`): at most 4 bytes of f64
+/// per byte of text (`0,` is 2 bytes for 8), twice that while a vector
+/// grows.
 pub fn json_parse_bytes(len: usize) -> usize {
-    len.saturating_mul(20)
+    len.saturating_mul(8)
 }
 
 impl<T> FromRequest<Arc<AppState>> for ApiJson<T>

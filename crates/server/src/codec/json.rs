@@ -4,7 +4,9 @@ use std::sync::Arc;
 
 use base64::Engine;
 use morphspace_core::{Kind, Object, Shape};
-use serde_json::{json, Map, Value};
+use serde_json::{json, Value};
+
+use super::wire::{Bad, Field, ObjectJson};
 
 use crate::error::{ApiError, ApiResult};
 
@@ -12,7 +14,7 @@ use crate::error::{ApiError, ApiResult};
 /// An object of more than `max_values` numbers is refused with 413 before
 /// anything is allocated for it: a PNG by its header, a PLY by its element
 /// counts, an OBJ as it is read.
-pub fn decode(kind: Kind, v: &Value, field: &str, max_values: usize) -> ApiResult<Object> {
+pub fn decode(kind: Kind, v: &ObjectJson, field: &str, max_values: usize) -> ApiResult<Object> {
     let object = decode_unchecked(kind, v, field, max_values)?;
     within(object.values().len(), max_values, field)?;
     Ok(object)
@@ -29,8 +31,13 @@ pub fn within(count: usize, max: usize, field: &str) -> ApiResult<()> {
     Ok(())
 }
 
-fn decode_unchecked(kind: Kind, v: &Value, field: &str, max_values: usize) -> ApiResult<Object> {
-    let obj = v.as_object().ok_or_else(|| {
+fn decode_unchecked(
+    kind: Kind,
+    obj: &ObjectJson,
+    field: &str,
+    max_values: usize,
+) -> ApiResult<Object> {
+    obj.fields.as_ref().ok_or_else(|| {
         ApiError::invalid(field, format!("expected a {kind} object (a JSON object)"))
     })?;
     let at = |k: &str| format!("{field}.{k}");
@@ -43,8 +50,7 @@ fn decode_unchecked(kind: Kind, v: &Value, field: &str, max_values: usize) -> Ap
         Kind::Image => {
             if let Some(png) = obj.get("png") {
                 only(obj, &["png"], field)?;
-                let b64 = png
-                    .as_str()
+                let b64 = text_of(png)
                     .ok_or_else(|| ApiError::invalid(at("png"), "expected a base64 string"))?;
                 let bytes = base64::engine::general_purpose::STANDARD
                     .decode(b64.trim())
@@ -76,8 +82,7 @@ fn decode_unchecked(kind: Kind, v: &Value, field: &str, max_values: usize) -> Ap
         Kind::Mesh => {
             if let Some(text) = obj.get("obj") {
                 only(obj, &["obj"], field)?;
-                let text = text
-                    .as_str()
+                let text = text_of(text)
                     .ok_or_else(|| ApiError::invalid(at("obj"), "expected OBJ text"))?;
                 let (coords, faces) = super::obj::parse(text, max_values).map_err(|r| match r {
                     super::DecodeError::TooLarge(n) => within(n, max_values, &at("obj"))
@@ -89,8 +94,7 @@ fn decode_unchecked(kind: Kind, v: &Value, field: &str, max_values: usize) -> Ap
             }
             if let Some(text) = obj.get("ply") {
                 only(obj, &["ply"], field)?;
-                let text = text
-                    .as_str()
+                let text = text_of(text)
                     .ok_or_else(|| ApiError::invalid(at("ply"), "expected PLY text or base64"))?;
                 // ASCII PLY as it is; binary PLY as base64.
                 let bytes = if text.starts_with("ply") {
@@ -139,13 +143,13 @@ pub fn encode(shape: &Shape, values: &[f64]) -> Value {
     }
 }
 
-fn req<'a>(obj: &'a Map<String, Value>, key: &str, field: &str) -> ApiResult<&'a Value> {
+fn req<'a>(obj: &'a ObjectJson, key: &str, field: &str) -> ApiResult<&'a Field> {
     obj.get(key)
         .ok_or_else(|| ApiError::invalid(format!("{field}.{key}"), "is required"))
 }
 
-fn only(obj: &Map<String, Value>, allowed: &[&str], field: &str) -> ApiResult<()> {
-    match obj.keys().find(|k| !allowed.contains(&k.as_str())) {
+fn only(obj: &ObjectJson, allowed: &[&str], field: &str) -> ApiResult<()> {
+    match obj.keys().find(|k| !allowed.contains(k)) {
         Some(k) => Err(ApiError::invalid(
             format!("{field}.{k}"),
             format!("unknown field; expected {}", allowed.join(", ")),
@@ -154,37 +158,67 @@ fn only(obj: &Map<String, Value>, allowed: &[&str], field: &str) -> ApiResult<()
     }
 }
 
-fn count(v: &Value, field: &str) -> ApiResult<usize> {
-    v.as_u64()
-        .and_then(|x| usize::try_from(x).ok())
-        .ok_or_else(|| ApiError::invalid(field, "expected a non-negative integer"))
+/// The string of a field, if it is one.
+fn text_of(v: &Field) -> Option<&str> {
+    match v {
+        Field::Other(Value::String(s)) => Some(s),
+        _ => None,
+    }
 }
 
-fn number(v: &Value, field: impl FnOnce() -> String) -> ApiResult<f64> {
-    v.as_f64()
-        .ok_or_else(|| ApiError::invalid(field(), "expected a number"))
+fn count(v: &Field, field: &str) -> ApiResult<usize> {
+    match v {
+        Field::Other(x) => x.as_u64().and_then(|x| usize::try_from(x).ok()),
+        _ => None,
+    }
+    .ok_or_else(|| ApiError::invalid(field, "expected a non-negative integer"))
 }
 
-fn numbers(v: &Value, field: &str) -> ApiResult<Vec<f64>> {
-    let arr = v
-        .as_array()
-        .ok_or_else(|| ApiError::invalid(field, "expected an array of numbers"))?;
-    arr.iter()
-        .enumerate()
-        .map(|(i, x)| number(x, || format!("{field}[{i}]")))
-        .collect()
+/// An array of numbers, taken out of its field.
+fn numbers(v: &Field, field: &str) -> ApiResult<Vec<f64>> {
+    match v {
+        Field::Array {
+            flat,
+            dim: None,
+            bad: None,
+            ..
+        } => Ok(flat.clone()),
+        Field::Array { bad, dim, .. } => {
+            // The first element that is not a number: the misfit, or (in an
+            // array of arrays) the first element.
+            let i = match (bad, dim) {
+                (Some(b), None) => b.index,
+                _ => 0,
+            };
+            Err(ApiError::invalid(
+                format!("{field}[{i}]"),
+                "expected a number",
+            ))
+        }
+        Field::Other(_) => Err(ApiError::invalid(field, "expected an array of numbers")),
+    }
 }
 
 /// An array of points of one of the `dims`; all points the same dimension.
-fn points(v: &Value, field: &str, dims: &[usize]) -> ApiResult<(usize, Vec<f64>)> {
-    let arr = v
-        .as_array()
-        .ok_or_else(|| ApiError::invalid(field, "expected an array of points"))?;
-    let first = arr
-        .first()
-        .and_then(Value::as_array)
-        .map(Vec::len)
-        .unwrap_or(dims[0]);
+fn points(v: &Field, field: &str, dims: &[usize]) -> ApiResult<(usize, Vec<f64>)> {
+    let Field::Array {
+        flat,
+        dim,
+        len,
+        bad,
+    } = v
+    else {
+        return Err(ApiError::invalid(field, "expected an array of points"));
+    };
+    if *len == 0 {
+        return Ok((dims[0], Vec::new()));
+    }
+    let Some(first) = *dim else {
+        return Err(ApiError::invalid(
+            format!("{field}[0]"),
+            "expected a point (array of numbers)",
+        ));
+    };
     if !dims.contains(&first) {
         return Err(ApiError::invalid(
             format!("{field}[0]"),
@@ -194,28 +228,29 @@ fn points(v: &Value, field: &str, dims: &[usize]) -> ApiResult<(usize, Vec<f64>)
             ),
         ));
     }
-    let mut flat = Vec::with_capacity(arr.len() * first);
-    for (i, p) in arr.iter().enumerate() {
-        let p = p.as_array().ok_or_else(|| {
-            ApiError::invalid(
-                format!("{field}[{i}]"),
-                "expected a point (array of numbers)",
-            )
-        })?;
-        if p.len() != first {
-            return Err(ApiError::invalid(
-                format!("{field}[{i}]"),
-                format!(
-                    "expected {first} coordinates like the first point, got {}",
-                    p.len()
-                ),
-            ));
-        }
-        for (j, x) in p.iter().enumerate() {
-            flat.push(number(x, || format!("{field}[{i}][{j}]"))?);
-        }
+    match bad {
+        None => Ok((first, flat.clone())),
+        Some(Bad {
+            index,
+            inner: Some(j),
+            ..
+        }) => Err(ApiError::invalid(
+            format!("{field}[{index}][{j}]"),
+            "expected a number",
+        )),
+        Some(Bad {
+            index,
+            len: Some(n),
+            ..
+        }) => Err(ApiError::invalid(
+            format!("{field}[{index}]"),
+            format!("expected {first} coordinates like the first point, got {n}"),
+        )),
+        Some(Bad { index, .. }) => Err(ApiError::invalid(
+            format!("{field}[{index}]"),
+            "expected a point (array of numbers)",
+        )),
     }
-    Ok((first, flat))
 }
 
 fn dims_text(dims: &[usize]) -> String {
@@ -225,21 +260,34 @@ fn dims_text(dims: &[usize]) -> String {
         .join(" or ")
 }
 
-fn faces(v: &Value, field: &str) -> ApiResult<Vec<[u32; 3]>> {
-    let arr = v
-        .as_array()
-        .ok_or_else(|| ApiError::invalid(field, "expected an array of triangles"))?;
-    arr.iter()
+fn faces(v: &Field, field: &str) -> ApiResult<Vec<[u32; 3]>> {
+    let Field::Array {
+        flat,
+        dim,
+        len,
+        bad,
+    } = v
+    else {
+        return Err(ApiError::invalid(field, "expected an array of triangles"));
+    };
+    if *len == 0 {
+        return Ok(Vec::new());
+    }
+    let bad_face =
+        |i: usize| ApiError::invalid(format!("{field}[{i}]"), "expected 3 vertex indices");
+    if let Some(b) = bad {
+        return Err(bad_face(if *dim == Some(3) { b.index } else { 0 }));
+    }
+    if *dim != Some(3) {
+        return Err(bad_face(0));
+    }
+    let index = |x: f64| (x >= 0.0 && x.fract() == 0.0 && x <= u32::MAX as f64).then_some(x as u32);
+    flat.chunks(3)
         .enumerate()
         .map(|(i, f)| {
-            let bad = || ApiError::invalid(format!("{field}[{i}]"), "expected 3 vertex indices");
-            let f = f.as_array().filter(|f| f.len() == 3).ok_or_else(bad)?;
             let mut out = [0u32; 3];
-            for (o, x) in out.iter_mut().zip(f) {
-                *o = x
-                    .as_u64()
-                    .and_then(|x| u32::try_from(x).ok())
-                    .ok_or_else(bad)?;
+            for (o, &x) in out.iter_mut().zip(f) {
+                *o = index(x).ok_or_else(|| bad_face(i))?;
             }
             Ok(out)
         })

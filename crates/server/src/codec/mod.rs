@@ -27,3 +27,4 @@ impl From<&str> for DecodeError {
         DecodeError::Invalid(r.to_string())
     }
 }
+pub mod wire;

@@ -11,6 +11,7 @@ use serde_json::Value;
 use crate::app::{ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::json::decode;
+use crate::codec::wire::ObjectJson;
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult};
 use crate::routes::jobs::job_json;
@@ -19,7 +20,7 @@ use crate::routes::jobs::job_json;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SubmitAnalysis {
-    object: Value,
+    object: ObjectJson,
     method: Option<String>,
     options: Option<Value>,
 }

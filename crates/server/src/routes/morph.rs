@@ -3,12 +3,13 @@
 use axum::extract::State;
 use morphspace_core::Kind;
 use serde::Deserialize;
-use serde_json::{json, Value};
+use serde_json::json;
 
 use axum::response::{IntoResponse, Response};
 
 use crate::app::{ApiJson, AppS};
 use crate::codec::json::{decode, encode};
+use crate::codec::wire::ObjectJson;
 use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
 use crate::routes::Encoded;
@@ -24,8 +25,8 @@ pub const MAX_T: f64 = 1e6;
 pub struct MorphBody {
     kind: String,
     morph: Option<String>,
-    a: Value,
-    b: Value,
+    a: ObjectJson,
+    b: ObjectJson,
     t: f64,
 }
 

@@ -16,6 +16,7 @@ use serde_json::{json, Value};
 use crate::app::{ApiJson, AppS, LoadedSpace};
 use crate::auth::Tenant;
 use crate::codec::json::{decode, encode, shape_to_json};
+use crate::codec::wire::{Field, ObjectJson};
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult};
 use crate::routes::{only_params, page, paging};
@@ -30,7 +31,7 @@ pub struct CreateSpace {
     morph: Option<String>,
     distance: Option<String>,
     align: Option<String>,
-    bases: Vec<Value>,
+    bases: Vec<ObjectJson>,
 }
 
 /// Registration-time work we accept, in estimated seconds on one core
@@ -43,10 +44,9 @@ const MAX_PRECOMPUTE_SECONDS: f64 = 10.0;
 /// PNG's from its header (the first 33 bytes of its base64), arrays by their
 /// length. OBJ and PLY count as 0 here: their decoders check the bound
 /// themselves (a PLY from its header, an OBJ as it reads).
-fn declared_values(v: &Value) -> usize {
+fn declared_values(v: &ObjectJson) -> usize {
     use base64::Engine;
-    let len = |k: &str| v.get(k).and_then(Value::as_array).map_or(0, Vec::len);
-    if let Some(png) = v.get("png").and_then(Value::as_str) {
+    if let Some(Field::Other(Value::String(png))) = v.get("png") {
         let head = png.trim().get(..44).unwrap_or("");
         return base64::engine::general_purpose::STANDARD
             .decode(head)
@@ -54,12 +54,13 @@ fn declared_values(v: &Value) -> usize {
             .and_then(|h| crate::codec::png::header_values(&h).ok())
             .unwrap_or(0);
     }
-    let points = |k: &str| {
-        v.get(k).and_then(Value::as_array).map_or(0, |a| {
-            a.iter().map(|p| p.as_array().map_or(1, Vec::len)).sum()
+    ["values", "pixels", "points", "vertices"]
+        .iter()
+        .map(|k| match v.get(k) {
+            Some(Field::Array { flat, .. }) => flat.len(),
+            _ => 0,
         })
-    };
-    len("values") + len("pixels") + points("points") + points("vertices")
+        .sum()
 }
 
 /// 413 when the bases so far hold more than `max` values together.
