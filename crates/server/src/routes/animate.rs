@@ -193,7 +193,9 @@ pub async fn animate(
     let count = frame_count(&curve, &body, space.shape().len())?;
     let cost = count * space.base_count() * space.shape().len();
     let format = format.to_owned();
-    let bytes = count * space.shape().len() * 8 * 2;
+    // Frames as f64 (8 bytes a value) and their encoding (JSON text takes
+    // up to 24 bytes a value; PNG, SVG and glTF less).
+    let bytes = count * space.shape().len() * 32;
     let (morph_calls, body) = state.compute.run(Cost::new(cost, bytes), move |_| -> ApiResult<_> {
         let frames = render(&space, &curve, &key_weights, count)?;
         for f in &frames.values {

@@ -65,7 +65,9 @@ pub async fn synthesize(
     let from_coordinates = body_had_coordinates;
     let cost = space.base_count() * space.shape().len();
     let format = format.to_owned();
-    let bytes = space.shape().len() * 8 * 4;
+    // The object as f64, a scratch copy, and its JSON text (up to 24 bytes
+    // a value).
+    let bytes = space.shape().len() * 40;
     let (morph_calls, body) = state
         .compute
         .run(Cost::new(cost, bytes), move |_| -> ApiResult<_> {

@@ -251,7 +251,7 @@ impl Store {
             sqlx::query("INSERT INTO bases (space_id, idx, data) VALUES (?, ?, ?)")
                 .bind(&row.id)
                 .bind(i as i64)
-                .bind(to_blob(b))
+                .bind(super::blob_view(b).as_ref())
                 .execute(&mut *tx)
                 .await?;
         }

@@ -1,0 +1,132 @@
+//! Peak memory per request kind, measured as the process's high-water mark
+//! (`VmHWM` of /proc/self/status, reset through /proc/self/clear_refs)
+//! around single requests to the real app in this process. One test, so
+//! that nothing else runs in the process while it measures.
+
+mod common;
+
+use std::time::Duration;
+
+use base64::Engine;
+use common::{spawn_with, temp_database};
+use serde_json::json;
+
+/// Resident and peak resident memory in bytes.
+fn rss() -> (u64, u64) {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    let kb = |key: &str| -> u64 {
+        status
+            .lines()
+            .find(|l| l.starts_with(key))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0)
+            * 1024
+    };
+    (kb("VmRSS:"), kb("VmHWM:"))
+}
+
+/// Resets the peak to the current resident size; false where the kernel
+/// does not allow it.
+fn reset_peak() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+const MB: f64 = 1024.0 * 1024.0;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn peak_memory_stays_within_a_small_multiple_of_the_request() {
+    if !reset_peak() {
+        eprintln!("SKIPPED: /proc/self/clear_refs cannot reset the peak here");
+        return;
+    }
+    let (dir, db) = temp_database();
+    let app = spawn_with(dir, db, |c| {
+        c.workers = Some(0);
+        c.cache_bytes = 0; // measure the request, not what the cache keeps
+    })
+    .await;
+    let mut report = Vec::new();
+    let mut measure = |name: &str, body_len: usize, values: usize, before: u64, peak: u64| {
+        let grew = peak.saturating_sub(before) as f64;
+        let decoded = values as f64 * 8.0;
+        report.push(format!(
+            "{name}: body {:.0} MB, values {:.0} MB, peak +{:.0} MB ({:.1}x body, {:.1}x values)",
+            body_len as f64 / MB,
+            decoded / MB,
+            grew / MB,
+            grew / body_len as f64,
+            grew / decoded
+        ));
+        (grew, decoded)
+    };
+
+    // 1. A JSON array of zeros near the 64 MiB body limit: two vector bases.
+    let n = 15_000_000;
+    let zeros = format!("[{}0]", "0,".repeat(n - 1));
+    let body =
+        format!(r#"{{"kind":"vector","bases":[{{"values":{zeros}}},{{"values":{zeros}}}]}}"#);
+    drop(zeros);
+    let body_len = body.len();
+    let (before, _) = rss();
+    reset_peak();
+    let r = app
+        .client
+        .post(format!("{}/v1/spaces", app.url))
+        .header("content-type", "application/json")
+        .body(body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 201, "{}", r.text().await.unwrap());
+    let (_, peak) = rss();
+    let (grew, decoded) = measure("JSON zeros", body_len, 2 * n, before, peak);
+    // The old Value tree took 20x the body (1.3 GB for 64 MiB); the f64s
+    // themselves are 4x a body of "0,"s. Bound: the values, their blobs on
+    // the way to the database, the body, and slack for the runtime.
+    // Measured 2.8x the values here; 3.5x leaves room for allocator noise.
+    assert!(grew < 3.5 * decoded, "{grew} for {decoded}");
+
+    // 2. A binary PLY of 2 M vertices (24 MB as floats, base64 in JSON).
+    let verts = 2_000_000usize;
+    let mut ply = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex {verts}\nproperty float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"
+    )
+    .into_bytes();
+    for i in 0..verts {
+        for k in 0..3 {
+            ply.extend_from_slice(&((i * 3 + k) as f32).to_le_bytes());
+        }
+    }
+    let b64 = base64::engine::general_purpose::STANDARD.encode(&ply);
+    let body =
+        serde_json::to_string(&json!({"kind": "mesh", "bases": [{"ply": b64}, {"ply": b64}]}))
+            .unwrap();
+    drop(b64);
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    let body_len = body.len();
+    let (before, _) = rss();
+    reset_peak();
+    let r = app
+        .client
+        .post(format!("{}/v1/spaces", app.url))
+        .header("content-type", "application/json")
+        .body(body)
+        .send()
+        .await
+        .unwrap();
+    // A point cloud: no faces is a valid mesh only if the core says so;
+    // either way the decoding is what is measured.
+    let status = r.status().as_u16();
+    let (_, peak) = rss();
+    let (grew, decoded) = measure("binary PLY", body_len, 2 * verts * 3, before, peak);
+    assert!(matches!(status, 201 | 422), "{status}");
+    // ply-rs's map per element took 1.5 GB for a 64 MB file.
+    assert!(grew < 4.0 * decoded, "{grew} for {decoded}");
+
+    for line in &report {
+        eprintln!("{line}");
+    }
+    let (now, _) = rss();
+    eprintln!("resident at the end: {:.0} MB", now as f64 / MB);
+}
