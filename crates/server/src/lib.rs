@@ -47,6 +47,7 @@ pub struct Server {
 /// working. Returns once the socket is listening. Jobs left `processing` by a
 /// process that died are reclaimed by any worker once their lease expires.
 pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error + Send + Sync>> {
+    return_large_blocks_to_the_system();
     let keys = auth::Keys::parse(config.api_keys.as_deref())?;
     let busy = std::time::Duration::from_secs_f64(config.busy_timeout.max(0.0));
     let store = store::Store::open_with(&config.database, config.synchronous, busy).await?;
@@ -112,6 +113,20 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         expiry,
         metrics,
     })
+}
+
+/// Fixes glibc's mmap threshold at 1 MiB. By default it rises with every
+/// large block freed (up to 32 MiB), after which bodies, bases and results
+/// of many MB come from the heap arenas, and freed they stay resident for
+/// good: a 15-second soak of cut-off registrations left 300 MB free but held.
+/// Blocks of 1 MiB and more are mapped and unmapped on their own instead.
+fn return_large_blocks_to_the_system() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets allocator tunables; it is called before the
+    // service allocates its large blocks, and any time is allowed.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 20);
+    }
 }
 
 impl Server {

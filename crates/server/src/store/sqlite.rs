@@ -223,6 +223,11 @@ impl Store {
     }
 
     /// Stores a space and its bases in one transaction.
+    ///
+    /// Statements that bind large blobs are not kept in the connection's
+    /// statement cache (`persistent(false)`): sqlx clears a cached
+    /// statement's bindings only before its next use, so every pooled
+    /// connection kept its last base (hundreds of MB) alive for good.
     pub async fn insert_space(&self, row: SpaceRow, space: Arc<Space>) -> Result<(), sqlx::Error> {
         self.write_transaction(move |tx| Box::pin(async move {
         sqlx::query(
@@ -252,6 +257,7 @@ impl Store {
                 .bind(&row.id)
                 .bind(i as i64)
                 .bind(super::blob_view(b).as_ref())
+                .persistent(false)
                 .execute(&mut *tx)
                 .await?;
         }
@@ -313,6 +319,7 @@ impl Store {
         evaluations: u64,
     ) -> Result<(), sqlx::Error> {
         sqlx::query("UPDATE spaces SET projection = ?, projection_evaluations = ? WHERE id = ?")
+            .persistent(false)
             .bind(to_blob(entries))
             .bind(evaluations as i64)
             .bind(id)
@@ -392,6 +399,7 @@ impl Store {
         .bind(to_blob(target))
         .bind(now())
         .bind(tenant)
+        .persistent(false)
         .fetch_one(&self.pool)
         .await
     }
@@ -670,6 +678,7 @@ impl Store {
             .bind(content_type)
             .bind(body)
             .bind(key)
+            .persistent(false)
             .execute(&self.pool)
             .await
             .map(|_| ())

@@ -1,0 +1,296 @@
+//! A soak: several tenants mixing valid requests with cut-off, oversized
+//! and malformed ones for a while (15 s here; `MORPHSPACE_SOAK_SECONDS=60
+//! cargo test -p morphspace-server --test soak -- --nocapture` for the
+//! minute the issue asks for). Every valid request succeeds, `/healthz`
+//! stays fast, memory comes back, and the database is intact.
+
+mod common;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use common::{spawn_with, temp_database, vector};
+use rand::{Rng, SeedableRng};
+use serde_json::{json, Value};
+
+fn rss() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find(|l| l.starts_with("VmRSS:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|v| v.parse::<u64>().ok())
+        .unwrap_or(0)
+        * 1024
+}
+
+/// Resident memory once the allocator has handed back what it keeps free
+/// (glibc keeps freed pages; that is not a leak).
+fn settled_rss() -> u64 {
+    // SAFETY: malloc_trim only walks the allocator's own free lists.
+    unsafe {
+        libc::malloc_trim(0);
+    }
+    rss()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_mixed_hostile_load_leaves_the_service_healthy() {
+    let seconds: u64 = std::env::var("MORPHSPACE_SOAK_SECONDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(15);
+    let (dir, db) = temp_database();
+    let app = spawn_with(dir, db.clone(), |c| {
+        c.api_keys = Some("t1,t2,t3".into());
+        c.request_timeout = 2.0;
+        c.max_object_values = 1 << 20;
+        c.max_space_values = 1 << 22;
+        c.workers = Some(1);
+        // Idle keep-alive connections are closed after a second, so that
+        // what the clients left open is gone when memory is measured.
+        c.idle_timeout = 1.0;
+    })
+    .await;
+    let url = app.url.clone();
+    let keys = ["t1", "t2", "t3"];
+    // Warm up: one of everything, then the baseline memory.
+    let space_of = |k: u64| {
+        let bases: Vec<Value> = (0..3)
+            .map(|i| {
+                vector(
+                    &(0..256)
+                        .map(|j| ((i * 7 + j) as f64 + k as f64).sin())
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        json!({"kind": "vector", "bases": bases})
+    };
+    let client = reqwest::Client::new();
+    let mut spaces = Vec::new();
+    for key in keys {
+        let r = client
+            .post(format!("{url}/v1/spaces"))
+            .bearer_auth(key)
+            .json(&space_of(0))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 201);
+        let v: Value = r.json().await.unwrap();
+        spaces.push(v["id"].as_str().unwrap().to_string());
+    }
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    // A warm-up round of the same mix fills the caches a running service
+    // keeps (SQLite's page caches, pooled buffers); memory is measured from
+    // the end of it.
+    let mut start_rss = 0;
+    let mut outcome = None;
+    for (round, secs) in [(0, 3), (1, seconds)] {
+        if round == 1 {
+            tokio::time::sleep(Duration::from_millis(1500)).await;
+            start_rss = settled_rss();
+        }
+        let deadline = Instant::now() + Duration::from_secs(secs);
+        let valid_ok = Arc::new(AtomicUsize::new(0));
+        let valid_failed = Arc::new(Mutex::default());
+        let hostile = Arc::new(AtomicUsize::new(0));
+        // Large bodies are encoded once: the clients share the runtime with
+        // the server here, and encoding them per request would measure the
+        // clients, not the service.
+        let big: Vec<Value> = (0..4).map(|i| vector(&vec![i as f64; 1 << 19])).collect();
+        let big = axum::body::Bytes::from(
+            serde_json::to_vec(&json!({"kind": "vector", "bases": big})).unwrap(),
+        );
+        let oversized = axum::body::Bytes::from(
+            serde_json::to_vec(&json!({"object": {"values": vec![0.0; (1 << 20) + 1]}})).unwrap(),
+        );
+        let mut tasks = Vec::new();
+        for c in 0..6usize {
+            let (url, spaces) = (url.clone(), spaces.clone());
+            let (big, oversized) = (big.clone(), oversized.clone());
+            let (valid_ok, valid_failed, hostile) =
+                (valid_ok.clone(), valid_failed.clone(), hostile.clone());
+            tasks.push(tokio::spawn(async move {
+                let client = reqwest::Client::new();
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(c as u64);
+                let mut k = 0u64;
+                while Instant::now() < deadline {
+                    k += 1;
+                    let t = rng.gen_range(0..3usize);
+                    let (key, space) = (keys[t], &spaces[t]);
+                    match rng.gen_range(0..6) {
+                        // Valid: synthesize, register, analyse.
+                        0 | 1 => {
+                            let r = client
+                                .post(format!("{url}/v1/spaces/{space}/synthesize"))
+                                .bearer_auth(key)
+                                .json(&json!({"coordinates": [rng.gen_range(-1.0..1.0), 0.5]}))
+                                .send()
+                                .await;
+                            record(
+                                r.map(|r| r.status().as_u16()),
+                                200,
+                                &valid_ok,
+                                &valid_failed,
+                                "synthesize",
+                            );
+                        }
+                        2 => {
+                            let r = client
+                                .post(format!("{url}/v1/spaces"))
+                                .bearer_auth(key)
+                                .json(&space_of(k))
+                                .send()
+                                .await;
+                            record(
+                                r.map(|r| r.status().as_u16()),
+                                201,
+                                &valid_ok,
+                                &valid_failed,
+                                "register",
+                            );
+                        }
+                        3 => {
+                            let r = client
+                                .post(format!("{url}/v1/spaces/{space}/analyses"))
+                                .bearer_auth(key)
+                                .json(&json!({"object": vector(&vec![0.25; 256])}))
+                                .send()
+                                .await;
+                            record(
+                                r.map(|r| r.status().as_u16()),
+                                202,
+                                &valid_ok,
+                                &valid_failed,
+                                "analyse",
+                            );
+                        }
+                        // Cut off mid-registration by the client.
+                        4 => {
+                            let _ = client
+                                .post(format!("{url}/v1/spaces"))
+                                .bearer_auth(key)
+                                .header("content-type", "application/json")
+                                .body(big.clone())
+                                .timeout(Duration::from_millis(rng.gen_range(5..200)))
+                                .send()
+                                .await;
+                            hostile.fetch_add(1, Ordering::Relaxed);
+                        }
+                        // Oversized, malformed, or with a wrong key: all 4xx.
+                        _ => {
+                            let r = match rng.gen_range(0..3) {
+                                0 => {
+                                    client
+                                        .post(format!("{url}/v1/spaces/{space}/analyses"))
+                                        .bearer_auth(key)
+                                        .header("content-type", "application/json")
+                                        .body(oversized.clone())
+                                        .send()
+                                        .await
+                                }
+                                1 => {
+                                    client
+                                        .post(format!("{url}/v1/spaces"))
+                                        .bearer_auth(key)
+                                        .header("content-type", "application/json")
+                                        .body("{\"kind\": \"vector\", \"bases\": [")
+                                        .send()
+                                        .await
+                                }
+                                _ => {
+                                    client
+                                        .get(format!("{url}/v1/spaces"))
+                                        .bearer_auth("nope")
+                                        .send()
+                                        .await
+                                }
+                            };
+                            let s = r.map(|r| r.status().as_u16()).unwrap_or(0);
+                            assert!((400..500).contains(&s), "a hostile request got {s}");
+                            hostile.fetch_add(1, Ordering::Relaxed);
+                        }
+                    }
+                }
+            }));
+        }
+        let mut health = Vec::new();
+        while Instant::now() < deadline {
+            let t = Instant::now();
+            let r = client.get(format!("{url}/healthz")).send().await.unwrap();
+            assert_eq!(r.status(), 200);
+            health.push(t.elapsed());
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+        for t in tasks {
+            t.await.unwrap();
+        }
+        outcome = Some((valid_ok, valid_failed, hostile, health));
+    }
+    let (valid_ok, valid_failed, hostile, mut health) = outcome.unwrap();
+    health.sort();
+    let p99 = health[health.len() * 99 / 100];
+    let failed = valid_failed.lock().unwrap().clone();
+    eprintln!(
+        "soak {seconds} s: {} valid requests ok, {} failed {:?}; {} hostile; /healthz p99 {p99:?} of {}",
+        valid_ok.load(Ordering::Relaxed),
+        failed.len(),
+        failed.iter().take(5).collect::<Vec<_>>(),
+        hostile.load(Ordering::Relaxed),
+        health.len()
+    );
+    assert!(failed.is_empty(), "{failed:?}");
+    assert!(p99 < Duration::from_millis(50), "{p99:?}");
+    // Let the queue drain (jobs are small), then memory and the file.
+    tokio::time::sleep(Duration::from_millis(1500)).await;
+    let end_rss = settled_rss();
+    let state = app.server.as_ref().unwrap().state.clone();
+    eprintln!(
+        "cache {:?}, compute running {}",
+        state.spaces.usage(),
+        state.compute.running()
+    );
+    let mi = unsafe { libc::mallinfo2() };
+    eprintln!(
+        "malloc: in use {} MB, free {} MB, mmapped {} MB",
+        mi.uordblks >> 20,
+        mi.fordblks >> 20,
+        mi.hblkhd >> 20
+    );
+    eprintln!(
+        "RSS {:.0} MB at the start, {:.0} MB at the end",
+        start_rss as f64 / 1048576.0,
+        end_rss as f64 / 1048576.0
+    );
+    assert!(
+        (end_rss as f64) < 1.2 * start_rss as f64 + 8.0 * 1048576.0,
+        "{start_rss} -> {end_rss}"
+    );
+    use sqlx::Connection;
+    let mut conn = sqlx::SqliteConnection::connect(&db).await.unwrap();
+    let check: String = sqlx::query_scalar("PRAGMA integrity_check")
+        .fetch_one(&mut conn)
+        .await
+        .unwrap();
+    assert_eq!(check, "ok");
+}
+
+use std::sync::Mutex;
+
+fn record(
+    r: reqwest::Result<u16>,
+    want: u16,
+    ok: &AtomicUsize,
+    failed: &Mutex<Vec<String>>,
+    what: &str,
+) {
+    match r {
+        Ok(s) if s == want => {
+            ok.fetch_add(1, Ordering::Relaxed);
+        }
+        other => failed.lock().unwrap().push(format!("{what}: {other:?}")),
+    }
+}
