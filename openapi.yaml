@@ -435,7 +435,7 @@ components:
       in: query
       required: false
       description: Cursor, the `next` of the previous page (opaque, tenant-local, stable across restarts); absent for the first page.
-      schema: { type: string, pattern: '^[A-Za-z0-9_-]{11}$' }
+      schema: { type: string, pattern: '^[A-Za-z0-9_-]{10}[AEIMQUYcgkosw048]$' }
   responses:
     Limited:
       description: The tenant's rate limit (--rate-limit) is reached (code rate_limited); retry after the Retry-After seconds.

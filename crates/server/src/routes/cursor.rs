@@ -57,8 +57,10 @@ impl Cursors<'_> {
         for k in (0..ROUNDS).rev() {
             (l, r) = (r ^ self.round(k, l), l);
         }
+        // Every 8-byte cursor is some position: one that no `next` ever gave
+        // (beyond i64) reads as past the end, an empty page.
         let seq = ((l as u64) << 32) | r as u64;
-        i64::try_from(seq).map_err(|_| bad())
+        Ok(i64::try_from(seq).unwrap_or(i64::MAX))
     }
 }
 
@@ -87,5 +89,9 @@ mod tests {
         assert_ne!(other.decode(&c.encode(5), "from").ok(), Some(5));
         assert!(c.decode("not!base64", "from").is_err());
         assert!(c.decode("AAAA", "from").is_err());
+        // Any 11 characters of the spec's pattern decode.
+        for s in ["00000000000", "__________w", "AAAAAAAAAAA"] {
+            assert!(c.decode(s, "from").is_ok(), "{s}");
+        }
     }
 }
