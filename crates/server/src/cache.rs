@@ -93,3 +93,64 @@ impl SpaceCache {
         (inner.bytes, inner.entries.len())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicBool;
+
+    fn loaded(id: &str, values: usize) -> Arc<LoadedSpace> {
+        let bases = vec![
+            morphspace_core::Object::vector(vec![0.0; values]).unwrap(),
+            morphspace_core::Object::vector(vec![1.0; values]).unwrap(),
+        ];
+        let space = morphspace_core::Space::new(
+            bases,
+            morphspace_core::morph::by_name("linear").unwrap(),
+            morphspace_core::distance::by_name("l2").unwrap(),
+        )
+        .unwrap();
+        Arc::new(LoadedSpace {
+            row: crate::store::SpaceRow {
+                seq: 0,
+                id: id.into(),
+                name: None,
+                kind: "vector".into(),
+                morph: "linear".into(),
+                distance: "l2".into(),
+                base_count: 2,
+                object_size: values as i64,
+                shape: String::new(),
+                quality: String::new(),
+                gram: None,
+                projection: None,
+                projection_evaluations: None,
+                align: "none".into(),
+                alignment: None,
+                tenant: String::new(),
+                created_at: String::new(),
+            },
+            space: Arc::new(space),
+            projection_saved: AtomicBool::new(false),
+        })
+    }
+
+    #[test]
+    fn the_least_recently_used_space_goes_first_and_bytes_stay_bounded() {
+        let each = loaded("a", 1000).bytes();
+        let cache = SpaceCache::new(2 * each + 10);
+        cache.insert(loaded("a", 1000));
+        cache.insert(loaded("b", 1000));
+        assert!(cache.get("a").is_some()); // a is now the more recent
+        cache.insert(loaded("c", 1000));
+        assert!(cache.get("b").is_none(), "b was least recently used");
+        assert!(cache.get("a").is_some() && cache.get("c").is_some());
+        assert_eq!(cache.usage(), (2 * each, 2));
+        // Larger than the whole limit: not kept, and nothing else evicted.
+        cache.insert(loaded("huge", 100_000));
+        assert!(cache.get("huge").is_none());
+        assert_eq!(cache.usage().1, 2);
+        cache.remove("a");
+        assert_eq!(cache.usage(), (each, 1));
+    }
+}

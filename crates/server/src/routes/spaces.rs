@@ -19,7 +19,7 @@ use crate::codec::json::{decode, encode, shape_to_json};
 use crate::codec::wire::{Field, ObjectJson};
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult};
-use crate::routes::{only_params, page, paging};
+use crate::routes::{only_params, page, paging, Encoded};
 use crate::store::{sqlite::now, to_blob, SpaceRow};
 
 /// Body of `POST /v1/spaces`.
@@ -319,7 +319,7 @@ pub async fn base(
     State(state): AppS,
     tenant: Tenant,
     Path((id, index)): Path<(String, String)>,
-) -> ApiResult<Json<Value>> {
+) -> ApiResult<Response> {
     let loaded = state.tenant_space(&id, &tenant).await?;
     let n = loaded.space.base_count();
     let i: usize = index.parse().ok().filter(|&i| i < n).ok_or_else(|| {
@@ -329,7 +329,18 @@ pub async fn base(
             format!("space `{id}` has bases 0..{}, not `{index}`", n - 1),
         )
     })?;
-    Ok(Json(encode(loaded.space.shape(), loaded.space.base(i))))
+    // A base may be tens of millions of values: its JSON (up to 24 bytes a
+    // value) is written in the pool, not on the runtime (a 64 M-value base
+    // froze /healthz for 5 s).
+    let space = loaded.space.clone();
+    let size = space.shape().len();
+    let body = state
+        .compute
+        .run(Cost::new(size * 4, size * 32), move |_| {
+            Encoded::json(&encode(space.shape(), space.base(i)))
+        })
+        .await??;
+    Ok(body.into_response())
 }
 
 /// `DELETE /v1/spaces/{id}`: 204; its unfinished jobs are canceled.
