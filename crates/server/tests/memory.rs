@@ -124,6 +124,36 @@ async fn peak_memory_stays_within_a_small_multiple_of_the_request() {
     // ply-rs's map per element took 1.5 GB for a 64 MB file.
     assert!(grew < 4.0 * decoded, "{grew} for {decoded}");
 
+    // 3. Four maximal JSON registrations at once (one shared body, so the
+    // client side adds nothing): the whole process stays under 4 GiB.
+    let zeros = format!("[{}0]", "0,".repeat(n - 1));
+    let body = axum::body::Bytes::from(format!(
+        r#"{{"kind":"vector","bases":[{{"values":{zeros}}},{{"values":{zeros}}}]}}"#
+    ));
+    drop(zeros);
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    let (before, _) = rss();
+    reset_peak();
+    let sends: Vec<_> = (0..4)
+        .map(|_| {
+            app.client
+                .post(format!("{}/v1/spaces", app.url))
+                .header("content-type", "application/json")
+                .body(body.clone())
+                .send()
+        })
+        .collect();
+    for r in futures_util::future::join_all(sends).await {
+        assert_eq!(r.unwrap().status(), 201);
+    }
+    let (_, peak) = rss();
+    measure("4 at once", 4 * body.len(), 4 * 2 * n, before, peak);
+    assert!(peak < 4 << 30, "peak {peak}");
+    report.push(format!(
+        "whole process peak with 4 at once: {:.0} MB",
+        peak as f64 / MB
+    ));
+
     for line in &report {
         eprintln!("{line}");
     }
