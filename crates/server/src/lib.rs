@@ -82,6 +82,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         max_connections: config
             .max_connections
             .unwrap_or_else(|| serve::default_max_connections(fd_limit)),
+        shutdown_grace: std::time::Duration::from_secs_f64(config.shutdown_grace.max(0.0)),
     };
     let http = tokio::spawn(serve::serve(listener, router, limits, stopped.clone()));
     let mut metrics_addr = None;

@@ -38,6 +38,9 @@ pub struct ConnLimits {
     pub header_timeout: Duration,
     pub idle_timeout: Duration,
     pub max_connections: usize,
+    /// At shutdown, how long open connections get to finish their requests
+    /// before they are closed.
+    pub shutdown_grace: Duration,
 }
 
 /// What one connection's watchdog looks at: when a byte last moved, and how
@@ -216,16 +219,22 @@ pub async fn serve(
             closed.notify_waiters();
         });
     }
-    // Wait for the open connections to finish (each shuts down gracefully).
+    // Wait for the open connections to finish (each shuts down gracefully),
+    // at most the grace period: an event stream of a job that is handed back
+    // to the queue at shutdown would never end, and shutdown would hang.
+    let deadline = Instant::now() + limits.shutdown_grace;
     loop {
         let wait = closed.notified();
-        if registry
-            .lock()
-            .expect("connection registry")
-            .open
-            .is_empty()
         {
-            return;
+            let reg = registry.lock().expect("connection registry");
+            if reg.open.is_empty() {
+                return;
+            }
+            if Instant::now() >= deadline {
+                for h in reg.open.values() {
+                    h.close.notify_one();
+                }
+            }
         }
         let _ = tokio::time::timeout(Duration::from_millis(100), wait).await;
     }
@@ -284,7 +293,7 @@ async fn connection(
                 }
             }
             _ = handle.close.notified() => {
-                tracing::debug!(%peer, "closing an idle connection to make room for a new one");
+                tracing::debug!(%peer, "closing a connection (room for a new one, or shutdown)");
                 return;
             }
             _ = stopped(&mut stop), if !stopping => {

@@ -622,3 +622,42 @@ async fn abandoned_registrations_stop_and_health_stays_fast_under_load() {
     let (_, list) = app.get("/v1/spaces", "/v1/spaces").await;
     assert_eq!(list["total"], 0);
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn shutdown_ends_within_its_grace_even_with_an_event_stream_open() {
+    let (dir, db) = temp_database();
+    let app = spawn_with(dir, db, |c| {
+        c.workers = Some(1);
+        c.shutdown_grace = 1.0;
+    })
+    .await;
+    let space = app
+        .create_space(json!({"kind": "vector", "distance": "l1",
+            "bases": [vector(&[0.0, 0.0]), vector(&[1.0, 0.0]), vector(&[0.0, 1.0])]}))
+        .await;
+    let job = app
+        .submit(
+            space["id"].as_str().unwrap(),
+            json!({"object": vector(&[0.3, 0.3]), "method": "annealing",
+                   "options": {"max_seconds": 60.0, "tolerance": 1e-300, "max_evaluations": 1_000_000_000u64}}),
+        )
+        .await;
+    // The job is handed back to the queue at shutdown, so its stream would
+    // never see it end.
+    let mut stream = app
+        .client
+        .get(format!(
+            "{}/v1/jobs/{}/events",
+            app.url,
+            job["id"].as_str().unwrap()
+        ))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(stream.status(), 200);
+    assert!(stream.chunk().await.unwrap().is_some());
+    let t = Instant::now();
+    let stopped = tokio::time::timeout(Duration::from_secs(8), app.stop()).await;
+    eprintln!("shutdown with an open event stream took {:?}", t.elapsed());
+    assert!(stopped.is_ok(), "shutdown hung on the open stream");
+}
