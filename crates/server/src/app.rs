@@ -79,15 +79,21 @@ impl AppState {
         }
     }
 
-    /// A space by id: from the cache, or loaded from the store with its
-    /// stored precomputation (Gram matrix, M), so nothing is recomputed.
-    pub async fn space(&self, id: &str) -> ApiResult<Arc<LoadedSpace>> {
+    /// A space of `tenant` by id (404 also for another tenant's): from the
+    /// cache, or loaded from the store with its stored precomputation (Gram
+    /// matrix, M), so nothing is recomputed. Another tenant's id is refused
+    /// before anything is loaded for it.
+    pub async fn space(&self, id: &str, tenant: &str) -> ApiResult<Arc<LoadedSpace>> {
         if let Some(s) = self.spaces.get(id) {
-            return Ok(s);
+            return if s.row.tenant == tenant {
+                Ok(s)
+            } else {
+                Err(ApiError::not_found("space", id))
+            };
         }
         let row = self
             .store
-            .space(id)
+            .space(id, tenant)
             .await?
             .ok_or_else(|| ApiError::not_found("space", id))?;
         let size = (row.base_count * row.object_size).max(0) as usize;
@@ -110,11 +116,7 @@ impl AppState {
         id: &str,
         tenant: &crate::auth::Tenant,
     ) -> ApiResult<Arc<LoadedSpace>> {
-        let loaded = self.space(id).await?;
-        if loaded.row.tenant != tenant.0 {
-            return Err(ApiError::not_found("space", id));
-        }
-        Ok(loaded)
+        self.space(id, &tenant.0).await
     }
 
     /// Caches a space just created.

@@ -19,8 +19,8 @@ use axum::response::{IntoResponse, Response};
 use sha2::{Digest, Sha256};
 
 use crate::app::AppState;
+use crate::clock::unix_now;
 use crate::error::ApiError;
-use crate::store::sqlite::unix_now;
 
 /// Header names.
 const KEY: &str = "idempotency-key";

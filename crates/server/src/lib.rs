@@ -6,6 +6,7 @@
 pub mod app;
 pub mod auth;
 pub mod cache;
+pub mod clock;
 pub mod codec;
 pub mod compute;
 pub mod config;

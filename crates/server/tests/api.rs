@@ -641,7 +641,7 @@ async fn jobs_survive_a_restart_and_precomputation_is_reused() {
         .unwrap()
         .state
         .store
-        .space(l1["id"].as_str().unwrap())
+        .space(l1["id"].as_str().unwrap(), "")
         .await
         .unwrap()
         .unwrap();

@@ -88,7 +88,7 @@ fn result_json(a: &Analysis) -> Value {
 }
 
 async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Error> {
-    let loaded = match state.space(&job.space_id).await {
+    let loaded = match state.space(&job.space_id, &job.tenant).await {
         Ok(l) => l,
         Err(e) => {
             let p = match e {

@@ -15,12 +15,13 @@ use serde_json::{json, Value};
 
 use crate::app::{ApiJson, AppS, LoadedSpace};
 use crate::auth::Tenant;
+use crate::clock::now;
 use crate::codec::json::{decode, encode, shape_to_json};
 use crate::codec::wire::{Field, ObjectJson};
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult};
 use crate::routes::{only_params, page, paging, Encoded};
-use crate::store::{sqlite::now, to_blob, SpaceRow};
+use crate::store::{to_blob, SpaceRow};
 
 /// Body of `POST /v1/spaces`.
 #[derive(Debug, Deserialize)]
@@ -307,9 +308,8 @@ pub async fn get(
 ) -> ApiResult<Json<Value>> {
     let row = state
         .store
-        .space(&id)
+        .space(&id, &tenant.0)
         .await?
-        .filter(|r| r.tenant == tenant.0)
         .ok_or_else(|| ApiError::not_found("space", &id))?;
     Ok(Json(space_json(&row)))
 }

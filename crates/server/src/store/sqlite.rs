@@ -12,6 +12,7 @@ use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, S
 use sqlx::{QueryBuilder, Sqlite, SqliteConnection, SqlitePool};
 
 use super::to_blob;
+use crate::clock::{now, unix_now};
 
 /// A stored space (without its bases).
 #[derive(Debug, Clone, sqlx::FromRow)]
@@ -55,7 +56,7 @@ pub struct JobRow {
 }
 
 /// A job claimed by a worker, with what it needs to run.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, sqlx::FromRow)]
 pub struct ClaimedJob {
     pub id: String,
     pub space_id: String,
@@ -63,7 +64,10 @@ pub struct ClaimedJob {
     pub options: String,
     pub target: Vec<u8>,
     /// The attempt number, which fences this attempt's writes.
+    #[sqlx(rename = "attempts")]
     pub attempt: i64,
+    /// The tenant the job (and its space) belongs to.
+    pub tenant: String,
 }
 
 const JOB_COLUMNS: &str = "seq, id, space_id, status, method, options, progress, result, error, attempts, enqueued_at, started_at, finished_at, tenant";
@@ -90,24 +94,6 @@ impl Drop for Abandon {
     fn drop(&mut self) {
         self.0.store(false, Ordering::Relaxed);
     }
-}
-
-/// Seconds since the Unix epoch, for lease and backoff times.
-pub fn unix_now() -> f64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs_f64())
-        .unwrap_or(0.0)
-}
-
-/// RFC 3339 UTC timestamp with milliseconds.
-pub fn now() -> String {
-    let t = time::OffsetDateTime::now_utc();
-    let t = t
-        .replace_nanosecond(t.millisecond() as u32 * 1_000_000)
-        .unwrap_or(t);
-    t.format(&time::format_description::well_known::Rfc3339)
-        .unwrap_or_default()
 }
 
 impl Store {
@@ -266,12 +252,16 @@ impl Store {
         .await
     }
 
-    /// One space by id.
-    pub async fn space(&self, id: &str) -> Result<Option<SpaceRow>, sqlx::Error> {
-        sqlx::query_as(&format!("SELECT {SPACE_COLUMNS} FROM spaces WHERE id = ?"))
-            .bind(id)
-            .fetch_optional(&self.pool)
-            .await
+    /// One space of `tenant` by id (`None` also for another tenant's: the
+    /// store scopes every read and write by tenant, so no caller can forget).
+    pub async fn space(&self, id: &str, tenant: &str) -> Result<Option<SpaceRow>, sqlx::Error> {
+        sqlx::query_as(&format!(
+            "SELECT {SPACE_COLUMNS} FROM spaces WHERE id = ? AND tenant = ?"
+        ))
+        .bind(id)
+        .bind(tenant)
+        .fetch_optional(&self.pool)
+        .await
     }
 
     /// A page of a tenant's spaces from sequence number `from`, and their count.
@@ -452,7 +442,7 @@ impl Store {
     /// the whole queue. Within a tenant the order stays first in, first out.
     pub async fn claim(&self, owner: &str, lease: f64) -> Result<Option<ClaimedJob>, sqlx::Error> {
         let t = unix_now();
-        let row: Option<(String, String, String, String, Vec<u8>, i64)> = sqlx::query_as(
+        sqlx::query_as(
             "WITH running AS (
                  SELECT tenant, COUNT(*) AS n FROM jobs
                  WHERE status = 'processing' AND lease_expires >= ?1 GROUP BY tenant),
@@ -465,24 +455,14 @@ impl Store {
                  lease_owner = ?3, lease_expires = ?4
              WHERE seq = (SELECT next.seq FROM next LEFT JOIN running ON running.tenant = next.tenant
                           ORDER BY COALESCE(running.n, 0), next.seq LIMIT 1)
-             RETURNING id, space_id, method, options, target, attempts",
+             RETURNING id, space_id, method, options, target, attempts, tenant",
         )
         .bind(t)
         .bind(now())
         .bind(owner)
         .bind(t + lease)
         .fetch_optional(&self.pool)
-        .await?;
-        Ok(row.map(
-            |(id, space_id, method, options, target, attempt)| ClaimedJob {
-                id,
-                space_id,
-                method,
-                options,
-                target,
-                attempt,
-            },
-        ))
+        .await
     }
 
     /// Extends the lease of an attempt; false when the attempt no longer owns
