@@ -112,7 +112,7 @@ pub async fn authenticate(
                     .extensions()
                     .get::<axum::extract::ConnectInfo<std::net::SocketAddr>>()
                     .map(|c| c.0.ip());
-                if let Some(wait) = ip.and_then(|ip| state.auth_failures.refuse(ip)) {
+                if let Some(wait) = ip.and_then(|ip| state.auth_failures.take(&ip).err()) {
                     return ApiError::client(
                         StatusCode::TOO_MANY_REQUESTS,
                         "rate_limited",

@@ -23,25 +23,24 @@ use crate::app::AppState;
 use crate::auth::Tenant;
 use crate::error::ApiError;
 
-/// Requests per second per tenant, with a burst allowance.
-pub struct RateLimit {
-    limiter: DefaultKeyedRateLimiter<String>,
+/// A keyed GCRA limiter that answers in whole seconds to wait: the one
+/// mechanism behind the per-tenant rate limit and the limit on failed
+/// authentications per client IP.
+pub struct Keyed<K: std::hash::Hash + Eq + Clone> {
+    limiter: DefaultKeyedRateLimiter<K>,
     clock: DefaultClock,
 }
 
-impl RateLimit {
-    /// `None` when `per_second` is 0 (no limit).
-    pub fn new(per_second: u32, burst: u32) -> Option<RateLimit> {
-        let rate = NonZeroU32::new(per_second)?;
-        let burst = NonZeroU32::new(burst.max(1)).expect("at least 1");
-        Some(RateLimit {
-            limiter: RateLimiter::keyed(Quota::per_second(rate).allow_burst(burst)),
+impl<K: std::hash::Hash + Eq + Clone> Keyed<K> {
+    fn with_quota(quota: Quota) -> Self {
+        Keyed {
+            limiter: RateLimiter::keyed(quota),
             clock: DefaultClock::default(),
-        })
+        }
     }
 
     /// Takes one request for `key`, or the whole seconds to wait (at least 1).
-    fn take(&self, key: &String) -> Result<(), u32> {
+    pub fn take(&self, key: &K) -> Result<(), u32> {
         // The key set grows with clients; forget those whose bucket is full.
         if self.limiter.len() > 10_000 {
             self.limiter.retain_recent();
@@ -53,38 +52,31 @@ impl RateLimit {
     }
 }
 
-/// Failed authentications per client IP: 10 a minute with a burst of 20,
-/// then 429 until the bucket refills. Always on when keys are configured,
-/// so that keys cannot be guessed at line rate.
-pub struct AuthFailures {
-    limiter: governor::DefaultKeyedRateLimiter<std::net::IpAddr>,
-    clock: DefaultClock,
-}
+/// Requests per second per tenant, with a burst allowance.
+pub type RateLimit = Keyed<String>;
 
-impl Default for AuthFailures {
-    fn default() -> Self {
-        let quota = Quota::per_minute(NonZeroU32::new(10).expect("10"))
-            .allow_burst(NonZeroU32::new(20).expect("20"));
-        AuthFailures {
-            limiter: RateLimiter::keyed(quota),
-            clock: DefaultClock::default(),
-        }
+impl RateLimit {
+    /// `None` when `per_second` is 0 (no limit).
+    pub fn new(per_second: u32, burst: u32) -> Option<RateLimit> {
+        let rate = NonZeroU32::new(per_second)?;
+        let burst = NonZeroU32::new(burst.max(1)).expect("at least 1");
+        Some(Keyed::with_quota(
+            Quota::per_second(rate).allow_burst(burst),
+        ))
     }
 }
 
-impl AuthFailures {
-    /// Counts a failure from `ip`; `Some(seconds to wait)` when it is one
-    /// too many.
-    pub fn refuse(&self, ip: std::net::IpAddr) -> Option<u32> {
-        if self.limiter.len() > 10_000 {
-            self.limiter.retain_recent();
-        }
-        self.limiter.check_key(&ip).err().map(|not| {
-            not.wait_time_from(self.clock.now())
-                .as_secs_f64()
-                .ceil()
-                .max(1.0) as u32
-        })
+/// Failed authentications per client IP: 10 a minute with a burst of 20,
+/// then 429 until the bucket refills. Always on when keys are configured,
+/// so that keys cannot be guessed at line rate.
+pub type AuthFailures = Keyed<std::net::IpAddr>;
+
+impl Default for AuthFailures {
+    fn default() -> Self {
+        Keyed::with_quota(
+            Quota::per_minute(NonZeroU32::new(10).expect("10"))
+                .allow_burst(NonZeroU32::new(20).expect("20")),
+        )
     }
 }
 

@@ -8,22 +8,12 @@ mod common;
 use std::time::Duration;
 
 use base64::Engine;
-use common::{spawn_with, temp_database};
+use common::{spawn_with, status_bytes, temp_database};
 use serde_json::json;
 
 /// Resident and peak resident memory in bytes.
 fn rss() -> (u64, u64) {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap();
-    let kb = |key: &str| -> u64 {
-        status
-            .lines()
-            .find(|l| l.starts_with(key))
-            .and_then(|l| l.split_whitespace().nth(1))
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(0)
-            * 1024
-    };
-    (kb("VmRSS:"), kb("VmHWM:"))
+    (status_bytes("VmRSS:"), status_bytes("VmHWM:"))
 }
 
 /// Resets the peak to the current resident size; false where the kernel

@@ -15,14 +15,7 @@ use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
 
 fn rss() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    status
-        .lines()
-        .find(|l| l.starts_with("VmRSS:"))
-        .and_then(|l| l.split_whitespace().nth(1))
-        .and_then(|v| v.parse::<u64>().ok())
-        .unwrap_or(0)
-        * 1024
+    common::status_bytes("VmRSS:")
 }
 
 /// Resident memory once the allocator has handed back what it keeps free
