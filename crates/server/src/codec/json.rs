@@ -11,10 +11,12 @@ use super::wire::{Bad, Field, ObjectJson};
 use crate::error::{ApiError, ApiResult};
 
 /// Decodes one object of `kind` from its JSON form; `field` prefixes errors.
+/// The form is taken by value: its number arrays become the object's values
+/// without a copy.
 /// An object of more than `max_values` numbers is refused with 413 before
 /// anything is allocated for it: a PNG by its header, a PLY by its element
 /// counts, an OBJ as it is read.
-pub fn decode(kind: Kind, v: &ObjectJson, field: &str, max_values: usize) -> ApiResult<Object> {
+pub fn decode(kind: Kind, v: ObjectJson, field: &str, max_values: usize) -> ApiResult<Object> {
     let object = decode_unchecked(kind, v, field, max_values)?;
     within(object.values().len(), max_values, field)?;
     Ok(object)
@@ -23,17 +25,29 @@ pub fn decode(kind: Kind, v: &ObjectJson, field: &str, max_values: usize) -> Api
 /// 413 when `count` values are more than `max`.
 pub fn within(count: usize, max: usize, field: &str) -> ApiResult<()> {
     if count > max {
-        return Err(ApiError::too_large(
-            field,
-            format!("{count} values, more than the {max} an object may hold (--max-object-values)"),
-        ));
+        return Err(too_many(count, max, field));
     }
     Ok(())
 }
 
+fn too_many(count: usize, max: usize, field: &str) -> ApiError {
+    ApiError::too_large(
+        field,
+        format!("{count} values, more than the {max} an object may hold (--max-object-values)"),
+    )
+}
+
+/// The problem of an OBJ or PLY file the decoder refused.
+fn file_error(e: super::DecodeError, max: usize, field: &str) -> ApiError {
+    match e {
+        super::DecodeError::TooLarge(n) => too_many(n, max, field),
+        super::DecodeError::Invalid(r) => ApiError::invalid(field, r),
+    }
+}
+
 fn decode_unchecked(
     kind: Kind,
-    obj: &ObjectJson,
+    mut obj: ObjectJson,
     field: &str,
     max_values: usize,
 ) -> ApiResult<Object> {
@@ -44,12 +58,12 @@ fn decode_unchecked(
     let core = |e: morphspace_core::CoreError| ApiError::from(e.within(field));
     match kind {
         Kind::Vector => {
-            only(obj, &["values"], field)?;
-            Object::vector(numbers(req(obj, "values", field)?, &at("values"))?).map_err(core)
+            only(&obj, &["values"], field)?;
+            Object::vector(numbers(take(&mut obj, "values", field)?, &at("values"))?).map_err(core)
         }
         Kind::Image => {
             if let Some(png) = obj.get("png") {
-                only(obj, &["png"], field)?;
+                only(&obj, &["png"], field)?;
                 let b64 = text_of(png)
                     .ok_or_else(|| ApiError::invalid(at("png"), "expected a base64 string"))?;
                 let bytes = base64::engine::general_purpose::STANDARD
@@ -60,16 +74,16 @@ fn decode_unchecked(
                 within(values, max_values, &at("png"))?;
                 return super::png::decode(&bytes).map_err(|r| ApiError::invalid(at("png"), r));
             }
-            only(obj, &["width", "height", "channels", "pixels"], field)?;
-            let width = count(req(obj, "width", field)?, &at("width"))?;
-            let height = count(req(obj, "height", field)?, &at("height"))?;
-            let channels = count(req(obj, "channels", field)?, &at("channels"))?;
-            let pixels = numbers(req(obj, "pixels", field)?, &at("pixels"))?;
+            only(&obj, &["width", "height", "channels", "pixels"], field)?;
+            let width = count(req(&obj, "width", field)?, &at("width"))?;
+            let height = count(req(&obj, "height", field)?, &at("height"))?;
+            let channels = count(req(&obj, "channels", field)?, &at("channels"))?;
+            let pixels = numbers(take(&mut obj, "pixels", field)?, &at("pixels"))?;
             Object::image(width, height, channels, pixels).map_err(core)
         }
         Kind::Polygon => {
-            only(obj, &["points"], field)?;
-            let (dim, flat) = points(req(obj, "points", field)?, &at("points"), &[2])?;
+            only(&obj, &["points"], field)?;
+            let (dim, flat) = points(take(&mut obj, "points", field)?, &at("points"), &[2])?;
             debug_assert_eq!(dim, 2);
             Object::new(
                 Shape::Polygon {
@@ -81,19 +95,15 @@ fn decode_unchecked(
         }
         Kind::Mesh => {
             if let Some(text) = obj.get("obj") {
-                only(obj, &["obj"], field)?;
+                only(&obj, &["obj"], field)?;
                 let text = text_of(text)
                     .ok_or_else(|| ApiError::invalid(at("obj"), "expected OBJ text"))?;
-                let (coords, faces) = super::obj::parse(text, max_values).map_err(|r| match r {
-                    super::DecodeError::TooLarge(n) => within(n, max_values, &at("obj"))
-                        .err()
-                        .unwrap_or_else(|| ApiError::invalid(at("obj"), "too large")),
-                    super::DecodeError::Invalid(r) => ApiError::invalid(at("obj"), r),
-                })?;
+                let (coords, faces) = super::obj::parse(text, max_values)
+                    .map_err(|e| file_error(e, max_values, &at("obj")))?;
                 return Object::mesh(3, coords, faces.into()).map_err(core);
             }
             if let Some(text) = obj.get("ply") {
-                only(obj, &["ply"], field)?;
+                only(&obj, &["ply"], field)?;
                 let text = text_of(text)
                     .ok_or_else(|| ApiError::invalid(at("ply"), "expected PLY text or base64"))?;
                 // ASCII PLY as it is; binary PLY as base64.
@@ -109,18 +119,13 @@ fn decode_unchecked(
                             )
                         })?
                 };
-                let (coords, faces) =
-                    super::ply::parse(&bytes, max_values).map_err(|r| match r {
-                        super::DecodeError::TooLarge(n) => within(n, max_values, &at("ply"))
-                            .err()
-                            .unwrap_or_else(|| ApiError::invalid(at("ply"), "too large")),
-                        super::DecodeError::Invalid(r) => ApiError::invalid(at("ply"), r),
-                    })?;
+                let (coords, faces) = super::ply::parse(&bytes, max_values)
+                    .map_err(|e| file_error(e, max_values, &at("ply")))?;
                 return Object::mesh(3, coords, faces.into()).map_err(core);
             }
-            only(obj, &["vertices", "faces"], field)?;
-            let (dim, flat) = points(req(obj, "vertices", field)?, &at("vertices"), &[2, 3])?;
-            let faces = faces(req(obj, "faces", field)?, &at("faces"))?;
+            only(&obj, &["vertices", "faces"], field)?;
+            let (dim, flat) = points(take(&mut obj, "vertices", field)?, &at("vertices"), &[2, 3])?;
+            let faces = faces(req(&obj, "faces", field)?, &at("faces"))?;
             Object::mesh(dim, flat, faces.into()).map_err(core)
         }
     }
@@ -145,6 +150,12 @@ pub fn encode(shape: &Shape, values: &[f64]) -> Value {
 
 fn req<'a>(obj: &'a ObjectJson, key: &str, field: &str) -> ApiResult<&'a Field> {
     obj.get(key)
+        .ok_or_else(|| ApiError::invalid(format!("{field}.{key}"), "is required"))
+}
+
+/// Takes the field `key` out of `obj`, so that its numbers move, not copy.
+fn take(obj: &mut ObjectJson, key: &str, field: &str) -> ApiResult<Field> {
+    obj.take(key)
         .ok_or_else(|| ApiError::invalid(format!("{field}.{key}"), "is required"))
 }
 
@@ -175,14 +186,14 @@ fn count(v: &Field, field: &str) -> ApiResult<usize> {
 }
 
 /// An array of numbers, taken out of its field.
-fn numbers(v: &Field, field: &str) -> ApiResult<Vec<f64>> {
+fn numbers(v: Field, field: &str) -> ApiResult<Vec<f64>> {
     match v {
         Field::Array {
             flat,
             dim: None,
             bad: None,
             ..
-        } => Ok(flat.clone()),
+        } => Ok(flat),
         Field::Array { bad, dim, .. } => {
             // The first element that is not a number: the misfit, or (in an
             // array of arrays) the first element.
@@ -200,7 +211,7 @@ fn numbers(v: &Field, field: &str) -> ApiResult<Vec<f64>> {
 }
 
 /// An array of points of one of the `dims`; all points the same dimension.
-fn points(v: &Field, field: &str, dims: &[usize]) -> ApiResult<(usize, Vec<f64>)> {
+fn points(v: Field, field: &str, dims: &[usize]) -> ApiResult<(usize, Vec<f64>)> {
     let Field::Array {
         flat,
         dim,
@@ -210,10 +221,10 @@ fn points(v: &Field, field: &str, dims: &[usize]) -> ApiResult<(usize, Vec<f64>)
     else {
         return Err(ApiError::invalid(field, "expected an array of points"));
     };
-    if *len == 0 {
+    if len == 0 {
         return Ok((dims[0], Vec::new()));
     }
-    let Some(first) = *dim else {
+    let Some(first) = dim else {
         return Err(ApiError::invalid(
             format!("{field}[0]"),
             "expected a point (array of numbers)",
@@ -229,7 +240,7 @@ fn points(v: &Field, field: &str, dims: &[usize]) -> ApiResult<(usize, Vec<f64>)
         ));
     }
     match bad {
-        None => Ok((first, flat.clone())),
+        None => Ok((first, flat)),
         Some(Bad {
             index,
             inner: Some(j),

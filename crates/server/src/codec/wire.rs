@@ -57,6 +57,13 @@ impl ObjectJson {
             .map(|(_, f)| f)
     }
 
+    /// Removes the field `key` and hands it over.
+    pub fn take(&mut self, key: &str) -> Option<Field> {
+        let fields = self.fields.as_mut()?;
+        let i = fields.iter().position(|(k, _)| k == key)?;
+        Some(fields.swap_remove(i).1)
+    }
+
     /// The field names.
     pub fn keys(&self) -> impl Iterator<Item = &str> {
         self.fields.iter().flatten().map(|(k, _)| k.as_str())

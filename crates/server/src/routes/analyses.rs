@@ -41,7 +41,7 @@ pub async fn submit(
     let object = state
         .compute
         .run(Cost::new(size * 8, size * 16), move |_| -> ApiResult<_> {
-            let object = decode(kind, &target, "object", max)?;
+            let object = decode(kind, target, "object", max)?;
             s.check_object(&object)
                 .map_err(|e| ApiError::from(e.within("object")))?;
             Ok(object)

@@ -58,8 +58,8 @@ pub async fn morph(State(state): AppS, ApiJson(body): ApiJson<MorphBody>) -> Api
     let body = state
         .compute
         .run(Cost::new(1 << 20, 0), move |_| -> ApiResult<_> {
-            let a = decode(kind, &a, "a", max)?;
-            let b = decode(kind, &b, "b", max)?;
+            let a = decode(kind, a, "a", max)?;
+            let b = decode(kind, b, "b", max)?;
             if let Some((field, reason)) = a.shape().mismatch(b.shape()) {
                 return Err(ApiError::invalid(format!("b.{field}"), reason));
             }

@@ -173,7 +173,7 @@ pub async fn create(
         .run(work, move |ctl| -> ApiResult<_> {
             let mut objects = Vec::with_capacity(bases.len());
             let mut total = 0usize;
-            for (i, v) in bases.iter().enumerate() {
+            for (i, v) in bases.into_iter().enumerate() {
                 if ctl.is_canceled() {
                     return Err(CoreError::Canceled.into());
                 }
@@ -183,7 +183,6 @@ pub async fn create(
                 space_within(total, max_space, &field)?;
                 objects.push(o);
             }
-            drop(bases);
             let alignment = if align_by == "pca" {
                 let mut transforms = Vec::with_capacity(objects.len());
                 for o in objects.iter_mut() {
