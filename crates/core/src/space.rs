@@ -71,11 +71,7 @@ impl Space {
                 return Err(CoreError::invalid(format!("bases[{i}].{field}"), reason));
             }
         }
-        let morph = match morph.prepare(&shape, bases[0].values())? {
-            Some(prepared) => prepared,
-            None => morph,
-        };
-        morph.supports(&shape).map_err(|e| e.within("morph"))?;
+        let morph = crate::morph::prepare(morph, &shape, bases[0].values())?;
         let bases = bases.into_iter().map(Object::into_values).collect();
         Ok(Space {
             shape,

@@ -363,9 +363,6 @@ impl morphspace_core::Morph for Bent {
     fn name(&self) -> &'static str {
         "bent"
     }
-    fn supports(&self, _: &morphspace_core::Shape) -> morphspace_core::Result<()> {
-        Ok(())
-    }
     fn morph_into(
         &self,
         _: &morphspace_core::Shape,

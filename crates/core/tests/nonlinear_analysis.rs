@@ -234,9 +234,6 @@ impl Morph for MoveBump {
     fn name(&self) -> &'static str {
         "move_bump"
     }
-    fn supports(&self, _: &Shape) -> morphspace_core::Result<()> {
-        Ok(())
-    }
     fn morph_into(
         &self,
         _: &Shape,

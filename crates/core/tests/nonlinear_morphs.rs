@@ -212,11 +212,7 @@ fn polygons_are_rigid_under_arap_and_intrinsic() {
     let a = Object::polygon(&pts).unwrap();
     let n = pts.len();
     let e: Vec<(usize, usize)> = (0..n).map(|i| (i, (i + 1) % n)).collect();
-    let arap = morph::by_name("arap")
-        .unwrap()
-        .prepare(a.shape(), a.values())
-        .unwrap()
-        .unwrap();
+    let arap = morph::prepare(morph::by_name("arap").unwrap(), a.shape(), a.values()).unwrap();
     for deg in ANGLES {
         let th = deg.to_radians();
         let b: Vec<f64> = pts

@@ -3,21 +3,44 @@
 //! own spaces and jobs. Keys are kept only as SHA-256 digests and compared in
 //! constant time. Without keys the service runs open (one tenant, '').
 
+use std::num::NonZeroU32;
 use std::sync::Arc;
 
 use axum::extract::{FromRequestParts, Request, State};
 use axum::http::request::Parts;
-use axum::http::{header, HeaderValue, StatusCode};
+use axum::http::{header, HeaderValue};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use sha2::{Digest, Sha256};
 
-use crate::app::AppState;
-use crate::error::ApiError;
+use crate::error::{ApiError, ErrorCode};
+use crate::keyed::Keyed;
 
 /// The tenant a request acts for.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Tenant(pub String);
+
+/// Failed authentications per client IP: 10 a minute with a burst of 20,
+/// then 429 until the bucket refills. Always on when keys are configured,
+/// so that keys cannot be guessed at line rate.
+pub type AuthFailures = Keyed<std::net::IpAddr>;
+
+impl Default for AuthFailures {
+    fn default() -> Self {
+        Keyed::with_quota(
+            governor::Quota::per_minute(NonZeroU32::new(10).expect("10"))
+                .allow_burst(NonZeroU32::new(20).expect("20")),
+        )
+    }
+}
+
+/// What the auth middleware needs: the keys, and the limit on failed
+/// authentications per client IP.
+#[derive(Clone, Default)]
+pub struct Gate {
+    pub keys: Arc<Keys>,
+    pub failures: Arc<AuthFailures>,
+}
 
 /// The configured keys, as digests.
 #[derive(Debug, Clone, Default)]
@@ -90,12 +113,8 @@ fn digest(key: &str) -> [u8; 32] {
 }
 
 /// Middleware on `/v1`: resolves the tenant or answers 401.
-pub async fn authenticate(
-    State(state): State<Arc<AppState>>,
-    mut req: Request,
-    next: Next,
-) -> Response {
-    let tenant = if state.keys.is_open() {
+pub async fn authenticate(State(gate): State<Gate>, mut req: Request, next: Next) -> Response {
+    let tenant = if gate.keys.is_open() {
         Tenant(String::new())
     } else {
         let presented = req
@@ -103,7 +122,7 @@ pub async fn authenticate(
             .get(header::AUTHORIZATION)
             .and_then(|v| v.to_str().ok())
             .and_then(bearer);
-        match presented.and_then(|k| state.keys.tenant_of(k)) {
+        match presented.and_then(|k| gate.keys.tenant_of(k)) {
             Some(t) => t,
             None => {
                 // Guessing keys is rate-limited per client IP, whether or not
@@ -112,18 +131,14 @@ pub async fn authenticate(
                     .extensions()
                     .get::<axum::extract::ConnectInfo<std::net::SocketAddr>>()
                     .map(|c| c.0.ip());
-                if let Some(wait) = ip.and_then(|ip| state.auth_failures.take(&ip).err()) {
-                    return ApiError::client(
-                        StatusCode::TOO_MANY_REQUESTS,
-                        "rate_limited",
-                        format!("too many failed authentications from this address; retry after {wait} s"),
+                if let Some(wait) = ip.and_then(|ip| gate.failures.take(&ip).err()) {
+                    return ApiError::new(ErrorCode::RateLimited, format!("too many failed authentications from this address; retry after {wait} s"),
                     )
                     .retry_after(wait)
                     .into_response();
                 }
-                let mut r = ApiError::client(
-                    StatusCode::UNAUTHORIZED,
-                    "unauthorized",
+                let mut r = ApiError::new(
+                    ErrorCode::Unauthorized,
                     "send a valid API key as `Authorization: Bearer <key>`",
                 )
                 .into_response();

@@ -5,9 +5,35 @@
 //! alive through its `Arc` whatever the cache does.
 
 use std::collections::HashMap;
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 
-use crate::app::LoadedSpace;
+use morphspace_core::Space;
+
+use crate::store::SpaceRecord;
+
+/// A space in memory with its record.
+pub struct LoadedSpace {
+    pub record: SpaceRecord,
+    pub space: Arc<Space>,
+    /// Whether the black-box M is in the store (a job may build it later).
+    pub projection_saved: AtomicBool,
+}
+
+impl LoadedSpace {
+    /// Bytes it holds in memory: bases, Gram matrix and M (each n x n at
+    /// most), and the pseudo-inverse beside M.
+    pub fn bytes(&self) -> usize {
+        let f = std::mem::size_of::<f64>();
+        let n = self.space.base_count();
+        self.space
+            .bases()
+            .iter()
+            .map(|b| b.len() * f)
+            .sum::<usize>()
+            + 3 * n * n * f
+    }
+}
 
 struct Entry {
     space: Arc<LoadedSpace>,
@@ -53,7 +79,7 @@ impl SpaceCache {
     pub fn insert(&self, space: Arc<LoadedSpace>) {
         let bytes = space.bytes();
         let mut inner = self.inner.lock().expect("space cache lock");
-        if let Some(old) = inner.entries.remove(&space.row.id) {
+        if let Some(old) = inner.entries.remove(&space.record.id) {
             inner.bytes -= old.bytes;
         }
         if bytes > self.limit {
@@ -76,7 +102,7 @@ impl SpaceCache {
         inner.bytes += bytes;
         inner
             .entries
-            .insert(space.row.id.clone(), Entry { space, bytes, used });
+            .insert(space.record.id.clone(), Entry { space, bytes, used });
     }
 
     /// Drops the space `id`.
@@ -97,7 +123,6 @@ impl SpaceCache {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::sync::atomic::AtomicBool;
 
     fn loaded(id: &str, values: usize) -> Arc<LoadedSpace> {
         let bases = vec![
@@ -111,23 +136,24 @@ mod tests {
         )
         .unwrap();
         Arc::new(LoadedSpace {
-            row: crate::store::SpaceRow {
+            record: crate::store::SpaceRecord {
                 seq: 0,
                 id: id.into(),
-                name: None,
-                kind: "vector".into(),
-                morph: "linear".into(),
-                distance: "l2".into(),
-                base_count: 2,
-                object_size: values as i64,
-                shape: String::new(),
-                quality: String::new(),
-                gram: None,
-                projection: None,
-                projection_evaluations: None,
-                align: "none".into(),
-                alignment: None,
                 tenant: String::new(),
+                name: None,
+                kind: morphspace_core::Kind::Vector,
+                morph: morphspace_core::morph::by_name("linear").unwrap(),
+                distance: morphspace_core::distance::by_name("l2").unwrap(),
+                base_count: 2,
+                object_size: values,
+                quality: morphspace_core::Quality {
+                    singular_values: vec![],
+                    condition_ratio: 1.0,
+                    rank: 1,
+                    independent: true,
+                },
+                align: crate::store::Align::None,
+                alignment: None,
                 created_at: String::new(),
             },
             space: Arc::new(space),

@@ -16,11 +16,10 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 
-use axum::http::StatusCode;
 use morphspace_core::Control;
 use tokio::sync::Semaphore;
 
-use crate::error::{ApiError, ApiResult};
+use crate::error::{ApiError, ApiResult, ErrorCode};
 
 /// Work below this many scalar operations runs inline: a thread hand-off
 /// would cost more than the work.
@@ -45,13 +44,14 @@ impl Cost {
     }
 }
 
-/// The pool's bounds and state.
+/// The pool's bounds and state; a clone is a handle to the same pool.
+#[derive(Clone)]
 pub struct ComputePool {
     slots: Arc<Semaphore>,
     slot_count: usize,
     memory: Arc<Semaphore>,
     memory_units: usize,
-    waiting: AtomicUsize,
+    waiting: Arc<AtomicUsize>,
     queue: usize,
 }
 
@@ -84,7 +84,7 @@ impl ComputePool {
             slot_count: slots.max(1),
             memory: Arc::new(Semaphore::new(memory_units)),
             memory_units,
-            waiting: AtomicUsize::new(0),
+            waiting: Arc::new(AtomicUsize::new(0)),
             queue,
         }
     }
@@ -109,10 +109,7 @@ impl ComputePool {
         }
         let units = cost.bytes.div_ceil(BYTE_UNIT).max(1);
         if units > self.memory_units {
-            return Err(ApiError::client(
-                StatusCode::PAYLOAD_TOO_LARGE,
-                "too_much_memory",
-                format!(
+            return Err(ApiError::new(ErrorCode::TooMuchMemory, format!(
                     "this request needs about {} MiB of working memory, more than the {} MiB this service gives all requests at once (--max-inflight-bytes)",
                     cost.bytes >> 20,
                     (self.memory_units * BYTE_UNIT) >> 20
@@ -153,9 +150,8 @@ impl ComputePool {
 }
 
 fn busy() -> ApiError {
-    ApiError::client(
-        StatusCode::SERVICE_UNAVAILABLE,
-        "compute_busy",
+    ApiError::new(
+        ErrorCode::ComputeBusy,
         "the service is running as many computations as it queues; retry shortly",
     )
     .retry_after(1)
@@ -187,7 +183,7 @@ mod tests {
         assert!(matches!(
             c,
             Err(ApiError::Client {
-                code: "compute_busy",
+                code: ErrorCode::ComputeBusy,
                 ..
             })
         ));
@@ -207,7 +203,7 @@ mod tests {
         let pool = ComputePool::new(2, 2, 1 << 20);
         let r = pool.run(Cost::new(1 << 20, 8 << 20), |_| ()).await;
         assert!(
-            matches!(r, Err(ApiError::Client { status, .. }) if status == StatusCode::PAYLOAD_TOO_LARGE)
+            matches!(r, Err(ApiError::Client { code, .. }) if code == ErrorCode::TooMuchMemory)
         );
         assert!(pool
             .run(Cost::new(1 << 20, 512 << 10), |_| ())

@@ -8,9 +8,10 @@ use std::sync::Arc;
 use axum::extract::State;
 use serde_json::{json, Value};
 
-use crate::app::{ApiJson, AppState};
 use crate::auth::Tenant;
 use crate::error::ApiResult;
+use crate::extract::ApiJson;
+use crate::state::AppState;
 
 /// Vertices of each demo polygon.
 const POLYGON_POINTS: usize = 40;

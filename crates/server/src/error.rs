@@ -1,31 +1,20 @@
-//! The HTTP layer's one error type, rendered as RFC 9457 problem+json.
+//! The HTTP layer's one error type, rendered as RFC 9457 problem+json with
+//! a code from the one table ([`ErrorCode`]).
 
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use morphspace_core::CoreError;
-use serde::Serialize;
 
-/// A problem+json body. `code` is stable and machine-readable; `field` names
-/// the offending input where there is one.
-#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
-pub struct Problem {
-    #[serde(rename = "type")]
-    pub kind: String,
-    pub title: String,
-    pub status: u16,
-    pub detail: String,
-    pub code: String,
-    #[serde(skip_serializing_if = "Option::is_none", default)]
-    pub field: Option<String>,
-}
+pub use crate::problem::{core_code, ErrorCode, Problem};
+use crate::store::StoreError;
 
 /// An error answered to a client.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
+    /// A problem the client can act on (a 4xx, or a 503 to retry).
     #[error("{detail}")]
     Client {
-        status: StatusCode,
-        code: &'static str,
+        code: ErrorCode,
         detail: String,
         field: Option<String>,
         /// Seconds for a `Retry-After` header, when retrying later will help.
@@ -35,15 +24,14 @@ pub enum ApiError {
     #[error("internal error: {0}")]
     Internal(String),
     /// The database is unavailable (busy, read-only, full); retry later.
-    #[error("storage unavailable: {0}")]
-    Unavailable(String),
+    #[error("storage unavailable: {cause}")]
+    Unavailable { cause: String, retry_after: u32 },
 }
 
 impl ApiError {
-    /// A 4xx error with a code and detail.
-    pub fn client(status: StatusCode, code: &'static str, detail: impl Into<String>) -> Self {
+    /// An error of `code` with a detail.
+    pub fn new(code: ErrorCode, detail: impl Into<String>) -> Self {
         ApiError::Client {
-            status,
             code,
             detail: detail.into(),
             field: None,
@@ -51,162 +39,100 @@ impl ApiError {
         }
     }
 
-    /// The same error, answered with `Retry-After: secs`.
-    pub fn retry_after(self, secs: u32) -> Self {
-        match self {
-            ApiError::Client {
-                status,
-                code,
-                detail,
-                field,
-                ..
-            } => ApiError::Client {
-                status,
-                code,
-                detail,
-                field,
-                retry_after: Some(secs),
-            },
-            other => other,
-        }
-    }
-
-    /// 422 naming a field.
-    pub fn invalid(field: impl Into<String>, reason: impl Into<String>) -> Self {
+    /// An error of `code` naming `field`, whose detail starts with it.
+    pub fn of_field(code: ErrorCode, field: impl Into<String>, reason: impl Into<String>) -> Self {
         let field = field.into();
-        let reason = reason.into();
         ApiError::Client {
-            status: StatusCode::UNPROCESSABLE_ENTITY,
-            code: "invalid_field",
-            detail: format!("{field}: {reason}"),
+            code,
+            detail: format!("{field}: {}", reason.into()),
             field: Some(field),
             retry_after: None,
         }
+    }
+
+    /// The same error, answered with `Retry-After: secs`.
+    pub fn retry_after(mut self, secs: u32) -> Self {
+        if let ApiError::Client { retry_after, .. } = &mut self {
+            *retry_after = Some(secs);
+        }
+        self
+    }
+
+    /// 422 `invalid_field` naming a field.
+    pub fn invalid(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        ApiError::of_field(ErrorCode::InvalidField, field, reason)
     }
 
     /// 413 naming a field whose decoded size is beyond a configured bound.
     pub fn too_large(field: impl Into<String>, reason: impl Into<String>) -> Self {
-        let field = field.into();
-        let reason = reason.into();
-        ApiError::Client {
-            status: StatusCode::PAYLOAD_TOO_LARGE,
-            code: "too_many_values",
-            detail: format!("{field}: {reason}"),
-            field: Some(field),
-            retry_after: None,
-        }
+        ApiError::of_field(ErrorCode::TooManyValues, field, reason)
     }
 
     /// 404 for an unknown id.
     pub fn not_found(what: &str, id: &str) -> Self {
-        ApiError::client(
-            StatusCode::NOT_FOUND,
-            "not_found",
-            format!("no {what} with id `{id}`"),
-        )
+        ApiError::new(ErrorCode::NotFound, format!("no {what} with id `{id}`"))
     }
 
     /// The problem body for this error.
     pub fn problem(&self) -> Problem {
-        let (status, code, detail, field) = match self {
+        match self {
             ApiError::Client {
-                status,
                 code,
                 detail,
                 field,
                 ..
-            } => (*status, *code, detail.clone(), field.clone()),
-            ApiError::Internal(_) => (
-                StatusCode::INTERNAL_SERVER_ERROR,
-                "internal",
-                "an internal error occurred; it has been logged".to_string(),
+            } => Problem::new(*code, detail.clone(), field.clone()),
+            ApiError::Internal(_) => Problem::new(
+                ErrorCode::Internal,
+                "an internal error occurred; it has been logged",
                 None,
             ),
-            ApiError::Unavailable(_) => (
-                StatusCode::SERVICE_UNAVAILABLE,
-                "storage_unavailable",
-                "the database is unavailable; retry later".to_string(),
+            ApiError::Unavailable { .. } => Problem::new(
+                ErrorCode::StorageUnavailable,
+                "the database is unavailable; retry later",
                 None,
             ),
-        };
-        Problem {
-            kind: format!("urn:morphspace:problem:{code}"),
-            title: status.canonical_reason().unwrap_or("Error").to_string(),
-            status: status.as_u16(),
-            detail,
-            code: code.to_string(),
-            field,
         }
     }
 }
 
 impl From<CoreError> for ApiError {
     fn from(e: CoreError) -> Self {
-        match e {
-            CoreError::Invalid { field, reason } => ApiError::invalid(field, reason),
-            CoreError::NotApplicable { .. } => ApiError::Client {
-                status: StatusCode::UNPROCESSABLE_ENTITY,
-                code: "method_not_applicable",
+        match core_code(&e) {
+            Some((code, field)) => ApiError::Client {
+                code,
                 detail: e.to_string(),
-                field: Some("method".into()),
+                field,
                 retry_after: None,
             },
-            CoreError::Canceled => {
-                ApiError::client(StatusCode::CONFLICT, "canceled", e.to_string())
+            None => ApiError::Internal(e.to_string()),
+        }
+    }
+}
+
+impl From<StoreError> for ApiError {
+    fn from(e: StoreError) -> Self {
+        match e {
+            StoreError::Unavailable { retry_after, cause } => {
+                ApiError::Unavailable { cause, retry_after }
             }
-            CoreError::Morph { .. } => ApiError::client(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "morph_failed",
-                e.to_string(),
-            ),
-            // Methods turn it into a result; reaching here is our bug.
-            CoreError::BudgetExhausted => ApiError::Internal(e.to_string()),
+            other => ApiError::Internal(other.to_string()),
         }
-    }
-}
-
-impl From<sqlx::Error> for ApiError {
-    fn from(e: sqlx::Error) -> Self {
-        if is_unavailable(&e) {
-            ApiError::Unavailable(e.to_string())
-        } else {
-            ApiError::Internal(format!("database: {e}"))
-        }
-    }
-}
-
-/// Busy, locked, read-only, full or closed: faults that clear by themselves.
-pub fn is_unavailable(e: &sqlx::Error) -> bool {
-    match e {
-        sqlx::Error::PoolTimedOut | sqlx::Error::PoolClosed | sqlx::Error::Io(_) => true,
-        sqlx::Error::Database(d) => {
-            let m = d.message().to_ascii_lowercase();
-            [
-                "locked",
-                "busy",
-                "readonly",
-                "read-only",
-                "full",
-                "disk i/o",
-            ]
-            .iter()
-            .any(|k| m.contains(k))
-        }
-        _ => false,
     }
 }
 
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
-        match &self {
-            ApiError::Internal(cause) => tracing::error!(%cause, "internal error"),
-            ApiError::Unavailable(cause) => tracing::warn!(%cause, "storage unavailable"),
-            ApiError::Client { .. } => {}
-        }
         let retry = match &self {
+            ApiError::Internal(cause) => {
+                tracing::error!(%cause, "internal error");
+                None
+            }
+            ApiError::Unavailable { cause, retry_after } => {
+                tracing::warn!(%cause, "storage unavailable");
+                Some(*retry_after)
+            }
             ApiError::Client { retry_after, .. } => *retry_after,
-            ApiError::Unavailable(_) => Some(1),
-            ApiError::Internal(_) => None,
         };
         let p = self.problem();
         let status = StatusCode::from_u16(p.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
@@ -232,16 +158,14 @@ pub fn finite_result(values: &[f64], input: &str) -> ApiResult<()> {
         .position(|x| !x.is_finite() || x.abs() > morphspace_core::object::MAX_ABS_VALUE)
     {
         None => Ok(()),
-        Some(i) => Err(ApiError::Client {
-            status: StatusCode::UNPROCESSABLE_ENTITY,
-            code: "non_finite_result",
-            detail: format!(
-                "{input}: the result is not finite (value {i} is {}); use smaller weights or t",
+        Some(i) => Err(ApiError::of_field(
+            ErrorCode::NonFiniteResult,
+            input,
+            format!(
+                "the result is not finite (value {i} is {}); use smaller weights or t",
                 values[i]
             ),
-            field: Some(input.to_string()),
-            retry_after: None,
-        }),
+        )),
     }
 }
 

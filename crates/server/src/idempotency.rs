@@ -18,9 +18,31 @@ use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use sha2::{Digest, Sha256};
 
-use crate::app::AppState;
 use crate::clock::unix_now;
-use crate::error::ApiError;
+use crate::config::Config;
+use crate::error::{ApiError, ErrorCode};
+use crate::store::{SharedStore, StoredResponse};
+
+/// What the middleware needs: the store and three bounds.
+#[derive(Clone)]
+pub struct Idempotency {
+    store: SharedStore,
+    max_body: usize,
+    /// See [`in_progress_bound`].
+    in_progress: f64,
+    retention: f64,
+}
+
+impl Idempotency {
+    pub fn new(store: SharedStore, config: &Config) -> Idempotency {
+        Idempotency {
+            store,
+            max_body: config.max_body,
+            in_progress: in_progress_bound(config),
+            retention: config.idempotency_retention,
+        }
+    }
+}
 
 /// Header names.
 const KEY: &str = "idempotency-key";
@@ -35,7 +57,7 @@ const MAX_KEY: usize = 255;
 /// two ends first: the guard frees a key already claimed, and the claim
 /// frees the key it took for a request that is gone.
 struct ReleaseOnDrop {
-    store: crate::store::Store,
+    store: SharedStore,
     key: String,
     claimed: Arc<AtomicBool>,
     wanted: Arc<AtomicBool>,
@@ -57,7 +79,7 @@ impl Drop for ReleaseOnDrop {
     }
 }
 
-fn release(store: crate::store::Store, key: String) {
+fn release(store: SharedStore, key: String) {
     tokio::spawn(async move {
         if let Err(e) = store.idempotency_release(&key).await {
             tracing::warn!(error = %e, "could not release an idempotency key; it expires on its own");
@@ -68,18 +90,18 @@ fn release(store: crate::store::Store, key: String) {
 /// Seconds a key may stay `in_progress` before another request with it
 /// takes it over: longer than any request may run (the request timeout),
 /// with a margin for the write that keeps its response.
-pub fn in_progress_bound(config: &crate::config::Config) -> f64 {
+pub fn in_progress_bound(config: &Config) -> f64 {
     config.request_timeout + 30.0
 }
 
 /// Forgets keys older than the retention period, once a minute, until the
 /// process ends.
-pub async fn expire_keys(state: Arc<AppState>) {
+pub async fn expire_keys(idem: Idempotency) {
     let mut every = tokio::time::interval(std::time::Duration::from_secs(60));
     loop {
         every.tick().await;
-        let before = unix_now() - state.config.idempotency_retention;
-        match state.store.idempotency_expire(before).await {
+        let before = unix_now() - idem.retention;
+        match idem.store.idempotency_expire(before).await {
             Ok(n) if n > 0 => tracing::debug!(expired = n, "idempotency keys expired"),
             Ok(_) => {}
             Err(e) => tracing::warn!(error = %e, "could not expire idempotency keys"),
@@ -88,14 +110,14 @@ pub async fn expire_keys(state: Arc<AppState>) {
 }
 
 /// The middleware, for routes that create resources.
-pub async fn idempotent(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
+pub async fn idempotent(State(state): State<Idempotency>, req: Request, next: Next) -> Response {
     match handle(state, req, next).await {
         Ok(r) => r,
         Err(e) => e.into_response(),
     }
 }
 
-async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Response, ApiError> {
+async fn handle(state: Idempotency, req: Request, next: Next) -> Result<Response, ApiError> {
     let Some(key) = req.headers().get(KEY) else {
         return Ok(next.run(req).await);
     };
@@ -118,10 +140,9 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
         .unwrap_or_default();
     let key = format!("{tenant}:{key}");
     let (parts, body) = req.into_parts();
-    let bytes = to_bytes(body, state.config.max_body).await.map_err(|_| {
-        ApiError::client(
-            StatusCode::PAYLOAD_TOO_LARGE,
-            "payload_too_large",
+    let bytes = to_bytes(body, state.max_body).await.map_err(|_| {
+        ApiError::new(
+            ErrorCode::PayloadTooLarge,
             "the body exceeds the configured size limit (see --max-body)",
         )
     })?;
@@ -132,7 +153,7 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
     h.update(b"\n");
     h.update(&bytes);
     let fingerprint: String = h.finalize().iter().map(|b| format!("{b:02x}")).collect();
-    let stale_before = unix_now() - in_progress_bound(&state.config);
+    let stale_before = unix_now() - state.in_progress;
     let store = &state.store;
     let guard = ReleaseOnDrop {
         store: store.clone(),
@@ -151,7 +172,7 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
                     release(store, key);
                 }
             }
-            Ok::<bool, sqlx::Error>(took)
+            Ok::<bool, crate::store::StoreError>(took)
         })
     };
     let took = claim
@@ -159,31 +180,25 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
         .map_err(|e| ApiError::Internal(format!("idempotency claim: {e}")))??;
     if !took {
         let Some(kept) = store.idempotency_kept(&key).await? else {
-            return Err(ApiError::client(
-                StatusCode::CONFLICT,
-                "request_in_progress",
-                "retry the request",
-            )
-            .retry_after(1));
+            return Err(
+                ApiError::new(ErrorCode::RequestInProgress, "retry the request").retry_after(1),
+            );
         };
         if kept.fingerprint != fingerprint {
-            return Err(ApiError::client(
-                StatusCode::UNPROCESSABLE_ENTITY,
-                "idempotency_key_reused",
+            return Err(ApiError::new(
+                ErrorCode::IdempotencyKeyReused,
                 "this Idempotency-Key was used for a different request",
             ));
         }
-        if kept.state == "in_progress" {
-            return Err(ApiError::client(
-                StatusCode::CONFLICT,
-                "request_in_progress",
+        let Some(kept) = kept.response else {
+            return Err(ApiError::new(
+                ErrorCode::RequestInProgress,
                 "a request with this Idempotency-Key is still being handled; retry later",
             )
             .retry_after(1));
-        }
-        let mut r = Response::new(Body::from(kept.body.unwrap_or_default()));
-        *r.status_mut() =
-            StatusCode::from_u16(kept.status.unwrap_or(200) as u16).unwrap_or(StatusCode::OK);
+        };
+        let mut r = Response::new(Body::from(kept.body));
+        *r.status_mut() = StatusCode::from_u16(kept.status).unwrap_or(StatusCode::OK);
         let hs = r.headers_mut();
         if let Some(l) = kept.location.and_then(|l| HeaderValue::from_str(&l).ok()) {
             hs.insert(header::LOCATION, l);
@@ -220,10 +235,12 @@ async fn handle(state: Arc<AppState>, req: Request, next: Next) -> Result<Respon
     store
         .idempotency_done(
             &key,
-            rparts.status.as_u16(),
-            hv(header::LOCATION),
-            hv(header::CONTENT_TYPE),
-            rbytes.to_vec(),
+            StoredResponse {
+                status: rparts.status.as_u16(),
+                location: hv(header::LOCATION),
+                content_type: hv(header::CONTENT_TYPE),
+                body: rbytes.to_vec(),
+            },
         )
         .await?;
     guard.disarm();

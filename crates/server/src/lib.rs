@@ -1,23 +1,33 @@
 //! morphspace-server: the HTTP face of morphspace-core, with state in SQLite.
 //!
-//! Data flows one way: routes decode with `codec`, call the core, persist
-//! with `store`; workers take jobs from `store`, run the core, write back.
+//! Data flows one way: `router` sends a request through its layers (`auth`,
+//! `limits`, `metrics`, `idempotency`) to a handler in `routes`, which
+//! decodes with `codec`, computes with the core in the `compute` pool, and
+//! persists typed records through the `store` seam; workers (`jobs`) claim
+//! jobs from the store, run the core and write the outcome back. `state`
+//! ties the pieces together; no module below it imports it, save the
+//! handlers and the workers.
 
-pub mod app;
 pub mod auth;
 pub mod cache;
 pub mod clock;
 pub mod codec;
 pub mod compute;
 pub mod config;
+pub mod cursor;
 pub mod demo;
 pub mod error;
+pub mod extract;
 pub mod idempotency;
 pub mod jobs;
+pub mod keyed;
 pub mod limits;
 pub mod metrics;
+pub mod problem;
+pub mod router;
 pub mod routes;
 pub mod serve;
+pub mod state;
 pub mod store;
 
 use std::net::SocketAddr;
@@ -26,8 +36,8 @@ use std::sync::Arc;
 use tokio::sync::watch;
 use tokio::task::JoinHandle;
 
-pub use app::AppState;
 pub use config::Config;
+pub use state::AppState;
 
 /// A running service: its address and the means to stop it.
 pub struct Server {
@@ -37,6 +47,8 @@ pub struct Server {
     pub metrics_addr: Option<SocketAddr>,
     /// Shared state (tests use its store).
     pub state: Arc<AppState>,
+    /// The routes served, with their methods.
+    pub routes: Vec<router::Route>,
     stop: watch::Sender<bool>,
     http: JoinHandle<()>,
     workers: Vec<JoinHandle<()>>,
@@ -51,7 +63,12 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
     return_large_blocks_to_the_system();
     let keys = auth::Keys::parse(config.api_keys.as_deref())?;
     let busy = std::time::Duration::from_secs_f64(config.busy_timeout.max(0.0));
-    let store = store::Store::open_with(&config.database, config.synchronous, busy).await?;
+    let durability = match config.synchronous {
+        config::Synchronous::Full => store::sqlite::Durability::Full,
+        config::Synchronous::Normal => store::sqlite::Durability::Normal,
+    };
+    let store: store::SharedStore =
+        Arc::new(store::sqlite::SqliteStore::open_with(&config.database, durability, busy).await?);
     let listener = tokio::net::TcpListener::bind(&config.bind).await?;
     let addr = listener.local_addr()?;
     let (stop, stopped) = watch::channel(false);
@@ -59,23 +76,27 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         .setting("cursor_key")
         .await?
         .ok_or("no cursor_key setting")?;
-    let state = Arc::new(AppState::new(store, config.clone(), cursor_key, keys));
+    let gate = auth::Gate {
+        keys: Arc::new(keys),
+        failures: Default::default(),
+    };
+    let state = Arc::new(AppState::new(store, config.clone(), cursor_key, gate));
     let workers = (0..config.worker_count())
         .map(|i| tokio::spawn(jobs::worker::run(state.clone(), i, stopped.clone())))
         .collect();
-    if state.keys.is_open() {
+    if state.gate.keys.is_open() {
         tracing::warn!(
             "no API keys configured (--api-keys): the service runs open, one tenant for all"
         );
     }
     if config.demo {
-        let added = demo::register(&state, state.keys.first_tenant())
+        let added = demo::register(&state, state.gate.keys.first_tenant())
             .await
             .map_err(|e| format!("registering the demo spaces: {e:?}"))?;
         tracing::info!(added, "demo spaces registered");
     }
-    let expiry = tokio::spawn(idempotency::expire_keys(state.clone()));
-    let router = app::router(state.clone());
+    let expiry = tokio::spawn(idempotency::expire_keys(state.idempotency.clone()));
+    let (router, routes) = router::router_and_routes(state.clone());
     let fd_limit = serve::raise_fd_limit();
     let limits = serve::ConnLimits {
         header_timeout: std::time::Duration::from_secs_f64(config.header_timeout.max(0.001)),
@@ -92,12 +113,9 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
             let listener = tokio::net::TcpListener::bind(bind).await?;
             metrics_addr = Some(listener.local_addr()?);
             tracing::info!(addr = %listener.local_addr()?, "metrics on their own address");
-            let router = axum::Router::new()
-                .route("/metrics", axum::routing::get(metrics::render))
-                .with_state(state.clone());
             Some(tokio::spawn(serve::serve(
                 listener,
-                router,
+                router::metrics_router(state.clone()),
                 limits,
                 stopped.clone(),
             )))
@@ -109,6 +127,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         addr,
         metrics_addr,
         state,
+        routes,
         stop,
         http,
         workers,
@@ -161,7 +180,7 @@ impl Server {
                 tracing::warn!(error = %e, "could not hand jobs back to the queue; their leases will expire");
             }
         }
-        self.state.store.pool().close().await;
+        self.state.store.close().await;
     }
 
     /// Serves until SIGTERM or Ctrl-C, then shuts down gracefully.

@@ -13,44 +13,14 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use axum::extract::{ConnectInfo, Request, State};
-use axum::http::StatusCode;
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
-use governor::clock::{Clock, DefaultClock};
-use governor::{DefaultKeyedRateLimiter, Quota, RateLimiter};
+use governor::Quota;
 
-use crate::app::AppState;
 use crate::auth::Tenant;
-use crate::error::ApiError;
-
-/// A keyed GCRA limiter that answers in whole seconds to wait: the one
-/// mechanism behind the per-tenant rate limit and the limit on failed
-/// authentications per client IP.
-pub struct Keyed<K: std::hash::Hash + Eq + Clone> {
-    limiter: DefaultKeyedRateLimiter<K>,
-    clock: DefaultClock,
-}
-
-impl<K: std::hash::Hash + Eq + Clone> Keyed<K> {
-    fn with_quota(quota: Quota) -> Self {
-        Keyed {
-            limiter: RateLimiter::keyed(quota),
-            clock: DefaultClock::default(),
-        }
-    }
-
-    /// Takes one request for `key`, or the whole seconds to wait (at least 1).
-    pub fn take(&self, key: &K) -> Result<(), u32> {
-        // The key set grows with clients; forget those whose bucket is full.
-        if self.limiter.len() > 10_000 {
-            self.limiter.retain_recent();
-        }
-        self.limiter.check_key(key).map_err(|not| {
-            let wait = not.wait_time_from(self.clock.now());
-            wait.as_secs_f64().ceil().max(1.0) as u32
-        })
-    }
-}
+use crate::config::Config;
+use crate::error::{ApiError, ErrorCode};
+use crate::keyed::Keyed;
 
 /// Requests per second per tenant, with a burst allowance.
 pub type RateLimit = Keyed<String>;
@@ -66,23 +36,28 @@ impl RateLimit {
     }
 }
 
-/// Failed authentications per client IP: 10 a minute with a burst of 20,
-/// then 429 until the bucket refills. Always on when keys are configured,
-/// so that keys cannot be guessed at line rate.
-pub type AuthFailures = Keyed<std::net::IpAddr>;
+/// What the limit middleware needs.
+#[derive(Clone)]
+pub struct RequestLimits {
+    /// The per-tenant rate limit, if one is set, with its rate and burst.
+    rate: Option<Arc<(RateLimit, u32, u32)>>,
+    /// The time limit of a request's response head.
+    timeout: Duration,
+}
 
-impl Default for AuthFailures {
-    fn default() -> Self {
-        Keyed::with_quota(
-            Quota::per_minute(NonZeroU32::new(10).expect("10"))
-                .allow_burst(NonZeroU32::new(20).expect("20")),
-        )
+impl RequestLimits {
+    pub fn new(config: &Config) -> RequestLimits {
+        RequestLimits {
+            rate: RateLimit::new(config.rate_limit, config.burst())
+                .map(|l| Arc::new((l, config.rate_limit, config.burst()))),
+            timeout: Duration::from_secs_f64(config.request_timeout.max(0.001)),
+        }
     }
 }
 
 /// Middleware after auth: refuses with 429 `rate_limited` beyond the quota.
-pub async fn rate_limit(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
-    let Some(limit) = &state.rate_limit else {
+pub async fn rate_limit(State(limits): State<RequestLimits>, req: Request, next: Next) -> Response {
+    let Some((limit, rate, burst)) = limits.rate.as_deref() else {
         return next.run(req).await;
     };
     let key = match req.extensions().get::<Tenant>() {
@@ -94,13 +69,11 @@ pub async fn rate_limit(State(state): State<Arc<AppState>>, req: Request, next: 
     };
     match limit.take(&key) {
         Ok(()) => next.run(req).await,
-        Err(wait) => ApiError::client(
-            StatusCode::TOO_MANY_REQUESTS,
-            "rate_limited",
+        Err(wait) => ApiError::new(
+            ErrorCode::RateLimited,
             format!(
                 "more than {} requests per second (burst {}); retry after {wait} s",
-                state.config.rate_limit,
-                state.config.burst()
+                rate, burst
             ),
         )
         .retry_after(wait)
@@ -113,16 +86,12 @@ pub async fn rate_limit(State(state): State<Arc<AppState>>, req: Request, next: 
 /// uploads as well as slow handlers; a computation already handed to the
 /// blocking pool finishes there and is dropped. Streams (job events) are not
 /// cut off: their head is sent at once.
-pub async fn timeout(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
-    let limit = Duration::from_secs_f64(state.config.request_timeout.max(0.001));
-    match tokio::time::timeout(limit, next.run(req)).await {
+pub async fn timeout(State(limits): State<RequestLimits>, req: Request, next: Next) -> Response {
+    match tokio::time::timeout(limits.timeout, next.run(req)).await {
         Ok(resp) => resp,
-        Err(_) => ApiError::client(
-            StatusCode::SERVICE_UNAVAILABLE,
-            "request_timeout",
-            format!(
+        Err(_) => ApiError::new(ErrorCode::RequestTimeout, format!(
                 "the request took longer than {} s (--request-timeout); long analyses belong in jobs",
-                state.config.request_timeout
+                limits.timeout.as_secs_f64()
             ),
         )
         .retry_after(1)

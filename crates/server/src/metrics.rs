@@ -8,12 +8,11 @@ use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use axum::extract::{MatchedPath, Request, State};
-use axum::http::{header, Method};
+use axum::http::Method;
 use axum::middleware::Next;
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 
-use crate::app::{AppS, AppState};
-use crate::error::ApiResult;
+use crate::store::JobStatus;
 
 /// Histogram bucket bounds in seconds.
 const BUCKETS: [f64; 12] = [
@@ -53,10 +52,10 @@ impl Histogram {
     }
 }
 
-/// The service's counters.
-#[derive(Debug, Default)]
+/// The service's counters; a clone is a handle to the same counters.
+#[derive(Debug, Default, Clone)]
 pub struct Metrics {
-    inner: Mutex<Inner>,
+    inner: Arc<Mutex<Inner>>,
 }
 
 #[derive(Debug, Default)]
@@ -91,7 +90,7 @@ impl Metrics {
 }
 
 /// Middleware on matched routes: counts and times each request.
-pub async fn track(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
+pub async fn track(State(metrics): State<Metrics>, req: Request, next: Next) -> Response {
     let route = req.extensions().get::<MatchedPath>().cloned();
     let method = req.method().clone();
     let start = Instant::now();
@@ -101,7 +100,7 @@ pub async fn track(State(state): State<Arc<AppState>>, req: Request, next: Next)
         .as_ref()
         .map(MatchedPath::as_str)
         .unwrap_or("unmatched");
-    let mut m = state.metrics.inner.lock().expect("metrics lock");
+    let mut m = metrics.inner.lock().expect("metrics lock");
     let by_route = match m.requests.get_mut(route) {
         Some(r) => r,
         None => m.requests.entry(route.to_string()).or_default(),
@@ -113,51 +112,55 @@ pub async fn track(State(state): State<Arc<AppState>>, req: Request, next: Next)
     resp
 }
 
-/// `GET /metrics`.
-pub async fn render(State(state): AppS) -> ApiResult<Response> {
-    let counts = state.store.job_counts().await?;
-    let mut out = String::new();
-    out.push_str("# HELP morphspace_http_request_duration_seconds HTTP requests by route, method and status.\n");
-    out.push_str("# TYPE morphspace_http_request_duration_seconds histogram\n");
-    {
-        let m = state.metrics.inner.lock().expect("metrics lock");
-        for (route, by) in &m.requests {
-            let mut rows: Vec<_> = by.iter().collect();
-            rows.sort_by_key(|((method, status), _)| (method.as_str().to_string(), *status));
-            for ((method, status), h) in rows {
-                let labels = format!("route=\"{route}\",method=\"{method}\",status=\"{status}\"");
-                h.write(
-                    &mut out,
-                    "morphspace_http_request_duration_seconds",
-                    &labels,
+impl Metrics {
+    /// The Prometheus text of the counters, and of `jobs` by status.
+    pub fn render(&self, jobs: &[(JobStatus, i64)]) -> String {
+        let mut out = String::new();
+        out.push_str("# HELP morphspace_http_request_duration_seconds HTTP requests by route, method and status.\n");
+        out.push_str("# TYPE morphspace_http_request_duration_seconds histogram\n");
+        {
+            let m = self.inner.lock().expect("metrics lock");
+            for (route, by) in &m.requests {
+                let mut rows: Vec<_> = by.iter().collect();
+                rows.sort_by_key(|((method, status), _)| (method.as_str().to_string(), *status));
+                for ((method, status), h) in rows {
+                    let labels =
+                        format!("route=\"{route}\",method=\"{method}\",status=\"{status}\"");
+                    h.write(
+                        &mut out,
+                        "morphspace_http_request_duration_seconds",
+                        &labels,
+                    );
+                }
+            }
+            out.push_str(
+            "# HELP morphspace_job_duration_seconds Finished analysis jobs by method and status.\n",
+        );
+            out.push_str("# TYPE morphspace_job_duration_seconds histogram\n");
+            for ((method, status), h) in &m.jobs {
+                let labels = format!("method=\"{method}\",status=\"{status}\"");
+                h.write(&mut out, "morphspace_job_duration_seconds", &labels);
+            }
+            out.push_str(
+                "# HELP morphspace_morph_evaluations_total Black-box morph evaluations.\n",
+            );
+            out.push_str("# TYPE morphspace_morph_evaluations_total counter\n");
+            for (source, n) in &m.morphs {
+                let _ = writeln!(
+                    out,
+                    "morphspace_morph_evaluations_total{{source=\"{source}\"}} {n}"
                 );
             }
         }
-        out.push_str(
-            "# HELP morphspace_job_duration_seconds Finished analysis jobs by method and status.\n",
-        );
-        out.push_str("# TYPE morphspace_job_duration_seconds histogram\n");
-        for ((method, status), h) in &m.jobs {
-            let labels = format!("method=\"{method}\",status=\"{status}\"");
-            h.write(&mut out, "morphspace_job_duration_seconds", &labels);
+        out.push_str("# HELP morphspace_jobs Jobs by status.\n# TYPE morphspace_jobs gauge\n");
+        for status in JobStatus::ALL {
+            let n = jobs
+                .iter()
+                .find(|(s, _)| s == status)
+                .map(|(_, n)| *n)
+                .unwrap_or(0);
+            let _ = writeln!(out, "morphspace_jobs{{status=\"{}\"}} {n}", status.as_str());
         }
-        out.push_str("# HELP morphspace_morph_evaluations_total Black-box morph evaluations.\n");
-        out.push_str("# TYPE morphspace_morph_evaluations_total counter\n");
-        for (source, n) in &m.morphs {
-            let _ = writeln!(
-                out,
-                "morphspace_morph_evaluations_total{{source=\"{source}\"}} {n}"
-            );
-        }
+        out
     }
-    out.push_str("# HELP morphspace_jobs Jobs by status.\n# TYPE morphspace_jobs gauge\n");
-    for status in crate::routes::jobs::STATUSES {
-        let n = counts
-            .iter()
-            .find(|(s, _)| s == status)
-            .map(|(_, n)| *n)
-            .unwrap_or(0);
-        let _ = writeln!(out, "morphspace_jobs{{status=\"{status}\"}} {n}");
-    }
-    Ok(([(header::CONTENT_TYPE, "text/plain; version=0.0.4")], out).into_response())
 }

@@ -5,7 +5,7 @@
 
 use std::f64::consts::PI;
 
-use super::Morph;
+use super::{Morph, Prepared};
 use crate::error::{CoreError, Result};
 use crate::object::Shape;
 
@@ -63,9 +63,9 @@ impl Morph for Intrinsic {
         "intrinsic"
     }
 
-    fn supports(&self, shape: &Shape) -> Result<()> {
+    fn prepare(&self, shape: &Shape, _reference: &[f64]) -> Result<Prepared> {
         match shape {
-            Shape::Polygon { .. } => Ok(()),
+            Shape::Polygon { .. } => Ok(Prepared::Itself),
             other => Err(CoreError::invalid(
                 "morph",
                 format!("`intrinsic` morphs polygons, not {}", other.kind()),

@@ -19,10 +19,6 @@ impl Morph for Linear {
         "linear"
     }
 
-    fn supports(&self, _shape: &Shape) -> Result<()> {
-        Ok(())
-    }
-
     fn morph_into(
         &self,
         _shape: &Shape,

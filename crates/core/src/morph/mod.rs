@@ -24,9 +24,6 @@ pub trait Morph: Send + Sync + Debug {
     /// The stable API name (`linear`, later `arap`, `intrinsic`).
     fn name(&self) -> &'static str;
 
-    /// Whether this technique can morph objects of `shape` (error names why not).
-    fn supports(&self, shape: &Shape) -> Result<()>;
-
     /// Writes m(a, b, t) into `out`.
     fn morph_into(
         &self,
@@ -44,10 +41,15 @@ pub trait Morph: Send + Sync + Debug {
         false
     }
 
-    /// Specialises the morph for a space whose first base is `b0` (the polygon
-    /// `arap` triangulates it once for all bases); `None` keeps this morph.
-    fn prepare(&self, _shape: &Shape, _b0: &[f64]) -> Result<Option<std::sync::Arc<dyn Morph>>> {
-        Ok(None)
+    /// Readies the morph for objects of `shape` whose reference (a space's
+    /// first base, or the A of a single morph) is `reference`: an error
+    /// (field `morph`) says why it cannot morph them; otherwise it is ready
+    /// as it is, or a specialisation takes its place (the polygon `arap`
+    /// triangulates the reference once for all objects). The default takes
+    /// any shape as it is. Callers go through [`prepare`], which returns the
+    /// ready morph.
+    fn prepare(&self, _shape: &Shape, _reference: &[f64]) -> Result<Prepared> {
+        Ok(Prepared::Itself)
     }
 
     /// Seconds one evaluation m(a, b, t) takes for objects of `values`
@@ -67,6 +69,29 @@ pub trait Morph: Send + Sync + Debug {
         self.morph_into(shape, a, b, t, &mut out)?;
         Ok(out)
     }
+}
+
+/// What [`Morph::prepare`] made of a morph for a shape.
+#[derive(Debug)]
+pub enum Prepared {
+    /// The morph is ready as it is.
+    Itself,
+    /// This specialisation takes its place.
+    Specialised(std::sync::Arc<dyn Morph>),
+}
+
+/// The morph ready for objects of `shape` with `reference` (see
+/// [`Morph::prepare`]): the one step between choosing a morph and using it,
+/// for a space and for a single morph alike.
+pub fn prepare(
+    morph: std::sync::Arc<dyn Morph>,
+    shape: &Shape,
+    reference: &[f64],
+) -> Result<std::sync::Arc<dyn Morph>> {
+    Ok(match morph.prepare(shape, reference)? {
+        Prepared::Itself => morph,
+        Prepared::Specialised(m) => m,
+    })
 }
 
 /// The morph for an API name, if it is one this build knows.

@@ -3,6 +3,7 @@
 pub mod gltf;
 pub mod json;
 pub mod obj;
+pub mod options;
 pub mod ply;
 pub mod png;
 pub mod svg;

@@ -1,4 +1,42 @@
-//! The analysis job runner.
+//! The analysis job runner: workers (the entry point, `worker::run`) and
+//! the job view. Nothing here speaks HTTP.
 
-pub mod options;
+pub mod view;
 pub mod worker;
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+
+use tokio::sync::Notify;
+
+/// The jobs running in this process, and the wake-up of idle workers.
+#[derive(Default)]
+pub struct Running {
+    /// Wakes an idle worker when a job is enqueued.
+    pub wake: Notify,
+    /// Cancel flags of running jobs, by job id.
+    flags: Mutex<HashMap<String, Arc<AtomicBool>>>,
+}
+
+impl Running {
+    /// Registers a running job's cancel flag.
+    pub fn started(&self, job_id: &str, flag: Arc<AtomicBool>) {
+        self.flags
+            .lock()
+            .expect("running lock")
+            .insert(job_id.to_string(), flag);
+    }
+
+    /// Forgets a job that ended.
+    pub fn ended(&self, job_id: &str) {
+        self.flags.lock().expect("running lock").remove(job_id);
+    }
+
+    /// Flags a running job to stop.
+    pub fn signal_cancel(&self, job_id: &str) {
+        if let Some(f) = self.flags.lock().expect("running lock").get(job_id) {
+            f.store(true, Ordering::Relaxed);
+        }
+    }
+}

@@ -4,14 +4,16 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use morphspace_core::{Analysis, Control, CoreError, Method, Progress};
-use serde_json::{json, Value};
+use morphspace_core::{Control, CoreError, Progress};
+use serde_json::Value;
 use tokio::sync::watch;
 
-use crate::app::AppState;
+use super::view::{progress_json, result_json};
+use crate::cache::LoadedSpace;
 use crate::error::ApiError;
-use crate::store::from_blob;
-use crate::store::sqlite::ClaimedJob;
+use crate::problem::{core_problem, ErrorCode, Problem};
+use crate::state::AppState;
+use crate::store::{ClaimedJob, Outcome, StoreResult};
 
 /// How often a running job's progress is written (at most).
 const PROGRESS_EVERY: Duration = Duration::from_millis(500);
@@ -39,7 +41,7 @@ pub async fn run(state: Arc<AppState>, index: usize, mut stop: watch::Receiver<b
             }
             Ok(None) => {
                 tokio::select! {
-                    _ = state.wake.notified() => {}
+                    _ = state.running.wake.notified() => {}
                     _ = tokio::time::sleep(IDLE_POLL) => {}
                     _ = stop.changed() => {}
                 }
@@ -52,86 +54,36 @@ pub async fn run(state: Arc<AppState>, index: usize, mut stop: watch::Receiver<b
     }
 }
 
-fn finite(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
-}
-
-fn progress_json(p: &Progress) -> Value {
-    json!({
-        "phase": if p.phase.is_empty() { None } else { Some(p.phase) },
-        "evaluations": { "morph": p.morph_evaluations, "distance": p.distance_evaluations },
-        "best_distance": finite(p.best_distance),
-        "best_weights": if p.best_weights.is_empty() { None } else { Some(&p.best_weights) },
-        "step": p.step,
-        "temperature": finite(p.temperature),
-    })
-}
-
-/// The stored result of a succeeded analysis.
-fn result_json(a: &Analysis) -> Value {
-    json!({
-        "weights": a.weights,
-        "coordinates": a.coordinates,
-        "distance": a.distance,
-        "method_distance": a.method_distance,
-        "evaluations": { "morph": a.morph_evaluations, "distance": a.distance_evaluations },
-        "phases": a.phases.iter().map(|p| json!({
-            "name": p.name,
-            "evaluations": { "morph": p.morph_evaluations, "distance": p.distance_evaluations },
-            "distance": finite(p.distance),
-            "steps": p.steps,
-        })).collect::<Vec<_>>(),
-        "stopped": a.stopped.as_str(),
-        "budget_exhausted": a.stopped.on_budget(),
-        "method": a.method.as_str(),
-    })
-}
-
-async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Error> {
-    let loaded = match state.space(&job.space_id, &job.tenant).await {
+async fn run_job(state: &Arc<AppState>, mut job: ClaimedJob) -> StoreResult<()> {
+    let loaded = match state.spaces.get(&job.space_id, &job.tenant).await {
         Ok(l) => l,
         Err(e) => {
-            let p = match e {
-                ApiError::Client { .. } => ApiError::client(
-                    axum::http::StatusCode::CONFLICT,
-                    "space_deleted",
+            let error = match e {
+                ApiError::Client { .. } => Problem::new(
+                    ErrorCode::SpaceDeleted,
                     format!("space `{}` no longer exists", job.space_id),
+                    None,
                 ),
-                other => other,
+                other => other.problem(),
             };
-            let err = serde_json::to_string(&p.problem()).unwrap_or_default();
-            state
-                .store
-                .finish(&job.id, job.attempt, "failed", None, None, Some(&err))
-                .await?;
+            let outcome = Outcome::Failed {
+                progress: None,
+                error,
+            };
+            state.store.finish(&job.id, job.attempt, outcome).await?;
             return Ok(());
         }
     };
-    let Some(method) = Method::parse(&job.method) else {
-        let err = ApiError::invalid("method", format!("unknown method `{}`", job.method));
-        let err = serde_json::to_string(&err.problem()).unwrap_or_default();
-        state
-            .store
-            .finish(&job.id, job.attempt, "failed", None, None, Some(&err))
-            .await?;
-        return Ok(());
-    };
     let cancel = Arc::new(AtomicBool::new(false));
-    state
-        .running
-        .lock()
-        .expect("running lock")
-        .insert(job.id.clone(), cancel.clone());
+    state.running.started(&job.id, cancel.clone());
     let snapshot = Arc::new(Mutex::new(Progress::default()));
     let snap = snapshot.clone();
     let control = Control::with_flag(cancel.clone()).reporting(move |p| {
         snap.lock().expect("progress lock").clone_from(p);
     });
     let space = loaded.space.clone();
-    let target = from_blob(&job.target);
-    let options = serde_json::from_str::<Value>(&job.options)
-        .map(|v| crate::jobs::options::from_json(&v))
-        .unwrap_or_default();
+    let target = std::mem::take(&mut job.target);
+    let (method, options) = (job.spec.method, job.spec.options.clone());
     let panic = state.config.fault_panic_jobs;
     let started = std::time::Instant::now();
     let mut handle = tokio::task::spawn_blocking(move || {
@@ -154,7 +106,7 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
             _ = ticker.tick() => {
                 let p = snapshot.lock().expect("progress lock").clone();
                 if p != last_written {
-                    let _ = state.store.set_progress(&job.id, job.attempt, &progress_json(&p).to_string()).await;
+                    let _ = state.store.set_progress(&job.id, job.attempt, &progress_json(&p)).await;
                     last_written = p;
                 }
             }
@@ -169,8 +121,8 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
             }
         }
     };
-    state.running.lock().expect("running lock").remove(&job.id);
-    let progress = progress_json(&snapshot.lock().expect("progress lock")).to_string();
+    state.running.ended(&job.id);
+    let progress = progress_json(&snapshot.lock().expect("progress lock"));
     match outcome {
         Ok(Ok(analysis)) => {
             let last = snapshot.lock().expect("progress lock").clone();
@@ -181,22 +133,20 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
                 best_distance: analysis.distance,
                 best_weights: analysis.weights.clone(),
                 ..last
-            })
-            .to_string();
-            let result = result_json(&analysis).to_string();
+            });
+            let result = result_json(&analysis);
             state.metrics.morphs("analysis", analysis.morph_evaluations);
-            state
-                .metrics
-                .job(&job.method, "succeeded", started.elapsed().as_secs_f64());
+            state.metrics.job(
+                method.as_str(),
+                "succeeded",
+                started.elapsed().as_secs_f64(),
+            );
             let took = state
                 .store
                 .finish(
                     &job.id,
                     job.attempt,
-                    "succeeded",
-                    Some(&progress),
-                    Some(&result),
-                    None,
+                    Outcome::Succeeded { progress, result },
                 )
                 .await?;
             if !took {
@@ -213,65 +163,57 @@ async fn run_job(state: &Arc<AppState>, job: ClaimedJob) -> Result<(), sqlx::Err
                 .set_canceled_progress(&job.id, &progress)
                 .await?;
         }
-        Ok(Err(e)) => fail(state, &job, &progress, ApiError::from(e)).await?,
+        Ok(Err(e)) => fail(state, &job, progress, core_problem(&e)).await?,
         // A panic may be transient (or a bug that always fires): retry with
         // exponential backoff, then fail; it never takes the server down.
         Err(join) => {
             tracing::error!(job = %job.id, attempt = job.attempt, error = %join, "analysis panicked");
-            let internal = ApiError::Internal(String::new());
+            let internal = ApiError::Internal(String::new()).problem();
             if job.attempt < state.config.max_attempts {
                 let backoff = 2f64.powi(job.attempt as i32 - 1).min(60.0);
                 state
                     .store
-                    .retry(&job.id, job.attempt, backoff, &problem_json(&internal))
+                    .retry(&job.id, job.attempt, backoff, &internal)
                     .await?;
             } else {
-                fail(state, &job, &progress, internal).await?;
+                fail(state, &job, progress, internal).await?;
             }
         }
     }
     Ok(())
 }
 
-/// The problem+json an attempt ended with, as stored with the job.
-fn problem_json(e: &ApiError) -> String {
-    serde_json::to_string(&e.problem()).unwrap_or_default()
-}
-
 /// Ends the attempt `failed` with `error` (fenced by its attempt).
 async fn fail(
     state: &AppState,
     job: &ClaimedJob,
-    progress: &str,
-    error: ApiError,
-) -> Result<(), sqlx::Error> {
+    progress: Value,
+    error: Problem,
+) -> StoreResult<()> {
+    let outcome = Outcome::Failed {
+        progress: Some(progress),
+        error,
+    };
     state
         .store
-        .finish(
-            &job.id,
-            job.attempt,
-            "failed",
-            Some(progress),
-            None,
-            Some(&problem_json(&error)),
-        )
+        .finish(&job.id, job.attempt, outcome)
         .await
         .map(|_| ())
 }
 
 /// Stores M the first time a job built it, so a restart does not rebuild it.
-async fn persist_projection(state: &AppState, loaded: &crate::app::LoadedSpace) {
+async fn persist_projection(state: &AppState, loaded: &LoadedSpace) {
     if loaded.projection_saved.load(Ordering::Relaxed) {
         return;
     }
     if let Some(pm) = loaded.space.cached_projection_matrix() {
         match state
             .store
-            .set_projection(&loaded.row.id, &pm.entries(), pm.evaluations)
+            .set_projection(&loaded.record.id, pm.entries(), pm.evaluations)
             .await
         {
             Ok(()) => loaded.projection_saved.store(true, Ordering::Relaxed),
-            Err(e) => tracing::warn!(space = %loaded.row.id, error = %e, "could not store M"),
+            Err(e) => tracing::warn!(space = %loaded.record.id, error = %e, "could not store M"),
         }
     }
 }

@@ -8,13 +8,15 @@ use morphspace_core::Method;
 use serde::Deserialize;
 use serde_json::Value;
 
-use crate::app::{ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::json::decode;
 use crate::codec::wire::ObjectJson;
 use crate::compute::Cost;
-use crate::error::{ApiError, ApiResult};
-use crate::routes::jobs::job_json;
+use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::extract::ApiJson;
+use crate::jobs::view::job_json;
+use crate::router::AppS;
+use crate::store::{JobSpec, NewJob};
 
 /// Body of the submission.
 #[derive(Debug, Deserialize)]
@@ -58,7 +60,7 @@ pub async fn submit(
         )
     })?;
     let method = space.resolve_method(method)?;
-    let mut options = crate::jobs::options::parse(method, body.options.as_ref())?;
+    let mut options = crate::codec::options::parse(method, body.options.as_ref())?;
     // A server-wide cap on a job's time: one tenant's `max_seconds: 1e9`
     // would otherwise hold a worker for good. Asked beyond it is a 422; the
     // default is lowered to it.
@@ -73,11 +75,9 @@ pub async fn submit(
         }
         options.max_seconds = cap;
     }
-    let options = crate::jobs::options::to_json(&options).to_string();
     if state.store.unfinished_jobs(&tenant.0).await? >= state.config.max_queue {
-        return Err(ApiError::client(
-            StatusCode::TOO_MANY_REQUESTS,
-            "queue_full",
+        return Err(ApiError::new(
+            ErrorCode::QueueFull,
             format!(
                 "{} jobs are waiting or running, the most this service accepts; retry later",
                 state.config.max_queue
@@ -86,18 +86,15 @@ pub async fn submit(
         .retry_after(5));
     }
     let job_id = uuid::Uuid::new_v4().to_string();
-    let row = state
-        .store
-        .insert_job(
-            &job_id,
-            &id,
-            method.as_str(),
-            &options,
-            object.values(),
-            &tenant.0,
-        )
-        .await?;
-    state.wake.notify_one();
+    let job = NewJob {
+        id: job_id.clone(),
+        space_id: id,
+        tenant: tenant.0,
+        spec: JobSpec { method, options },
+        target: object.into_values(),
+    };
+    let row = state.store.insert_job(job).await?;
+    state.running.wake.notify_one();
     Ok((
         StatusCode::ACCEPTED,
         [(header::LOCATION, format!("/v1/jobs/{job_id}"))],

@@ -12,11 +12,12 @@ use morphspace_core::{Kind, Shape, Space};
 use serde::Deserialize;
 use serde_json::json;
 
-use crate::app::{ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{gltf, json::encode, png, svg};
 use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
+use crate::extract::ApiJson;
+use crate::router::AppS;
 use crate::routes::{space_in_format, Encoded};
 
 /// Most frames one request may ask for.

@@ -2,12 +2,12 @@
 
 use axum::extract::State;
 use axum::http::header;
-use axum::response::IntoResponse;
+use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde_json::json;
 
-use crate::app::AppS;
 use crate::error::ApiResult;
+use crate::router::AppS;
 
 /// The committed spec, served byte for byte.
 pub const OPENAPI_YAML: &str = include_str!("../../../../openapi.yaml");
@@ -33,4 +33,11 @@ pub async fn readyz(State(state): AppS) -> ApiResult<Json<serde_json::Value>> {
 /// `GET /openapi.yaml`.
 pub async fn openapi() -> impl IntoResponse {
     ([(header::CONTENT_TYPE, "application/yaml")], OPENAPI_YAML)
+}
+
+/// `GET /metrics`: the counters, and the jobs of every tenant by status.
+pub async fn metrics(State(state): AppS) -> ApiResult<Response> {
+    let counts = state.store.job_counts().await?;
+    let text = state.metrics.render(&counts);
+    Ok(([(header::CONTENT_TYPE, "text/plain; version=0.0.4")], text).into_response())
 }

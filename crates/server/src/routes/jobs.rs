@@ -7,41 +7,15 @@ use axum::http::StatusCode;
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
-use serde_json::{json, Value};
+use serde_json::Value;
 
-use crate::app::{AppS, AppState};
 use crate::auth::Tenant;
-use crate::error::{ApiError, ApiResult};
+use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::jobs::view::job_json;
+use crate::router::AppS;
 use crate::routes::{only_params, page, paging};
-use crate::store::sqlite::JobFilter;
-use crate::store::JobRow;
-
-/// Job statuses, in the order a job moves through them.
-pub const STATUSES: &[&str] = &["enqueued", "processing", "succeeded", "failed", "canceled"];
-
-fn parse_json(s: &Option<String>) -> Value {
-    s.as_deref()
-        .and_then(|s| serde_json::from_str(s).ok())
-        .unwrap_or(Value::Null)
-}
-
-/// The Job view of a stored row.
-pub fn job_json(row: &JobRow) -> Value {
-    json!({
-        "id": row.id,
-        "type": "analysis",
-        "space_id": row.space_id,
-        "status": row.status,
-        "method": row.method,
-        "progress": parse_json(&row.progress),
-        "result": if row.status == "succeeded" { parse_json(&row.result) } else { Value::Null },
-        "error": parse_json(&row.error),
-        "attempts": row.attempts,
-        "enqueued_at": row.enqueued_at,
-        "started_at": row.started_at,
-        "finished_at": row.finished_at,
-    })
-}
+use crate::state::AppState;
+use crate::store::{JobFilter, JobRecord, JobStatus};
 
 /// `GET /v1/jobs/{id}`.
 pub async fn get(
@@ -53,12 +27,11 @@ pub async fn get(
 }
 
 /// A job of the tenant, or 404 (also for another tenant's job).
-async fn tenant_job(state: &AppState, tenant: &Tenant, id: &str) -> ApiResult<JobRow> {
+async fn tenant_job(state: &AppState, tenant: &Tenant, id: &str) -> ApiResult<JobRecord> {
     state
         .store
-        .job(id)
+        .job(id, &tenant.0)
         .await?
-        .filter(|r| r.tenant == tenant.0)
         .ok_or_else(|| ApiError::not_found("job", id))
 }
 
@@ -71,20 +44,19 @@ pub async fn list(
     only_params(&q, &["status", "space_id", "limit", "from"])?;
     let cursors = state.cursors(&tenant);
     let (limit, from) = paging(&q, &cursors)?;
-    if let Some(s) = q.get("status") {
-        if !STATUSES.contains(&s.as_str()) {
-            return Err(ApiError::invalid(
+    let status = match q.get("status") {
+        None => None,
+        Some(s) => Some(JobStatus::parse(s).ok_or_else(|| {
+            let names: Vec<&str> = JobStatus::ALL.iter().map(|s| s.as_str()).collect();
+            ApiError::invalid(
                 "status",
-                format!(
-                    "unknown status `{s}`; expected one of {}",
-                    STATUSES.join(", ")
-                ),
-            ));
-        }
-    }
+                format!("unknown status `{s}`; expected one of {}", names.join(", ")),
+            )
+        })?),
+    };
     let filter = JobFilter {
-        tenant: Some(tenant.0.clone()),
-        status: q.get("status").cloned(),
+        tenant: tenant.0.clone(),
+        status,
         space_id: q.get("space_id").cloned(),
     };
     let (rows, total) = state.store.jobs(&filter, from, limit + 1).await?;
@@ -112,10 +84,10 @@ pub async fn events(
 ) -> ApiResult<Sse<impl futures_util::Stream<Item = Result<Event, std::convert::Infallible>>>> {
     let first = tenant_job(&state, &tenant, &id).await?;
     // State: (the job to send next, if any; what was sent last; finished).
-    let init = (Some(first), None::<(String, Option<String>)>, false);
+    let init = (Some(first), None::<(JobStatus, Option<Value>)>, false);
     let stream = futures_util::stream::unfold(init, move |(pending, last, done)| {
         let state = state.clone();
-        let id = id.clone();
+        let (id, tenant) = (id.clone(), tenant.clone());
         async move {
             if done {
                 return None;
@@ -126,16 +98,15 @@ pub async fn events(
                     Some(r) => r,
                     None => {
                         tokio::time::sleep(EVENT_POLL).await;
-                        match state.store.job(&id).await {
+                        match state.store.job(&id, &tenant.0).await {
                             Ok(Some(r)) => r,
                             // Gone or unreadable: end the stream.
                             _ => return None,
                         }
                     }
                 };
-                let key = (row.status.clone(), row.progress.clone());
-                let finished = !matches!(row.status.as_str(), "enqueued" | "processing");
-                if finished {
+                let key = (row.status, row.progress.clone());
+                if row.status.is_finished() {
                     let ev = Event::default()
                         .event("end")
                         .data(job_json(&row).to_string());
@@ -163,19 +134,18 @@ pub async fn cancel(
     tenant_job(&state, &tenant, &id).await?;
     let (row, changed) = state
         .store
-        .cancel(&id)
+        .cancel(&id, &tenant.0)
         .await?
         .ok_or_else(|| ApiError::not_found("job", &id))?;
     if !changed {
-        return Err(ApiError::client(
-            StatusCode::CONFLICT,
-            "job_finished",
+        return Err(ApiError::new(
+            ErrorCode::JobFinished,
             format!(
                 "job `{id}` has already finished with status `{}`",
-                row.status
+                row.status.as_str()
             ),
         ));
     }
-    state.signal_cancel(&id);
+    state.running.signal_cancel(&id);
     Ok((StatusCode::ACCEPTED, Json(job_json(&row))).into_response())
 }

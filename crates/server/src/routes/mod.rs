@@ -2,7 +2,6 @@
 
 pub mod analyses;
 pub mod animate;
-pub mod cursor;
 pub mod health;
 pub mod jobs;
 pub mod morph;
@@ -22,7 +21,10 @@ pub const MAX_LIMIT: i64 = 1000;
 
 /// `limit` and `from` of a list query, checked; `from` is an opaque
 /// cursor (see [`cursor`]) turned back into a sequence number.
-pub fn paging(q: &HashMap<String, String>, cursors: &cursor::Cursors) -> ApiResult<(i64, i64)> {
+pub fn paging(
+    q: &HashMap<String, String>,
+    cursors: &crate::cursor::Cursors,
+) -> ApiResult<(i64, i64)> {
     let limit = match q.get("limit") {
         None => DEFAULT_LIMIT,
         Some(v) => v
@@ -74,7 +76,7 @@ impl axum::response::IntoResponse for Encoded {
 /// The space of a `?format=` request (the only query parameter allowed) and
 /// the checked format: `json` or one of `formats`.
 pub async fn space_in_format<'q>(
-    state: &crate::app::AppState,
+    state: &crate::state::AppState,
     tenant: &crate::auth::Tenant,
     id: &str,
     q: &'q HashMap<String, String>,
@@ -137,7 +139,7 @@ pub fn page(
     total: i64,
     limit: i64,
     from: Option<&String>,
-    cursors: &cursor::Cursors,
+    cursors: &crate::cursor::Cursors,
 ) -> Value {
     // One more row than the page was fetched; its seq is the next cursor.
     let next = if seqs.len() as i64 > limit {

@@ -7,11 +7,12 @@ use serde_json::json;
 
 use axum::response::{IntoResponse, Response};
 
-use crate::app::{ApiJson, AppS};
 use crate::codec::json::{decode, encode};
 use crate::codec::wire::ObjectJson;
 use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
+use crate::extract::ApiJson;
+use crate::router::AppS;
 use crate::routes::Encoded;
 
 /// Largest |t| accepted: a morph parameter a million times past its bases
@@ -63,9 +64,9 @@ pub async fn morph(State(state): AppS, ApiJson(body): ApiJson<MorphBody>) -> Api
             if let Some((field, reason)) = a.shape().mismatch(b.shape()) {
                 return Err(ApiError::invalid(format!("b.{field}"), reason));
             }
-            morph
-                .supports(a.shape())
-                .map_err(|e| ApiError::from(e.within("morph")))?;
+            // The morph is readied for A as a space readies it for its first
+            // base: the polygon `arap` triangulates A.
+            let morph = morphspace_core::morph::prepare(morph, a.shape(), a.values())?;
             let out = morph.morph(a.shape(), a.values(), b.values(), t)?;
             finite_result(&out, "t")?;
             Encoded::json(&json!({ "object": encode(a.shape(), &out) }))

@@ -13,15 +13,17 @@ use morphspace_core::{CoreError, Kind, Space};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::app::{ApiJson, AppS, LoadedSpace};
 use crate::auth::Tenant;
+use crate::cache::LoadedSpace;
 use crate::clock::now;
-use crate::codec::json::{decode, encode, shape_to_json};
+use crate::codec::json::{decode, encode};
 use crate::codec::wire::{Field, ObjectJson};
 use crate::compute::Cost;
-use crate::error::{ApiError, ApiResult};
+use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::extract::ApiJson;
+use crate::router::AppS;
 use crate::routes::{only_params, page, paging, Encoded};
-use crate::store::{to_blob, SpaceRow};
+use crate::store::{Align, Precomputed, SpaceRecord};
 
 /// Body of `POST /v1/spaces`.
 #[derive(Debug, Deserialize)]
@@ -94,8 +96,8 @@ pub async fn create(
             ),
         )
     })?;
-    let morph_name = body.morph.unwrap_or_else(|| "linear".into());
-    let morph = morphspace_core::morph::by_name(&morph_name).ok_or_else(|| {
+    let morph_name = body.morph.as_deref().unwrap_or("linear");
+    let morph = morphspace_core::morph::by_name(morph_name).ok_or_else(|| {
         ApiError::invalid(
             "morph",
             format!(
@@ -104,8 +106,8 @@ pub async fn create(
             ),
         )
     })?;
-    let distance_name = body.distance.unwrap_or_else(|| "l2".into());
-    let distance = morphspace_core::distance::by_name(&distance_name).ok_or_else(|| {
+    let distance_name = body.distance.as_deref().unwrap_or("l2");
+    let distance = morphspace_core::distance::by_name(distance_name).ok_or_else(|| {
         ApiError::invalid(
             "distance",
             format!(
@@ -134,9 +136,8 @@ pub async fn create(
     }
     // Checked before the bases are decoded: a tenant at its quota pays nothing.
     if state.store.space_count(&tenant.0).await? >= state.config.max_spaces {
-        return Err(ApiError::client(
-            StatusCode::FORBIDDEN,
-            "space_quota_exceeded",
+        return Err(ApiError::new(
+            ErrorCode::SpaceQuotaExceeded,
             format!(
                 "this tenant keeps {} spaces, the most allowed (--max-spaces); delete some first",
                 state.config.max_spaces
@@ -155,19 +156,22 @@ pub async fn create(
         declared = declared.saturating_add(n);
         space_within(declared, max_space, &field)?;
     }
-    let align = body.align.unwrap_or_else(|| "none".into());
-    if !matches!(align.as_str(), "none" | "pca") {
-        return Err(ApiError::invalid(
+    let align_name = body.align.unwrap_or_else(|| "none".into());
+    let align = Align::parse(&align_name).ok_or_else(|| {
+        ApiError::invalid(
             "align",
-            format!("unknown alignment `{align}`; expected none or pca"),
-        ));
-    }
+            format!(
+                "unknown alignment `{align_name}`; expected {}",
+                Align::NAMES.join(" or ")
+            ),
+        )
+    })?;
     // Decoding, alignment, building the space and its precomputation are
     // CPU work of up to seconds: all of it runs in the compute pool, and
     // stops when the request goes away (its control is canceled).
     let work = Cost::new(declared.saturating_mul(64), declared.saturating_mul(8 * 3));
     let bases = body.bases;
-    let align_by = align.clone();
+    let (space_morph, space_distance) = (morph.clone(), distance.clone());
     let (space, quality, alignment) = state
         .compute
         .run(work, move |ctl| -> ApiResult<_> {
@@ -183,19 +187,18 @@ pub async fn create(
                 space_within(total, max_space, &field)?;
                 objects.push(o);
             }
-            let alignment = if align_by == "pca" {
+            let alignment = if align == Align::Pca {
                 let mut transforms = Vec::with_capacity(objects.len());
                 for o in objects.iter_mut() {
                     let (aligned, t) = pca_align(o)?;
                     *o = aligned;
-                    transforms
-                        .push(json!({ "rotation": t.rotation, "translation": t.translation }));
+                    transforms.push(t);
                 }
-                Some(Value::Array(transforms).to_string())
+                Some(transforms)
             } else {
                 None
             };
-            let space = Space::new(objects, morph, distance)?;
+            let space = Space::new(objects, space_morph, space_distance)?;
             let estimate = space.precompute_estimate();
             if estimate.seconds > MAX_PRECOMPUTE_SECONDS {
                 return Err(ApiError::invalid(
@@ -212,69 +215,76 @@ pub async fn create(
             Ok((Arc::new(space), quality, alignment))
         })
         .await??;
-    let gram = (space.is_linear() && space.distance().is_l2())
-        .then(|| to_blob(&space.linear_factor().entries()));
-    let pm = space.cached_projection_matrix();
-    let row = SpaceRow {
+    let precomputed = Precomputed {
+        gram: (space.is_linear() && space.distance().is_l2())
+            .then(|| space.linear_factor().entries()),
+        projection: space
+            .cached_projection_matrix()
+            .map(|p| (p.entries(), p.evaluations)),
+    };
+    let record = SpaceRecord {
         seq: 0,
         id: uuid::Uuid::new_v4().to_string(),
+        tenant: tenant.0,
         name: body.name,
-        kind: kind.as_str().into(),
-        morph: morph_name,
-        distance: distance_name,
-        base_count: space.base_count() as i64,
-        object_size: space.shape().len() as i64,
-        shape: shape_to_json(space.shape()).to_string(),
-        quality: json!({
-            "singular_values": quality.singular_values,
-            "condition_ratio": quality.condition_ratio,
-            "rank": quality.rank,
-            "independent": quality.independent,
-        })
-        .to_string(),
-        gram,
-        projection: pm.map(|p| to_blob(&p.entries())),
-        projection_evaluations: pm.map(|p| p.evaluations as i64),
+        kind,
+        morph,
+        distance,
+        base_count: space.base_count(),
+        object_size: space.shape().len(),
+        quality,
         align,
         alignment,
-        tenant: tenant.0,
         created_at: now(),
     };
+    let projection_saved = AtomicBool::new(precomputed.projection.is_some());
     // The write runs on a task of its own: once begun it commits whole even
     // if this request is cut off, and the cache below only ever holds what
     // was committed.
-    state.store.insert_space(row.clone(), space.clone()).await?;
-    let loaded = state.cache_space(LoadedSpace {
-        projection_saved: AtomicBool::new(row.projection.is_some()),
-        row,
+    state
+        .store
+        .insert_space(record.clone(), precomputed, space.clone())
+        .await?;
+    let loaded = state.spaces.insert(LoadedSpace {
+        projection_saved,
+        record,
         space,
     });
-    let location = format!("/v1/spaces/{}", loaded.row.id);
+    let location = format!("/v1/spaces/{}", loaded.record.id);
     Ok((
         StatusCode::CREATED,
         [(header::LOCATION, location)],
-        Json(space_json(&loaded.row)),
+        Json(space_json(&loaded.record)),
     )
         .into_response())
 }
 
-/// The Space view of a stored row.
-pub fn space_json(row: &SpaceRow) -> Value {
-    let quality: Value = serde_json::from_str(&row.quality).unwrap_or(Value::Null);
+/// The Space view of a record.
+pub fn space_json(r: &SpaceRecord) -> Value {
+    let finite = |x: f64| x.is_finite().then_some(x);
+    let q = &r.quality;
     json!({
-        "id": row.id,
-        "name": row.name,
-        "kind": row.kind,
-        "morph": row.morph,
-        "distance": row.distance,
-        "base_count": row.base_count,
-        "dimension": row.base_count - 1,
-        "object_size": row.object_size,
-        "linear": morphspace_core::morph::by_name(&row.morph).is_some_and(|m| m.is_linear()),
-        "quality": quality,
-        "align": row.align,
-        "alignment": row.alignment.as_deref().and_then(|a| serde_json::from_str::<Value>(a).ok()),
-        "created_at": row.created_at,
+        "id": r.id,
+        "name": r.name,
+        "kind": r.kind.as_str(),
+        "morph": r.morph.name(),
+        "distance": r.distance.name(),
+        "base_count": r.base_count,
+        "dimension": r.base_count - 1,
+        "object_size": r.object_size,
+        "linear": r.morph.is_linear(),
+        "quality": {
+            "singular_values": q.singular_values.iter().map(|&x| finite(x)).collect::<Vec<_>>(),
+            "condition_ratio": finite(q.condition_ratio),
+            "rank": q.rank,
+            "independent": q.independent,
+        },
+        "align": r.align.as_str(),
+        "alignment": r.alignment.as_ref().map(|a| a.iter().map(|t| json!({
+            "rotation": t.rotation,
+            "translation": t.translation,
+        })).collect::<Vec<_>>()),
+        "created_at": r.created_at,
     })
 }
 
@@ -322,9 +332,8 @@ pub async fn base(
     let loaded = state.tenant_space(&id, &tenant).await?;
     let n = loaded.space.base_count();
     let i: usize = index.parse().ok().filter(|&i| i < n).ok_or_else(|| {
-        ApiError::client(
-            StatusCode::NOT_FOUND,
-            "not_found",
+        ApiError::new(
+            ErrorCode::NotFound,
             format!("space `{id}` has bases 0..{}, not `{index}`", n - 1),
         )
     })?;
@@ -353,9 +362,9 @@ pub async fn delete(
         .delete_space(&id, &tenant.0)
         .await?
         .ok_or_else(|| ApiError::not_found("space", &id))?;
-    state.forget_space(&id);
+    state.spaces.forget(&id);
     for job in canceled {
-        state.signal_cancel(&job);
+        state.running.signal_cancel(&job);
     }
     Ok(StatusCode::NO_CONTENT)
 }

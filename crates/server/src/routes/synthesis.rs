@@ -8,11 +8,12 @@ use morphspace_core::{Kind, Shape};
 use serde::Deserialize;
 use serde_json::json;
 
-use crate::app::{ApiJson, AppS};
 use crate::auth::Tenant;
 use crate::codec::{json::encode, obj, png, svg};
 use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
+use crate::extract::ApiJson;
+use crate::router::AppS;
 use crate::routes::{space_in_format, Encoded};
 
 /// Body: exactly one of `weights` (n) or `coordinates` (n - 1).

@@ -1,39 +1,166 @@
-//! Persistence: spaces, bases and jobs in SQLite.
+//! Persistence behind one seam: the [`Store`] trait. Only typed records
+//! ([`records`]) and [`StoreError`] cross it; SQL, connections and a
+//! database's error codes stay inside a backend (`sqlite`). A second
+//! backend is a second implementation of the trait.
 
+pub mod format;
+pub mod records;
 pub mod sqlite;
 
-pub use sqlite::{JobRow, SpaceRow, Store};
+use std::sync::Arc;
+use std::time::Duration;
 
-/// f64 values as a little-endian blob (bit-exact round trip).
-pub fn to_blob(values: &[f64]) -> Vec<u8> {
-    values.iter().flat_map(|x| x.to_le_bytes()).collect()
+use futures_util::future::BoxFuture;
+use morphspace_core::Space;
+use serde_json::Value;
+
+pub use records::*;
+
+use crate::problem::Problem;
+
+/// Why a store call failed.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum StoreError {
+    /// Busy, locked, read-only, full or unreachable: faults that clear by
+    /// themselves; retry after `retry_after` seconds.
+    #[error("storage unavailable: {cause}")]
+    Unavailable { retry_after: u32, cause: String },
+    /// The write collides with what is stored (a duplicate id).
+    #[error("conflict: {0}")]
+    Conflict(String),
+    /// No such record.
+    #[error("not found")]
+    NotFound,
+    /// A stored record does not read back (a bad document or blob).
+    #[error("corrupt record: {0}")]
+    Corrupt(String),
+    /// Anything else: a bug or a fault the caller cannot help.
+    #[error("storage: {0}")]
+    Internal(String),
 }
 
-/// The bytes of [`to_blob`] without a copy where the machine is
-/// little-endian (as every target we build for is): registering a space of
-/// hundreds of MB no longer doubles its memory on the way to the database.
-pub fn blob_view(values: &[f64]) -> std::borrow::Cow<'_, [u8]> {
-    if cfg!(target_endian = "little") {
-        std::borrow::Cow::Borrowed(bytemuck::cast_slice(values))
-    } else {
-        std::borrow::Cow::Owned(to_blob(values))
-    }
-}
+/// The result of a store call.
+pub type StoreResult<T> = Result<T, StoreError>;
 
-/// The inverse of [`to_blob`].
-pub fn from_blob(bytes: &[u8]) -> Vec<f64> {
-    bytes
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().expect("chunks of 8")))
-        .collect()
-}
+/// A store call's future.
+pub type Call<'a, T> = BoxFuture<'a, StoreResult<T>>;
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn the_blob_view_is_the_blob() {
-        let v = [1.5, -0.0, f64::MIN_POSITIVE, 1e300];
-        assert_eq!(super::blob_view(&v).as_ref(), super::to_blob(&v).as_slice());
-        assert_eq!(super::from_blob(&super::to_blob(&v)), v);
-    }
+/// The shared handle to the store.
+pub type SharedStore = Arc<dyn Store>;
+
+/// Spaces, jobs, idempotency keys and settings. Every read and write of a
+/// tenant's data is scoped by its tenant, so no caller can forget to.
+///
+/// Methods return boxed futures so that the trait is object-safe: one box
+/// per database call is nothing beside the call.
+pub trait Store: Send + Sync + std::fmt::Debug {
+    // Spaces.
+
+    /// Stores a space and its bases (taken from `space`) in one
+    /// transaction, which commits whole even if the caller goes away.
+    fn insert_space(
+        &self,
+        record: SpaceRecord,
+        shape_and_precomputed: Precomputed,
+        space: Arc<Space>,
+    ) -> Call<'_, ()>;
+    /// One space of `tenant` (`None` also for another tenant's).
+    fn space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<SpaceRecord>>;
+    /// One space of `tenant` with everything needed to rebuild it.
+    fn load_space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<StoredSpace>>;
+    /// A page of a tenant's spaces from sequence number `from`, and the
+    /// tenant's count of spaces.
+    fn spaces<'a>(
+        &'a self,
+        tenant: &'a str,
+        from: i64,
+        limit: i64,
+    ) -> Call<'a, (Vec<SpaceRecord>, i64)>;
+    /// How many spaces a tenant keeps.
+    fn space_count<'a>(&'a self, tenant: &'a str) -> Call<'a, i64>;
+    /// Keeps the black-box M once a job has built it.
+    fn set_projection<'a>(
+        &'a self,
+        id: &'a str,
+        entries: Vec<f64>,
+        evaluations: u64,
+    ) -> Call<'a, ()>;
+    /// Deletes a space and cancels its unfinished jobs; the ids of the
+    /// canceled jobs, or `None` if the tenant has no such space.
+    fn delete_space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<Vec<String>>>;
+
+    // Jobs.
+
+    /// Enqueues a job.
+    fn insert_job(&self, job: NewJob) -> Call<'_, JobRecord>;
+    /// One job of `tenant` (`None` also for another tenant's).
+    fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>>;
+    /// A page of jobs matching `filter` from sequence number `from`, and the
+    /// number of all matching jobs.
+    fn jobs<'a>(
+        &'a self,
+        filter: &'a JobFilter,
+        from: i64,
+        limit: i64,
+    ) -> Call<'a, (Vec<JobRecord>, i64)>;
+    /// A tenant's jobs enqueued or processing.
+    fn unfinished_jobs<'a>(&'a self, tenant: &'a str) -> Call<'a, i64>;
+    /// Jobs of every tenant by status (for metrics).
+    fn job_counts(&self) -> Call<'_, Vec<(JobStatus, i64)>>;
+    /// Leases the next job to `owner` for `lease` seconds: fair across
+    /// tenants (the oldest job of the tenant with the fewest running), first
+    /// in, first out within a tenant; an expired lease is taken over.
+    fn claim<'a>(&'a self, owner: &'a str, lease: f64) -> Call<'a, Option<ClaimedJob>>;
+    /// Extends an attempt's lease; false when the attempt no longer owns its
+    /// job (canceled, or reclaimed after its lease expired).
+    fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool>;
+    /// Writes a processing attempt's progress snapshot.
+    fn set_progress<'a>(&'a self, id: &'a str, attempt: i64, progress: &'a Value) -> Call<'a, ()>;
+    /// Hands an attempt's job back to the queue after `backoff` seconds with
+    /// the error that ended the attempt; fenced like [`Store::finish`].
+    fn retry<'a>(
+        &'a self,
+        id: &'a str,
+        attempt: i64,
+        backoff: f64,
+        error: &'a Problem,
+    ) -> Call<'a, bool>;
+    /// Hands every job `owner` holds back to the queue (graceful shutdown).
+    fn release<'a>(&'a self, owner: &'a str) -> Call<'a, u64>;
+    /// Records the last progress of a job canceled while it ran.
+    fn set_canceled_progress<'a>(&'a self, id: &'a str, progress: &'a Value) -> Call<'a, ()>;
+    /// Ends a processing attempt. Only the job's current attempt, still
+    /// processing, can end it; returns whether this write took effect.
+    fn finish<'a>(&'a self, id: &'a str, attempt: i64, outcome: Outcome) -> Call<'a, bool>;
+    /// Cancels an enqueued or processing job of `tenant`: the job after the
+    /// change and whether it changed (false: it had already finished).
+    fn cancel<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<(JobRecord, bool)>>;
+
+    // Idempotency keys.
+
+    /// Takes `key` for a request now handled: true when it was free, or held
+    /// in progress since before `stale_before` (seconds since the epoch).
+    fn idempotency_claim<'a>(
+        &'a self,
+        key: &'a str,
+        fingerprint: &'a str,
+        stale_before: f64,
+    ) -> Call<'a, bool>;
+    /// The kept state of `key`.
+    fn idempotency_kept<'a>(&'a self, key: &'a str) -> Call<'a, Option<KeptResponse>>;
+    /// Keeps the response of the request holding `key`.
+    fn idempotency_done<'a>(&'a self, key: &'a str, response: StoredResponse) -> Call<'a, ()>;
+    /// Frees `key` while it is still in progress.
+    fn idempotency_release<'a>(&'a self, key: &'a str) -> Call<'a, ()>;
+    /// Forgets every key taken before `before`.
+    fn idempotency_expire(&self, before: f64) -> Call<'_, u64>;
+
+    // The database.
+
+    /// A per-database setting.
+    fn setting<'a>(&'a self, name: &'a str) -> Call<'a, Option<Vec<u8>>>;
+    /// Whether a write could begin within `within` (readiness).
+    fn can_write(&self, within: Duration) -> Call<'_, ()>;
+    /// Closes the connections.
+    fn close(&self) -> BoxFuture<'_, ()>;
 }

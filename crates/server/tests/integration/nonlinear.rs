@@ -1,9 +1,7 @@
 //! Non-linear morphs over HTTP: meshes from OBJ and PLY files, polygons with
 //! `arap` and `intrinsic`, and PCA alignment.
 
-mod common;
-
-use common::{floats, spawn_app};
+use crate::common::{floats, spawn_app};
 use serde_json::json;
 
 fn data(name: &str) -> String {

@@ -1,4 +1,4 @@
-//! Analysis options from JSON: each method's known options, typed and
+//! Analysis options from a request's JSON: each method's known options, typed and
 //! checked; anything else is a 422 naming the option.
 
 use morphspace_core::analysis::Options;
@@ -88,41 +88,4 @@ pub fn parse(method: Method, options: Option<&Value>) -> ApiResult<Options> {
     }
     o.validate()?;
     Ok(o)
-}
-
-/// The options as stored with a job (all fields, defaults filled in).
-pub fn to_json(o: &Options) -> Value {
-    serde_json::json!({
-        "tolerance": o.tolerance,
-        "max_evaluations": o.max_evaluations,
-        "max_seconds": o.max_seconds,
-        "max_cycles": o.max_cycles,
-        "refine": o.refine,
-        "initial_temperature": o.initial_temperature,
-        "cooling": o.cooling,
-        "seed": o.seed,
-        "range": [o.range.0, o.range.1],
-    })
-}
-
-/// Reads stored options back (written by [`to_json`]).
-pub fn from_json(v: &Value) -> Options {
-    let d = Options::default();
-    let f = |k: &str, dv: f64| v.get(k).and_then(Value::as_f64).unwrap_or(dv);
-    let u = |k: &str, dv: u64| v.get(k).and_then(Value::as_u64).unwrap_or(dv);
-    Options {
-        tolerance: f("tolerance", d.tolerance),
-        max_evaluations: u("max_evaluations", d.max_evaluations),
-        max_seconds: f("max_seconds", d.max_seconds),
-        max_cycles: u("max_cycles", d.max_cycles),
-        refine: v.get("refine").and_then(Value::as_bool).unwrap_or(d.refine),
-        initial_temperature: v.get("initial_temperature").and_then(Value::as_f64),
-        cooling: f("cooling", d.cooling),
-        seed: u("seed", d.seed),
-        range: v
-            .get("range")
-            .and_then(Value::as_array)
-            .and_then(|a| Some((a.first()?.as_f64()?, a.get(1)?.as_f64()?)))
-            .unwrap_or(d.range),
-    }
 }

@@ -7,13 +7,11 @@
 //! Mounting needs root and loop devices (CI runs as root); elsewhere the test
 //! says it is skipped rather than pretending to pass.
 
-mod common;
-
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{spawn_with, vector};
+use crate::common::{spawn_with, vector};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
 
@@ -137,10 +135,11 @@ fn big_space(seed: f64) -> Value {
 
 #[tokio::test]
 async fn a_full_or_read_only_disk_answers_503_and_recovers() {
-    let Some(mount) = Mount::new(32) else {
-        eprintln!("SKIPPED: cannot mount an ext4 loop image here (needs root)");
+    let mount = Mount::new(32);
+    if !crate::common::tool_ready(mount.is_some(), "an ext4 loop mount (needs root)") {
         return;
-    };
+    }
+    let mount = mount.unwrap();
     let db = format!("sqlite://{}", mount.path().join("faults.db").display());
     let app = spawn_with(tempfile::tempdir().unwrap(), db, |c| {
         c.workers = Some(0);
@@ -185,8 +184,7 @@ async fn a_full_or_read_only_disk_answers_503_and_recovers() {
     // ever been: an aborted ext4 still lets a write into blocks a file
     // already owns reach the page cache (and be lost), but it refuses every
     // write that needs new blocks, so this one must fail.
-    if !mount.abort() {
-        eprintln!("SKIPPED (read-only half): this kernel refuses `mount -o remount,abort`");
+    if !crate::common::tool_ready(mount.abort(), "`mount -o remount,abort` on this kernel") {
         app.stop().await;
         return;
     }

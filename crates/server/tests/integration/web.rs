@@ -6,18 +6,16 @@
 //! `MORPHSPACE_REQUIRE_TOOLS=1`, so there a missing tool fails the test; on a
 //! machine without them the browser part says it is skipped.
 
-mod common;
-
 use std::path::Path;
 use std::process::Command;
 
-use common::spawn_with;
+use crate::common::spawn_with;
 
 const WEB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/web");
 
 #[tokio::test]
 async fn the_explorer_page_and_its_assets_are_served_with_a_strict_csp() {
-    let (dir, db) = common::temp_database();
+    let (dir, db) = crate::common::temp_database();
     let app = spawn_with(dir, db, |c| c.workers = Some(0)).await;
     for (path, ctype) in [
         ("/", "text/html; charset=utf-8"),
@@ -51,10 +49,10 @@ async fn the_explorer_works_in_chromium() {
     let ready = Path::new(&chromium).exists()
         && Path::new(WEB).join("node_modules/playwright-core").exists();
     let what = format!("{chromium} or playwright-core (npm ci --prefix tests/web)");
-    if !common::tool_ready(ready, &what) {
+    if !crate::common::tool_ready(ready, &what) {
         return;
     }
-    let (dir, db) = common::temp_database();
+    let (dir, db) = crate::common::temp_database();
     let app = spawn_with(dir, db, |c| {
         c.workers = Some(2);
         c.demo = true;

@@ -4,18 +4,16 @@
 //! minute the issue asks for). Every valid request succeeds, `/healthz`
 //! stays fast, memory comes back, and the database is intact.
 
-mod common;
-
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use common::{spawn_with, temp_database, vector};
+use crate::common::{spawn_with, temp_database, vector};
 use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
 
 fn rss() -> u64 {
-    common::status_bytes("VmRSS:")
+    crate::common::status_bytes("VmRSS:")
 }
 
 /// Resident memory once the allocator has handed back what it keeps free
@@ -30,6 +28,9 @@ fn settled_rss() -> u64 {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_mixed_hostile_load_leaves_the_service_healthy() {
+    if !crate::common::in_own_process("soak::a_mixed_hostile_load_leaves_the_service_healthy") {
+        return;
+    }
     let seconds: u64 = std::env::var("MORPHSPACE_SOAK_SECONDS")
         .ok()
         .and_then(|s| s.parse().ok())

@@ -1,17 +1,15 @@
 //! Iterative analyses as jobs over HTTP: cyclic/annealing results, progress,
 //! the event stream, cancel of a running job, budgets.
 
-mod common;
-
 use std::time::{Duration, Instant};
 
-use common::{floats, spawn_app, TestApp};
+use crate::common::{floats, spawn_app, TestApp};
 use serde_json::{json, Value};
 
 /// An arap space of a `n x n` grid strip and three deformations of it.
 async fn arap_space(app: &TestApp, n: usize) -> (String, Vec<Vec<[f64; 2]>>) {
     let d = (n - 1) as f64;
-    let (bases, faces) = common::bent_strip(n, (2.0, d), d, 0.4, 0.3);
+    let (bases, faces) = crate::common::bent_strip(n, (2.0, d), d, 0.4, 0.3);
     let space = app
         .create_space(json!({"kind": "mesh", "morph": "arap", "bases": bases.iter().map(|b| json!({"vertices": b, "faces": faces})).collect::<Vec<_>>()}))
         .await;

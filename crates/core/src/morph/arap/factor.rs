@@ -1,21 +1,5 @@
-//! As-rigid-as-possible shape interpolation (Alexa, Cohen-Or, Levin 2000) for
-//! 2-D meshes, and its 3-D form with deformation gradients (Sumner and Popovic
-//! 2004) and a Poisson vertex solve (Xu et al. 2005).
-//!
-//! Per face, the affine map A from source to target is split by polar
-//! decomposition A = R S and interpolated as A(t) = R(t) ((1 - t) I + t S),
-//! R(t) = R(t theta) in 2-D (angles unwrapped across neighbouring faces) and
-//! slerp(I, R, t) in 3-D. Vertices then minimise
-//!     sum_f area_f |(V_f - A_f(t) D_f) G_f^(1/2)|_F^2,
-//! D_f the source edge matrix [p1 - p0, p2 - p0] and G_f = (D_f^T D_f)^-1, which
-//! is the Frobenius distance between A_f(t) and the map the new triangle makes,
-//! restricted to the face's plane; in 2-D it is exactly ACL 2000's energy
-//! (area-weighted, so that it does not depend on the mesh resolution). Its
-//! matrix is the cotangent Laplacian of the source: it depends on the source
-//! only, so it is factored once (sparse Cholesky with AMD ordering) and
-//! cached per source; a morph at a new t costs right-hand sides and two
-//! triangular solves. One vertex per connected component is pinned and the
-//! component then translated so that its centroid moves linearly.
+//! The factor of a source mesh: face frames, the adjacency walk, the
+//! cotangent Laplacian's sparse Cholesky factor, and the morph at any t.
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -27,30 +11,24 @@ use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, MatMut, Side};
 use nalgebra::{Matrix2, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::Morph;
-use crate::error::{CoreError, Result};
+use super::polar::polar3;
+use super::stiffness::stiffness;
+use super::walk::{bfs_order, NONE};
+use super::{fail, mesh_parts};
+use crate::error::Result;
 use crate::object::Shape;
 
-/// How many sources' factors one morph instance keeps (one per base of its space).
-const CACHE_CAPACITY: usize = 64;
 /// Faces whose edges span less than this sine^2 of an angle are degenerate:
 /// they carry no rotation and are left out of the energy.
 const DEGENERATE_SIN2: f64 = 1e-20;
-
-/// The `arap` morph for meshes (2-D and 3-D). For polygons see
-/// [`ArapPolygon`], which [`Morph::prepare`] builds from the space's B0.
-#[derive(Debug, Default)]
-pub struct Arap {
-    cache: Mutex<Vec<Arc<ArapFactor>>>,
-}
 
 /// Everything about a source shape that does not depend on the target or t.
 /// Per-face data is kept as flat arrays (structure of arrays): a cached morph
 /// streams them once, so their size is what it pays for in memory traffic.
 pub struct ArapFactor {
     dim: usize,
-    source: Vec<f64>,
-    faces_all: Arc<[[u32; 3]]>,
+    pub(super) source: Vec<f64>,
+    pub(super) faces_all: Arc<[[u32; 3]]>,
     /// The non-degenerate faces.
     faces: Vec<[u32; 3]>,
     /// Area weights.
@@ -84,9 +62,6 @@ struct Decomposition {
     sym: Vec<[f64; 6]>,
 }
 
-/// No unknown / no parent.
-const NONE: u32 = u32::MAX;
-
 impl std::fmt::Debug for ArapFactor {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ArapFactor")
@@ -94,30 +69,6 @@ impl std::fmt::Debug for ArapFactor {
             .field("faces", &self.faces.len())
             .field("unknowns", &self.n_unknown)
             .finish()
-    }
-}
-
-fn fail(reason: impl Into<String>) -> CoreError {
-    CoreError::Morph {
-        morph: "arap".into(),
-        reason: reason.into(),
-    }
-}
-
-/// Dimension, vertex count and faces of a mesh shape.
-type MeshParts<'a> = (usize, usize, &'a Arc<[[u32; 3]]>);
-
-fn mesh_parts(shape: &Shape) -> Result<MeshParts<'_>> {
-    match shape {
-        Shape::Mesh {
-            dim,
-            vertices,
-            faces,
-        } => Ok((*dim, *vertices, faces)),
-        other => Err(CoreError::invalid(
-            "morph",
-            format!("`arap` morphs meshes and polygons, not {}", other.kind()),
-        )),
     }
 }
 
@@ -310,7 +261,7 @@ impl ArapFactor {
     }
 
     /// m(source, target, t) into `out`.
-    fn morph_into(&self, target: &[f64], t: f64, out: &mut [f64]) -> Result<()> {
+    pub(super) fn morph_into(&self, target: &[f64], t: f64, out: &mut [f64]) -> Result<()> {
         let dim = self.dim;
         let n = self.n_unknown;
         let dec = self.decomposition(target);
@@ -629,368 +580,4 @@ fn sumner_normal(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
     } else {
         Vector3::zeros()
     }
-}
-
-/// Polar decomposition Q = R S with R a rotation (det +1) and S symmetric.
-/// Scaled Newton iteration (Higham) for det Q > 0, which converges in a few
-/// steps; SVD for reflections and near-singular Q, where S takes the negative
-/// (or zero) eigenvalue.
-fn polar3(q: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
-    let norm = q.norm();
-    if q.determinant() > 1e-9 * norm * norm * norm {
-        // X^-T = cof(X) / det(X), so each step costs a cofactor matrix.
-        let mut x = [[0.0f64; 3]; 3];
-        for (r, row) in x.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v = q[(r, c)];
-            }
-        }
-        let mut close = false;
-        for _ in 0..30 {
-            let cof = [
-                [
-                    x[1][1] * x[2][2] - x[1][2] * x[2][1],
-                    x[1][2] * x[2][0] - x[1][0] * x[2][2],
-                    x[1][0] * x[2][1] - x[1][1] * x[2][0],
-                ],
-                [
-                    x[0][2] * x[2][1] - x[0][1] * x[2][2],
-                    x[0][0] * x[2][2] - x[0][2] * x[2][0],
-                    x[0][1] * x[2][0] - x[0][0] * x[2][1],
-                ],
-                [
-                    x[0][1] * x[1][2] - x[0][2] * x[1][1],
-                    x[0][2] * x[1][0] - x[0][0] * x[1][2],
-                    x[0][0] * x[1][1] - x[0][1] * x[1][0],
-                ],
-            ];
-            let det = x[0][0] * cof[0][0] + x[0][1] * cof[0][1] + x[0][2] * cof[0][2];
-            if det.abs() < f64::MIN_POSITIVE {
-                break;
-            }
-            let fro = |m: &[[f64; 3]; 3]| m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
-            // Scaling speeds up the first steps; near convergence it is 1.
-            let gamma = if close {
-                1.0
-            } else {
-                (fro(&cof) / det.abs() / fro(&x)).sqrt()
-            };
-            let (a, b) = (0.5 * gamma, 0.5 / (gamma * det));
-            let mut step = 0.0;
-            for r in 0..3 {
-                for c in 0..3 {
-                    let next = a * x[r][c] + b * cof[r][c];
-                    step += (next - x[r][c]) * (next - x[r][c]);
-                    x[r][c] = next;
-                }
-            }
-            if close {
-                // One unscaled step after a step below 1e-8: quadratic
-                // convergence takes it to rounding level.
-                let r = Matrix3::new(
-                    x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0], x[2][1], x[2][2],
-                );
-                let s = r.transpose() * q;
-                return (r, (s + s.transpose()) * 0.5);
-            }
-            close = step <= 1e-16;
-        }
-    }
-    polar3_svd(q)
-}
-
-fn polar3_svd(q: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
-    let svd = q.svd(true, true);
-    let mut u = svd.u.expect("u");
-    let vt = svd.v_t.expect("v_t");
-    if (u * vt).determinant() < 0.0 {
-        // Flip the direction of the smallest singular value.
-        let k = (0..3)
-            .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
-            .unwrap_or(2);
-        u.column_mut(k).neg_mut();
-    }
-    let r = u * vt;
-    let s = r.transpose() * q;
-    (r, (s + s.transpose()) * 0.5)
-}
-
-/// area * C^T G C with C = [[-1, 1, 0], [-1, 0, 1]]: one face's share of the
-/// cotangent Laplacian.
-fn stiffness(g: &[[f64; 2]; 2], w: f64) -> [[f64; 3]; 3] {
-    let c = [[-1.0, 1.0, 0.0], [-1.0, 0.0, 1.0]];
-    let mut k = [[0.0; 3]; 3];
-    for a in 0..3 {
-        for b in 0..3 {
-            let mut s = 0.0;
-            for i in 0..2 {
-                for j in 0..2 {
-                    s += c[i][a] * g[i][j] * c[j][b];
-                }
-            }
-            k[a][b] = w * s;
-        }
-    }
-    k
-}
-
-/// Faces in breadth-first order over shared edges, each with the face it was
-/// reached from (None for the first face of each connected piece).
-fn bfs_order(faces: &[[u32; 3]]) -> Vec<(u32, u32)> {
-    let mut by_edge: HashMap<(u32, u32), Vec<u32>> = HashMap::with_capacity(faces.len() * 3 / 2);
-    for (i, f) in faces.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (f[k], f[(k + 1) % 3]);
-            by_edge
-                .entry((a.min(b), a.max(b)))
-                .or_default()
-                .push(i as u32);
-        }
-    }
-    let mut seen = vec![false; faces.len()];
-    let mut order = Vec::with_capacity(faces.len());
-    let mut queue = std::collections::VecDeque::new();
-    for start in 0..faces.len() {
-        if seen[start] {
-            continue;
-        }
-        seen[start] = true;
-        queue.push_back((start as u32, NONE));
-        while let Some((f, parent)) = queue.pop_front() {
-            order.push((f, parent));
-            let v = faces[f as usize];
-            for k in 0..3 {
-                let (a, b) = (v[k], v[(k + 1) % 3]);
-                for &g in &by_edge[&(a.min(b), a.max(b))] {
-                    if !seen[g as usize] {
-                        seen[g as usize] = true;
-                        queue.push_back((g, f));
-                    }
-                }
-            }
-        }
-    }
-    order
-}
-
-impl Arap {
-    /// A new morph with an empty factor cache.
-    pub fn new() -> Self {
-        Arap::default()
-    }
-
-    /// The cached factor of `source` (built on first use).
-    pub fn factor(&self, shape: &Shape, source: &[f64]) -> Result<Arc<ArapFactor>> {
-        let (_, _, faces) = mesh_parts(shape)?;
-        {
-            let mut cache = self.cache.lock().expect("arap cache lock");
-            if let Some(i) = cache.iter().position(|f| {
-                (Arc::ptr_eq(&f.faces_all, faces) || f.faces_all == *faces) && f.source == source
-            }) {
-                // Most recently used last.
-                let f = cache.remove(i);
-                cache.push(f.clone());
-                return Ok(f);
-            }
-        }
-        let f = Arc::new(ArapFactor::new(shape, source)?);
-        let mut cache = self.cache.lock().expect("arap cache lock");
-        if cache.len() >= CACHE_CAPACITY {
-            cache.remove(0);
-        }
-        cache.push(f.clone());
-        Ok(f)
-    }
-}
-
-impl Morph for Arap {
-    /// Measured with the factor cached: about 12 us a call (right-hand side
-    /// set-up) and 65 ns a value (rotations and the triangular solves).
-    fn evaluation_seconds(&self, values: usize) -> f64 {
-        1.2e-5 + 6.5e-8 * values as f64
-    }
-
-    fn name(&self) -> &'static str {
-        "arap"
-    }
-
-    fn supports(&self, shape: &Shape) -> Result<()> {
-        match shape {
-            Shape::Mesh { .. } => Ok(()),
-            Shape::Polygon { .. } => Err(CoreError::invalid(
-                "morph",
-                "`arap` on polygons needs the space's triangulation (use Morph::prepare)",
-            )),
-            other => Err(CoreError::invalid(
-                "morph",
-                format!("`arap` morphs meshes and polygons, not {}", other.kind()),
-            )),
-        }
-    }
-
-    fn prepare(&self, shape: &Shape, b0: &[f64]) -> Result<Option<Arc<dyn Morph>>> {
-        match shape {
-            Shape::Polygon { .. } => Ok(Some(Arc::new(ArapPolygon::new(b0)?))),
-            _ => Ok(None),
-        }
-    }
-
-    fn morph_into(
-        &self,
-        shape: &Shape,
-        a: &[f64],
-        b: &[f64],
-        t: f64,
-        out: &mut [f64],
-    ) -> Result<()> {
-        self.factor(shape, a)?.morph_into(b, t, out)
-    }
-}
-
-/// `arap` for polygons: the interior of the space's B0 triangulated once
-/// (constrained Delaunay, no added points) and used for every base.
-#[derive(Debug)]
-pub struct ArapPolygon {
-    faces: Arc<[[u32; 3]]>,
-    arap: Arap,
-}
-
-impl ArapPolygon {
-    /// Triangulates the polygon `points` (x, y interleaved).
-    pub fn new(points: &[f64]) -> Result<Self> {
-        Ok(ArapPolygon {
-            faces: triangulate(points)?.into(),
-            arap: Arap::new(),
-        })
-    }
-
-    /// The triangulation used.
-    pub fn faces(&self) -> &Arc<[[u32; 3]]> {
-        &self.faces
-    }
-
-    fn mesh(&self, n: usize) -> Shape {
-        Shape::Mesh {
-            dim: 2,
-            vertices: n,
-            faces: self.faces.clone(),
-        }
-    }
-}
-
-impl Morph for ArapPolygon {
-    /// Measured with the factor cached: about 12 us a call (right-hand side
-    /// set-up) and 65 ns a value (rotations and the triangular solves).
-    fn evaluation_seconds(&self, values: usize) -> f64 {
-        1.2e-5 + 6.5e-8 * values as f64
-    }
-
-    fn name(&self) -> &'static str {
-        "arap"
-    }
-
-    fn supports(&self, shape: &Shape) -> Result<()> {
-        match shape {
-            Shape::Polygon { .. } => Ok(()),
-            other => Err(CoreError::invalid(
-                "morph",
-                format!("this `arap` morphs polygons, not {}", other.kind()),
-            )),
-        }
-    }
-
-    fn morph_into(
-        &self,
-        _shape: &Shape,
-        a: &[f64],
-        b: &[f64],
-        t: f64,
-        out: &mut [f64],
-    ) -> Result<()> {
-        if self
-            .faces
-            .iter()
-            .flatten()
-            .any(|&v| 2 * v as usize >= a.len())
-        {
-            return Err(fail(
-                "the polygon has fewer points than the triangulated one",
-            ));
-        }
-        self.arap.morph_into(&self.mesh(a.len() / 2), a, b, t, out)
-    }
-}
-
-/// Constrained Delaunay triangulation of a simple polygon's interior, with
-/// its own points only (spade); errors for repeated points or self-crossings.
-pub fn triangulate(points: &[f64]) -> Result<Vec<[u32; 3]>> {
-    use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
-    let n = points.len() / 2;
-    let bad = |r: &str| CoreError::invalid("bases[0].points", r.to_string());
-    // Bulk loading is O(n log n); inserting the points and then the sides
-    // one by one walked the triangulation and took quadratic time on the
-    // (usual) polygon whose points come in order around it.
-    let vertices: Vec<Point2<f64>> = points.chunks(2).map(|p| Point2::new(p[0], p[1])).collect();
-    let sides: Vec<[usize; 2]> = (0..n).map(|i| [i, (i + 1) % n]).collect();
-    let mut crossing = false;
-    let cdt =
-        ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(vertices, sides, |_| {
-            crossing = true
-        })
-        .map_err(|_| bad("points cannot be triangulated"))?;
-    if cdt.num_vertices() != n {
-        return Err(bad(
-            "the polygon repeats a point; `arap` needs distinct points",
-        ));
-    }
-    // A side through another point is split in two by the triangulation: as
-    // much a self-crossing as two sides that cross.
-    if crossing || cdt.num_constraints() != n {
-        return Err(bad(
-            "the polygon crosses itself; `arap` needs a simple polygon",
-        ));
-    }
-    // Bulk loading keeps the vertices in input order.
-    let index = |h: spade::handles::FixedVertexHandle| h.index() as u32;
-    // Inside or outside by parity, as the even-odd rule would say, but found
-    // by one walk over the faces instead of a point-in-polygon test per face
-    // (which made 100k points take 32 s): crossing a constraint edge, that is
-    // a side of the polygon, flips the parity; the faces on the hull start
-    // from the outer face's parity, 0.
-    let mut parity: Vec<Option<bool>> = vec![None; cdt.num_all_faces()];
-    let mut queue = std::collections::VecDeque::new();
-    for f in cdt.inner_faces() {
-        for e in f.adjacent_edges() {
-            if e.rev().face().is_outer() {
-                let p = e.is_constraint_edge();
-                let slot = &mut parity[f.fix().index()];
-                if slot.is_none() {
-                    *slot = Some(p);
-                    queue.push_back(f);
-                }
-            }
-        }
-    }
-    while let Some(f) = queue.pop_front() {
-        let p = parity[f.fix().index()].expect("set when queued");
-        for e in f.adjacent_edges() {
-            if let Some(g) = e.rev().face().as_inner() {
-                let slot = &mut parity[g.fix().index()];
-                if slot.is_none() {
-                    *slot = Some(p ^ e.is_constraint_edge());
-                    queue.push_back(g);
-                }
-            }
-        }
-    }
-    let mut faces = Vec::new();
-    for f in cdt.inner_faces() {
-        if parity[f.fix().index()] == Some(true) {
-            faces.push(f.vertices().map(|v| index(v.fix())));
-        }
-    }
-    if faces.is_empty() {
-        return Err(bad("the polygon has no interior"));
-    }
-    Ok(faces)
 }

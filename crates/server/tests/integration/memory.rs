@@ -3,12 +3,10 @@
 //! around single requests to the real app in this process. One test, so
 //! that nothing else runs in the process while it measures.
 
-mod common;
-
 use std::time::Duration;
 
+use crate::common::{spawn_with, status_bytes, temp_database};
 use base64::Engine;
-use common::{spawn_with, status_bytes, temp_database};
 use serde_json::json;
 
 /// Resident and peak resident memory in bytes.
@@ -26,6 +24,11 @@ const MB: f64 = 1024.0 * 1024.0;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn peak_memory_stays_within_a_small_multiple_of_the_request() {
+    if !crate::common::in_own_process(
+        "memory::peak_memory_stays_within_a_small_multiple_of_the_request",
+    ) {
+        return;
+    }
     if !reset_peak() {
         eprintln!("SKIPPED: /proc/self/clear_refs cannot reset the peak here");
         return;

@@ -1,9 +1,7 @@
 //! The service over real HTTP: every endpoint, errors, restart, concurrency.
 
-mod common;
-
+use crate::common::{floats, spawn_app, spawn_on, vector};
 use base64::Engine;
-use common::{floats, spawn_app, spawn_on, vector};
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -32,19 +30,8 @@ fn vector_space(bases: &[Vec<f64>]) -> Value {
 }
 
 #[tokio::test]
-async fn served_spec_is_the_committed_file() {
+async fn health_and_readiness_answer_ok() {
     let app = spawn_app(0).await;
-    let r = app
-        .client
-        .get(format!("{}/openapi.yaml", app.url))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 200);
-    let served = r.text().await.unwrap();
-    let file = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../openapi.yaml"))
-        .unwrap();
-    assert_eq!(served, file);
     let (s, h) = app.get("/healthz", "/healthz").await;
     assert_eq!((s, h), (StatusCode::OK, json!({"status": "ok"})));
     let (s, h) = app.get("/readyz", "/readyz").await;
@@ -281,6 +268,87 @@ async fn the_morph_endpoint_extrapolates() {
         (s, p["field"].as_str()),
         (StatusCode::UNPROCESSABLE_ENTITY, Some("morph"))
     );
+}
+
+#[tokio::test]
+async fn the_morph_endpoint_takes_every_morph_a_space_of_the_kind_takes() {
+    // `arap` on two polygons: the endpoint readies the morph for A as a
+    // space readies it for its first base (it triangulates A).
+    let app = spawn_app(0).await;
+    let a = [
+        [0.0, 0.0],
+        [2.0, 0.0],
+        [2.0, 1.0],
+        [1.0, 1.0],
+        [1.0, 2.0],
+        [0.0, 2.0],
+    ];
+    let th: f64 = 0.8;
+    let b: Vec<[f64; 2]> = a
+        .iter()
+        .map(|p| {
+            [
+                th.cos() * p[0] - th.sin() * p[1] + 3.0,
+                th.sin() * p[0] + th.cos() * p[1],
+            ]
+        })
+        .collect();
+    let edges = |p: &[f64]| -> Vec<f64> {
+        let n = p.len() / 2;
+        (0..n)
+            .map(|i| {
+                let j = (i + 1) % n;
+                (p[2 * j] - p[2 * i]).hypot(p[2 * j + 1] - p[2 * i + 1])
+            })
+            .collect()
+    };
+    let flat_a: Vec<f64> = a.iter().flatten().copied().collect();
+    let flat_b: Vec<f64> = b.iter().flatten().copied().collect();
+    for morph in ["arap", "intrinsic", "linear"] {
+        for (t, expect) in [(0.0, Some(&flat_a)), (1.0, Some(&flat_b)), (0.5, None)] {
+            let (s, v) = app
+                .post(
+                    "/v1/morph",
+                    "/v1/morph",
+                    &json!({"kind": "polygon", "morph": morph, "a": {"points": a}, "b": {"points": b}, "t": t}),
+                )
+                .await;
+            assert_eq!(s, 200, "{morph} at {t}: {v}");
+            let got: Vec<f64> = v["object"]["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .flat_map(floats)
+                .collect();
+            match expect {
+                Some(e) => {
+                    let err = got
+                        .iter()
+                        .zip(e)
+                        .map(|(x, y)| (x - y).abs())
+                        .fold(0.0, f64::max);
+                    assert!(err < 1e-9, "{morph}: m(A, B, {t}) is off by {err}");
+                }
+                // A rigid motion morphs rigidly: the edges keep their lengths
+                // (not so for the linear morph, which shrinks them).
+                None if morph != "linear" => {
+                    for (x, y) in edges(&got).iter().zip(edges(&flat_a)) {
+                        assert!((x - y).abs() < 1e-6, "{morph}: edge {x} vs {y}");
+                    }
+                }
+                None => assert!(edges(&got)[0] < edges(&flat_a)[0] - 1e-3),
+            }
+        }
+    }
+    // A kind the morph does not take names the morph.
+    let (s, p) = app
+        .post("/v1/morph", "/v1/morph", &json!({"kind": "vector", "morph": "arap", "a": vector(&[1.0]), "b": vector(&[3.0]), "t": 0.5}))
+        .await;
+    assert_eq!(
+        (s, p["field"].as_str()),
+        (StatusCode::UNPROCESSABLE_ENTITY, Some("morph"))
+    );
+    app.stop().await;
 }
 
 #[tokio::test]
@@ -629,23 +697,23 @@ async fn jobs_survive_a_restart_and_precomputation_is_reused() {
     let first = jobs[0]["id"].as_str().unwrap().to_string();
     sqlx::query("UPDATE jobs SET status = 'processing', attempts = 1 WHERE id = ?")
         .bind(&first)
-        .execute(app.server.as_ref().unwrap().state.store.pool())
+        .execute(&app.db().await)
         .await
         .unwrap();
     let (dir, db) = app.stop().await;
     let app = spawn_on(dir, db, 2, None).await;
     // The l1 space's M came back from disk: no line searches at load.
-    let row = app
+    let stored = app
         .server
         .as_ref()
         .unwrap()
         .state
         .store
-        .space(l1["id"].as_str().unwrap(), "")
+        .load_space(l1["id"].as_str().unwrap(), "")
         .await
         .unwrap()
         .unwrap();
-    assert!(row.projection.is_some() && row.gram.is_none());
+    assert!(stored.precomputed.projection.is_some() && stored.precomputed.gram.is_none());
     for (i, j) in jobs.iter().enumerate() {
         let done = app.wait_job(j["id"].as_str().unwrap()).await;
         assert_eq!(done["status"], "succeeded", "{done}");
@@ -763,19 +831,19 @@ async fn idempotency_keys_replay_refuse_reuse_and_report_in_progress() {
         (422, Some("idempotency_key_reused"))
     );
     sqlx::query("INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix) VALUES (':k2', 'x', 'in_progress', 'now', CAST(strftime('%s', 'now') AS REAL))")
-        .execute(app.server.as_ref().unwrap().state.store.pool())
+        .execute(&app.db().await)
         .await
         .unwrap();
     let busy = send("k2", body.clone()).await.unwrap();
     // A different fingerprint is a reuse; the same one while in progress is a 409.
     assert_eq!(busy.status(), 422);
     let fp_row: (String,) = sqlx::query_as("SELECT fingerprint FROM idempotency WHERE key = ':k1'")
-        .fetch_one(app.server.as_ref().unwrap().state.store.pool())
+        .fetch_one(&app.db().await)
         .await
         .unwrap();
     sqlx::query("UPDATE idempotency SET fingerprint = ?, state = 'in_progress' WHERE key = ':k2'")
         .bind(&fp_row.0)
-        .execute(app.server.as_ref().unwrap().state.store.pool())
+        .execute(&app.db().await)
         .await
         .unwrap();
     let busy = send("k2", body).await.unwrap();

@@ -5,11 +5,9 @@
 //! in CI a missing tool fails the test; on a machine without it the test
 //! says it is skipped.
 
-mod common;
-
 use std::process::Command;
 
-use common::spawn_with;
+use crate::common::spawn_with;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn schemathesis_finds_no_failures() {
@@ -18,10 +16,10 @@ async fn schemathesis_finds_no_failures() {
         .output()
         .map(|o| o.status.success())
         .unwrap_or(false);
-    if !common::tool_ready(have, "schemathesis (pip install schemathesis)") {
+    if !crate::common::tool_ready(have, "schemathesis (pip install schemathesis)") {
         return;
     }
-    let (dir, db) = common::temp_database();
+    let (dir, db) = crate::common::temp_database();
     let app = spawn_with(dir, db, |c| {
         c.workers = Some(1);
         // Fuzzed bodies can be large; keep each request's work small.

@@ -2,9 +2,7 @@
 //! equal synthesis there, APNG and SVG animations, and .glb files re-read
 //! (and, where Node.js and gltf-validator are installed, validated).
 
-mod common;
-
-use common::{floats, spawn_app, TestApp};
+use crate::common::{floats, spawn_app, TestApp};
 use morphspace_server::demo;
 use serde_json::{json, Value};
 
@@ -201,7 +199,7 @@ fn validate(paths: &[std::path::PathBuf]) -> Vec<Value> {
     let installed = std::path::Path::new(web)
         .join("node_modules/gltf-validator")
         .exists();
-    if !common::tool_ready(installed, "gltf-validator (npm ci --prefix tests/web)") {
+    if !crate::common::tool_ready(installed, "gltf-validator (npm ci --prefix tests/web)") {
         return Vec::new();
     }
     let out = std::process::Command::new("node")

@@ -2,12 +2,10 @@
 //! non-finite results, stuck idempotency keys and a tenant that would
 //! starve the others.
 
-mod common;
-
 use std::time::{Duration, Instant};
 
+use crate::common::{spawn_with, temp_database, vector};
 use base64::Engine;
-use common::{spawn_with, temp_database, vector};
 use serde_json::{json, Value};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
@@ -333,7 +331,7 @@ async fn a_cut_off_requests_idempotency_key_is_released_and_a_stale_one_taken_ov
     );
     // A key left in progress by a process that died is taken over once it
     // is older than the request timeout (60 s) plus 30 s.
-    let pool = app.server.as_ref().unwrap().state.store.pool();
+    let pool = &app.db().await;
     sqlx::query("INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix) VALUES (':dead', 'x', 'in_progress', 'then', CAST(strftime('%s', 'now') AS REAL) - 91)")
         .execute(pool)
         .await

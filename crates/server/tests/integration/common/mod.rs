@@ -1,6 +1,5 @@
 //! `spawn_app` and helpers: the real app on 127.0.0.1:0 with its own SQLite
 //! file, driven over HTTP; responses checked against openapi.yaml.
-#![allow(dead_code)]
 
 pub mod spec;
 
@@ -38,6 +37,25 @@ pub fn tool_ready(ready: bool, what: &str) -> bool {
         eprintln!("SKIPPED: {what} is missing");
     }
     ready
+}
+
+/// Whether this process should run the test `name` itself: true in a
+/// process of its own, started here for it (the test binary again, filtered
+/// to that one test). Tests that measure the process (its RSS, its peak
+/// memory) need one where no other test runs; in the shared test binary
+/// they re-run themselves alone and check that run's exit status.
+pub fn in_own_process(name: &str) -> bool {
+    const ALONE: &str = "MORPHSPACE_TEST_ALONE";
+    if std::env::var(ALONE).as_deref() == Ok(name) {
+        return true;
+    }
+    let status = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([name, "--exact", "--test-threads=1", "--nocapture"])
+        .env(ALONE, name)
+        .status()
+        .unwrap();
+    assert!(status.success(), "{name} failed in its own process");
+    false
 }
 
 /// Three 2-D mesh bases on an `n x n` vertex grid whose vertex (i, j) sits
@@ -118,6 +136,12 @@ impl TestApp {
             s.shutdown().await;
         }
         (self.dir, self.database)
+    }
+
+    /// A connection pool to the app's database file, for checks and faults
+    /// behind the store's back.
+    pub async fn db(&self) -> sqlx::SqlitePool {
+        sqlx::SqlitePool::connect(&self.database).await.unwrap()
     }
 
     /// POSTs `body` as JSON to `path`.

@@ -15,6 +15,19 @@ use sha2::{Digest, Sha256};
 
 use crate::error::{ApiError, ApiResult};
 
+/// The database's key of cursors.
+pub struct CursorKey(pub Vec<u8>);
+
+impl CursorKey {
+    /// The cursor codec of `tenant`.
+    pub fn of<'a>(&'a self, tenant: &'a str) -> Cursors<'a> {
+        Cursors {
+            key: &self.0,
+            tenant,
+        }
+    }
+}
+
 /// The cursor codec of one tenant.
 pub struct Cursors<'a> {
     pub key: &'a [u8],

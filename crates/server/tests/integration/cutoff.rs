@@ -2,12 +2,10 @@
 //! server's own `--request-timeout`: no write is left half-done, the
 //! database is never left locked, and other tenants' writes go on.
 
-mod common;
-
 use std::time::{Duration, Instant};
 
+use crate::common::{spawn_with, temp_database, vector};
 use base64::Engine;
-use common::{spawn_with, temp_database, vector};
 use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
 

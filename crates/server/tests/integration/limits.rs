@@ -1,11 +1,9 @@
 //! Request limits over real HTTP: per-tenant rate limit, request timeout,
 //! per-tenant space quota.
 
-mod common;
-
 use std::time::{Duration, Instant};
 
-use common::{spawn_with, temp_database, vector};
+use crate::common::{spawn_with, temp_database, vector};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};

@@ -1,14 +1,13 @@
 //! Jobs that survive crashes: the real binary killed with SIGKILL mid-run,
 //! fenced writes of stale workers, panicking jobs retried then failed.
 
-mod common;
-
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{spawn_app, spawn_on};
-use morphspace_server::store::Store;
+use crate::common::{spawn_app, spawn_on};
+use morphspace_server::store::sqlite::SqliteStore;
+use morphspace_server::store::{JobFilter, JobStatus, Outcome, Store};
 use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
 
@@ -50,7 +49,7 @@ fn start_binary(db: &str) -> (Child, String) {
 }
 
 fn mesh_space() -> Value {
-    let (strip, faces) = common::bent_strip(12, (1.0, 5.0), 10.0, 0.3, 0.2);
+    let (strip, faces) = crate::common::bent_strip(12, (1.0, 5.0), 10.0, 0.3, 0.2);
     let bases: Vec<Value> = strip
         .iter()
         .map(|b| json!({"vertices": b, "faces": faces}))
@@ -134,19 +133,24 @@ async fn killed_mid_run_and_restarted_every_job_ends_with_one_result() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let store = Store::open(&db).await.unwrap();
+    let store = SqliteStore::open(&db).await.unwrap();
     let mut retried = 0;
     for id in &ids {
-        let j = store.job(id).await.unwrap().unwrap();
-        assert_eq!(j.status, "succeeded", "{id}");
-        let r: Value = serde_json::from_str(j.result.as_deref().unwrap()).unwrap();
+        let j = store.job(id, "").await.unwrap().unwrap();
+        assert_eq!(j.status, JobStatus::Succeeded, "{id}");
+        let r = j.result.unwrap();
         assert_eq!(r["weights"].as_array().unwrap().len(), 3);
         assert!(j.finished_at.is_some());
         if j.attempts > 1 {
             retried += 1;
         }
     }
-    let (all, total) = store.jobs(&Default::default(), 0, 1000).await.unwrap();
+    let every = JobFilter {
+        tenant: String::new(),
+        status: None,
+        space_id: None,
+    };
+    let (all, total) = store.jobs(&every, 0, 1000).await.unwrap();
     assert_eq!((all.len(), total), (100, 100), "no job lost or duplicated");
     eprintln!("{retried} jobs ran more than once (killed mid-run)");
 }
@@ -179,30 +183,28 @@ async fn a_stale_workers_late_result_is_refused() {
         !store.heartbeat(id, 1, 10.0).await.unwrap(),
         "the stale lease cannot be renewed"
     );
+    let done = |result: Value| Outcome::Succeeded {
+        progress: json!({}),
+        result,
+    };
     assert!(!store
-        .finish(id, 1, "succeeded", None, Some(r#"{"stale":true}"#), None)
+        .finish(id, 1, done(json!({"stale": true})))
         .await
         .unwrap());
     assert!(store
-        .finish(
-            id,
-            2,
-            "succeeded",
-            None,
-            Some(r#"{"weights":[0.5,0.5]}"#),
-            None
-        )
+        .finish(id, 2, done(json!({"weights": [0.5, 0.5]})))
         .await
         .unwrap());
     assert!(
         !store
-            .finish(id, 2, "succeeded", None, Some(r#"{"again":true}"#), None)
+            .finish(id, 2, done(json!({"again": true})))
             .await
             .unwrap(),
         "one result only"
     );
-    let row = store.job(id).await.unwrap().unwrap();
-    assert_eq!(row.result.as_deref(), Some(r#"{"weights":[0.5,0.5]}"#));
+    let row = store.job(id, "").await.unwrap().unwrap();
+    assert_eq!(row.result, Some(json!({"weights": [0.5, 0.5]})));
+    assert_eq!(row.status, JobStatus::Succeeded);
 }
 
 #[tokio::test]
@@ -272,7 +274,11 @@ async fn a_panicking_job_is_retried_with_backoff_then_fails() {
         200
     );
     server.shutdown().await;
-    let _ = spawn_on(dir, db, 0, None).await;
+    // The database the panicking jobs wrote to opens again and is ready.
+    let again = spawn_on(dir, db, 0, None).await;
+    let (s, _) = again.get("/readyz", "/readyz").await;
+    assert_eq!(s, 200);
+    again.stop().await;
 }
 
 #[tokio::test]

@@ -48,6 +48,11 @@ impl Spec {
         }
     }
 
+    /// The parsed document.
+    pub fn doc(&self) -> &Value {
+        &self.doc
+    }
+
     fn resolve(&self, r: &str) -> &Value {
         let mut v = &self.doc;
         for part in r.trim_start_matches("#/").split('/') {

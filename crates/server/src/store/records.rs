@@ -1,0 +1,206 @@
+//! The typed records that cross the store's seam. Nothing here is a row of
+//! a particular database: each backend maps its own columns to these.
+
+use std::sync::Arc;
+
+use morphspace_core::align::Alignment;
+use morphspace_core::analysis::Options;
+use morphspace_core::{Distance, Kind, Method, Morph, Quality, Shape};
+use serde_json::Value;
+
+use crate::problem::Problem;
+
+/// How a space's bases were aligned at registration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Align {
+    None,
+    Pca,
+}
+
+impl Align {
+    pub const NAMES: &'static [&'static str] = &["none", "pca"];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Align::None => "none",
+            Align::Pca => "pca",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Align> {
+        match s {
+            "none" => Some(Align::None),
+            "pca" => Some(Align::Pca),
+            _ => None,
+        }
+    }
+}
+
+/// What the service keeps about a space, without its bases or its shape's
+/// connectivity: enough to list and describe it.
+#[derive(Debug, Clone)]
+pub struct SpaceRecord {
+    /// The store's order of insertion (list cursors page by it).
+    pub seq: i64,
+    pub id: String,
+    pub tenant: String,
+    pub name: Option<String>,
+    pub kind: Kind,
+    pub morph: Arc<dyn Morph>,
+    pub distance: Arc<dyn Distance>,
+    pub base_count: usize,
+    pub object_size: usize,
+    pub quality: Quality,
+    pub align: Align,
+    /// The transform applied to each base, when `align` is not `none`.
+    pub alignment: Option<Vec<Alignment>>,
+    pub created_at: String,
+}
+
+/// Per-space precomputation kept beside the bases, so that a restart does
+/// not redo it.
+#[derive(Debug, Clone, Default)]
+pub struct Precomputed {
+    /// The Gram matrix of the bases (linear l2 spaces), row-major.
+    pub gram: Option<Vec<f64>>,
+    /// The black-box M (eq. 5.32) and the morph evaluations it took.
+    pub projection: Option<(Vec<f64>, u64)>,
+}
+
+/// Everything needed to rebuild a space in memory.
+#[derive(Debug)]
+pub struct StoredSpace {
+    pub record: SpaceRecord,
+    pub shape: Shape,
+    pub bases: Vec<Vec<f64>>,
+    pub precomputed: Precomputed,
+}
+
+/// A job's status, in the order a job moves through them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum JobStatus {
+    Enqueued,
+    Processing,
+    Succeeded,
+    Failed,
+    Canceled,
+}
+
+impl JobStatus {
+    pub const ALL: &'static [JobStatus] = &[
+        JobStatus::Enqueued,
+        JobStatus::Processing,
+        JobStatus::Succeeded,
+        JobStatus::Failed,
+        JobStatus::Canceled,
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JobStatus::Enqueued => "enqueued",
+            JobStatus::Processing => "processing",
+            JobStatus::Succeeded => "succeeded",
+            JobStatus::Failed => "failed",
+            JobStatus::Canceled => "canceled",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<JobStatus> {
+        JobStatus::ALL.iter().copied().find(|j| j.as_str() == s)
+    }
+
+    /// Succeeded, failed or canceled: it will not change again.
+    pub fn is_finished(self) -> bool {
+        !matches!(self, JobStatus::Enqueued | JobStatus::Processing)
+    }
+}
+
+/// What a job is asked to do: a resolved method (never `auto`) and its
+/// checked options.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JobSpec {
+    pub method: Method,
+    pub options: Options,
+}
+
+/// A job to enqueue.
+#[derive(Debug, Clone)]
+pub struct NewJob {
+    pub id: String,
+    pub space_id: String,
+    pub tenant: String,
+    pub spec: JobSpec,
+    /// The object to analyse, as the space's flat values.
+    pub target: Vec<f64>,
+}
+
+/// What the service keeps about a job, without its target.
+#[derive(Debug, Clone)]
+pub struct JobRecord {
+    pub seq: i64,
+    pub id: String,
+    pub space_id: String,
+    pub tenant: String,
+    pub status: JobStatus,
+    pub method: Method,
+    /// The last progress snapshot (the worker's JSON document).
+    pub progress: Option<Value>,
+    /// The result, once succeeded.
+    pub result: Option<Value>,
+    /// Why it failed or was canceled (or why its last attempt ended).
+    pub error: Option<Problem>,
+    pub attempts: i64,
+    pub enqueued_at: String,
+    pub started_at: Option<String>,
+    pub finished_at: Option<String>,
+}
+
+/// A job claimed by a worker, with what it needs to run.
+#[derive(Debug, Clone)]
+pub struct ClaimedJob {
+    pub id: String,
+    pub space_id: String,
+    pub tenant: String,
+    pub spec: JobSpec,
+    pub target: Vec<f64>,
+    /// The attempt number, which fences this attempt's writes.
+    pub attempt: i64,
+}
+
+/// How an attempt ends.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    Succeeded {
+        progress: Value,
+        result: Value,
+    },
+    Failed {
+        progress: Option<Value>,
+        error: Problem,
+    },
+}
+
+/// Filters of the job list; the tenant is always one.
+#[derive(Debug, Clone)]
+pub struct JobFilter {
+    pub tenant: String,
+    pub status: Option<JobStatus>,
+    pub space_id: Option<String>,
+}
+
+/// A kept `Idempotency-Key`.
+#[derive(Debug, Clone)]
+pub struct KeptResponse {
+    pub fingerprint: String,
+    /// `None` while its first request is still being handled.
+    pub response: Option<StoredResponse>,
+}
+
+/// A response kept for replay.
+#[derive(Debug, Clone)]
+pub struct StoredResponse {
+    pub status: u16,
+    pub location: Option<String>,
+    pub content_type: Option<String>,
+    pub body: Vec<u8>,
+}

@@ -1,0 +1,350 @@
+//! The SQLite backend through sqlx: WAL, a busy timeout, migrations at
+//! start. Split by aggregate: `spaces`, `jobs` and `idempotency` each own
+//! their SQL; this file holds the connection, the write transaction and the
+//! mapping of SQLite's result codes to [`StoreError`].
+
+mod idempotency;
+mod jobs;
+mod spaces;
+
+use std::str::FromStr;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use futures_util::future::BoxFuture;
+use morphspace_core::Space;
+use serde_json::Value;
+use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
+use sqlx::{SqliteConnection, SqlitePool};
+
+use super::{
+    Call, ClaimedJob, JobFilter, JobRecord, JobStatus, KeptResponse, NewJob, Outcome, Precomputed,
+    SpaceRecord, Store, StoreError, StoreResult, StoredResponse, StoredSpace,
+};
+use crate::problem::Problem;
+
+/// Durability of commits (`PRAGMA synchronous`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Durability {
+    /// Every commit is on disk before it returns (the default: a 202
+    /// promises the job is stored).
+    Full,
+    /// WAL's NORMAL: the last commits may be lost on power loss.
+    Normal,
+}
+
+/// The SQLite store.
+#[derive(Debug, Clone)]
+pub struct SqliteStore {
+    pool: SqlitePool,
+}
+
+impl From<sqlx::Error> for StoreError {
+    /// Busy, locked, read-only, full, I/O or cannot-open (by SQLite's primary
+    /// result code), a pool timeout or a closed pool: unavailable, retry. A
+    /// unique violation is a conflict; anything else is internal.
+    fn from(e: sqlx::Error) -> Self {
+        const BUSY: i32 = 5;
+        const LOCKED: i32 = 6;
+        const READONLY: i32 = 8;
+        const IOERR: i32 = 10;
+        const FULL: i32 = 13;
+        const CANTOPEN: i32 = 14;
+        let unavailable = |cause: String| StoreError::Unavailable {
+            retry_after: 1,
+            cause,
+        };
+        match &e {
+            sqlx::Error::PoolTimedOut | sqlx::Error::PoolClosed | sqlx::Error::Io(_) => {
+                unavailable(e.to_string())
+            }
+            sqlx::Error::Database(d) => {
+                let primary = d
+                    .code()
+                    .and_then(|c| c.parse::<i32>().ok())
+                    .map(|c| c & 0xff);
+                match primary {
+                    Some(BUSY | LOCKED | READONLY | IOERR | FULL | CANTOPEN) => {
+                        unavailable(e.to_string())
+                    }
+                    _ if d.is_unique_violation() => StoreError::Conflict(d.message().to_string()),
+                    _ => StoreError::Internal(e.to_string()),
+                }
+            }
+            _ => StoreError::Internal(e.to_string()),
+        }
+    }
+}
+
+/// Marks a write as no longer wanted when its caller's future is dropped.
+struct Abandon(Arc<AtomicBool>);
+
+impl Drop for Abandon {
+    fn drop(&mut self) {
+        self.0.store(false, Ordering::Relaxed);
+    }
+}
+
+impl SqliteStore {
+    /// Opens (creating if missing) the database with `synchronous = FULL`
+    /// and a 10 s busy timeout, and runs the migrations.
+    pub async fn open(url: &str) -> StoreResult<SqliteStore> {
+        SqliteStore::open_with(url, Durability::Full, Duration::from_secs(10)).await
+    }
+
+    /// Opens the database with the given durability and busy timeout. A
+    /// write that waits longer than `busy` for the lock fails as
+    /// unavailable (503).
+    pub async fn open_with(
+        url: &str,
+        durability: Durability,
+        busy: Duration,
+    ) -> StoreResult<SqliteStore> {
+        let opts = SqliteConnectOptions::from_str(url)?
+            .create_if_missing(true)
+            .journal_mode(SqliteJournalMode::Wal)
+            .synchronous(match durability {
+                Durability::Full => SqliteSynchronous::Full,
+                Durability::Normal => SqliteSynchronous::Normal,
+            })
+            .busy_timeout(busy)
+            .foreign_keys(true);
+        let pool = SqlitePoolOptions::new()
+            .max_connections(8)
+            .acquire_timeout(Duration::from_secs(15))
+            .connect_with(opts)
+            .await?;
+        sqlx::migrate!("../../migrations")
+            .run(&pool)
+            .await
+            .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?;
+        Ok(SqliteStore { pool })
+    }
+
+    /// Runs `f` in a write transaction (`BEGIN IMMEDIATE`, so the write lock
+    /// is taken, or waited for, up front), on a task of its own: a request
+    /// cut off mid-write (a closed socket, `--request-timeout`) drops only
+    /// its wait for the answer, never the transaction, so a write that has
+    /// begun commits whole or rolls back whole. A dropped future used to hand
+    /// its connection back to the pool inside an open transaction, which held
+    /// the write lock for every tenant until a restart.
+    ///
+    /// On any error it rolls back on the same connection before that goes
+    /// back to the pool: after SQLITE_FULL or an I/O error a failed COMMIT may
+    /// leave its transaction open (SQLite says it "might or might not" roll
+    /// back), and a pooled connection inside a stale transaction served old
+    /// snapshots to later reads (the storage-fault test caught it). A
+    /// connection whose rollback fails for another reason than "no
+    /// transaction is active" is closed instead.
+    async fn write_transaction<T: Send + 'static>(
+        &self,
+        f: impl for<'c> FnOnce(&'c mut SqliteConnection) -> BoxFuture<'c, Result<T, sqlx::Error>>
+            + Send
+            + 'static,
+    ) -> StoreResult<T> {
+        let pool = self.pool.clone();
+        let wanted = Arc::new(AtomicBool::new(true));
+        let _abandon = Abandon(wanted.clone());
+        let task = tokio::spawn(async move {
+            let mut conn = pool.acquire().await?;
+            sqlx::query("BEGIN IMMEDIATE").execute(&mut *conn).await?;
+            // A write whose request went away while it waited for the lock
+            // is not begun: nobody will hear of it, and it would only keep
+            // the writes queued behind it waiting.
+            if !wanted.load(Ordering::Relaxed) {
+                sqlx::query("ROLLBACK").execute(&mut *conn).await?;
+                return Err(sqlx::Error::PoolClosed);
+            }
+            let result = match f(&mut conn).await {
+                Ok(v) => sqlx::query("COMMIT").execute(&mut *conn).await.map(|_| v),
+                Err(e) => Err(e),
+            };
+            if result.is_err() {
+                match sqlx::query("ROLLBACK").execute(&mut *conn).await {
+                    Ok(_) => {}
+                    Err(sqlx::Error::Database(d))
+                        if d.message().contains("no transaction is active") => {}
+                    Err(e) => {
+                        tracing::warn!(error = %e, "rollback failed; closing the connection");
+                        let _ = conn.close().await;
+                    }
+                }
+            }
+            result
+        });
+        Ok(task
+            .await
+            .map_err(|e| StoreError::Internal(format!("write task ended: {e}")))??)
+    }
+}
+
+impl Store for SqliteStore {
+    fn insert_space(
+        &self,
+        record: SpaceRecord,
+        precomputed: Precomputed,
+        space: Arc<Space>,
+    ) -> Call<'_, ()> {
+        Box::pin(spaces::insert(self, record, precomputed, space))
+    }
+
+    fn space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<SpaceRecord>> {
+        Box::pin(spaces::get(&self.pool, id, tenant))
+    }
+
+    fn load_space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<StoredSpace>> {
+        Box::pin(spaces::load(&self.pool, id, tenant))
+    }
+
+    fn spaces<'a>(
+        &'a self,
+        tenant: &'a str,
+        from: i64,
+        limit: i64,
+    ) -> Call<'a, (Vec<SpaceRecord>, i64)> {
+        Box::pin(spaces::page(&self.pool, tenant, from, limit))
+    }
+
+    fn space_count<'a>(&'a self, tenant: &'a str) -> Call<'a, i64> {
+        Box::pin(spaces::count(&self.pool, tenant))
+    }
+
+    fn set_projection<'a>(
+        &'a self,
+        id: &'a str,
+        entries: Vec<f64>,
+        evaluations: u64,
+    ) -> Call<'a, ()> {
+        Box::pin(spaces::set_projection(&self.pool, id, entries, evaluations))
+    }
+
+    fn delete_space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<Vec<String>>> {
+        Box::pin(spaces::delete(self, id, tenant))
+    }
+
+    fn insert_job(&self, job: NewJob) -> Call<'_, JobRecord> {
+        Box::pin(jobs::insert(&self.pool, job))
+    }
+
+    fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>> {
+        Box::pin(jobs::get(&self.pool, id, tenant))
+    }
+
+    fn jobs<'a>(
+        &'a self,
+        filter: &'a JobFilter,
+        from: i64,
+        limit: i64,
+    ) -> Call<'a, (Vec<JobRecord>, i64)> {
+        Box::pin(jobs::page(&self.pool, filter, from, limit))
+    }
+
+    fn unfinished_jobs<'a>(&'a self, tenant: &'a str) -> Call<'a, i64> {
+        Box::pin(jobs::unfinished(&self.pool, tenant))
+    }
+
+    fn job_counts(&self) -> Call<'_, Vec<(JobStatus, i64)>> {
+        Box::pin(jobs::counts(&self.pool))
+    }
+
+    fn claim<'a>(&'a self, owner: &'a str, lease: f64) -> Call<'a, Option<ClaimedJob>> {
+        Box::pin(jobs::claim(&self.pool, owner, lease))
+    }
+
+    fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool> {
+        Box::pin(jobs::heartbeat(&self.pool, id, attempt, lease))
+    }
+
+    fn set_progress<'a>(&'a self, id: &'a str, attempt: i64, progress: &'a Value) -> Call<'a, ()> {
+        Box::pin(jobs::set_progress(&self.pool, id, attempt, progress))
+    }
+
+    fn retry<'a>(
+        &'a self,
+        id: &'a str,
+        attempt: i64,
+        backoff: f64,
+        error: &'a Problem,
+    ) -> Call<'a, bool> {
+        Box::pin(jobs::retry(&self.pool, id, attempt, backoff, error))
+    }
+
+    fn release<'a>(&'a self, owner: &'a str) -> Call<'a, u64> {
+        Box::pin(jobs::release(&self.pool, owner))
+    }
+
+    fn set_canceled_progress<'a>(&'a self, id: &'a str, progress: &'a Value) -> Call<'a, ()> {
+        Box::pin(jobs::set_canceled_progress(&self.pool, id, progress))
+    }
+
+    fn finish<'a>(&'a self, id: &'a str, attempt: i64, outcome: Outcome) -> Call<'a, bool> {
+        Box::pin(jobs::finish(&self.pool, id, attempt, outcome))
+    }
+
+    fn cancel<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<(JobRecord, bool)>> {
+        Box::pin(jobs::cancel(&self.pool, id, tenant))
+    }
+
+    fn idempotency_claim<'a>(
+        &'a self,
+        key: &'a str,
+        fingerprint: &'a str,
+        stale_before: f64,
+    ) -> Call<'a, bool> {
+        Box::pin(idempotency::claim(
+            &self.pool,
+            key,
+            fingerprint,
+            stale_before,
+        ))
+    }
+
+    fn idempotency_kept<'a>(&'a self, key: &'a str) -> Call<'a, Option<KeptResponse>> {
+        Box::pin(idempotency::kept(&self.pool, key))
+    }
+
+    fn idempotency_done<'a>(&'a self, key: &'a str, response: StoredResponse) -> Call<'a, ()> {
+        Box::pin(idempotency::done(&self.pool, key, response))
+    }
+
+    fn idempotency_release<'a>(&'a self, key: &'a str) -> Call<'a, ()> {
+        Box::pin(idempotency::release(&self.pool, key))
+    }
+
+    fn idempotency_expire(&self, before: f64) -> Call<'_, u64> {
+        Box::pin(idempotency::expire(&self.pool, before))
+    }
+
+    fn setting<'a>(&'a self, name: &'a str) -> Call<'a, Option<Vec<u8>>> {
+        Box::pin(async move {
+            Ok(
+                sqlx::query_scalar("SELECT value FROM settings WHERE name = ?")
+                    .bind(name)
+                    .fetch_optional(&self.pool)
+                    .await?,
+            )
+        })
+    }
+
+    /// Readiness means writes work, not only reads: the probe begins and
+    /// rolls back an empty write transaction on its own task, so giving up
+    /// on it early leaves nothing open.
+    fn can_write(&self, within: Duration) -> Call<'_, ()> {
+        Box::pin(async move {
+            let probe = self.write_transaction(|tx| {
+                Box::pin(async move { sqlx::query("SELECT 1").execute(&mut *tx).await.map(|_| ()) })
+            });
+            tokio::time::timeout(within, probe)
+                .await
+                .map_err(|_| StoreError::Unavailable {
+                    retry_after: 1,
+                    cause: "the write lock was not free within the readiness bound".into(),
+                })?
+        })
+    }
+
+    fn close(&self) -> BoxFuture<'_, ()> {
+        Box::pin(self.pool.close())
+    }
+}

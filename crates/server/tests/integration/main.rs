@@ -1,0 +1,19 @@
+//! The server's integration tests: one binary, a module per resource or
+//! concern, every test against the real app over HTTP (127.0.0.1:0, its
+//! own SQLite file) through the `common` helpers.
+
+mod animate;
+mod api;
+mod common;
+mod contract;
+mod cutoff;
+mod hostile;
+mod jobs;
+mod limits;
+mod memory;
+mod nonlinear;
+mod reliability;
+mod schemathesis;
+mod soak;
+mod storage_faults;
+mod web;
