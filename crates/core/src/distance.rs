@@ -29,26 +29,7 @@ pub struct L2;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct L1;
 
-const LANES: usize = 8;
-
-/// Sum of `f(a[i], b[i])` with eight independent accumulators, so that the
-/// loop vectorises and is bound by memory, not by the latency of one add chain.
-#[inline]
-pub(crate) fn sum_pairs(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> f64 {
-    let mut acc = [0.0f64; LANES];
-    let (ca, cb) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for l in 0..LANES {
-            acc[l] += f(x[l], y[l]);
-        }
-    }
-    let mut tail = 0.0;
-    for (&x, &y) in ra.iter().zip(rb) {
-        tail += f(x, y);
-    }
-    acc.iter().sum::<f64>() + tail
-}
+use crate::kernels::sum_pairs;
 
 impl Distance for L2 {
     fn name(&self) -> &'static str {

@@ -14,6 +14,7 @@ pub mod control;
 pub mod curve;
 pub mod distance;
 pub mod error;
+mod kernels;
 pub mod line;
 pub mod morph;
 pub mod object;

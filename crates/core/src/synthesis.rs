@@ -2,6 +2,7 @@
 //! and the weighted-sum fast path for linear morphs (eq. 5.17, 5.36).
 
 use crate::error::{CoreError, Result};
+use crate::kernels::weighted_sum_into;
 use crate::space::Space;
 
 /// A synthesised object and how many black-box morphs built it.
@@ -93,29 +94,6 @@ impl Space {
             self.synthesize_linear(weights)
         } else {
             self.synthesize_chain(weights)
-        }
-    }
-}
-
-/// Elements per block: the output block stays in L1 while every base streams
-/// through it once, so the pass is bound by memory bandwidth.
-pub(crate) const BLOCK: usize = 8192;
-
-/// out = sum_i w[i] * bases[i], blocked so that `out` is written once.
-pub(crate) fn weighted_sum_into(bases: &[Vec<f64>], w: &[f64], out: &mut [f64]) {
-    for (start, block) in (0..).step_by(BLOCK).zip(out.chunks_mut(BLOCK)) {
-        let end = start + block.len();
-        let b0 = &bases[0][start..end];
-        for (o, &x) in block.iter_mut().zip(b0) {
-            *o = w[0] * x;
-        }
-        for (base, &wi) in bases.iter().zip(w).skip(1) {
-            if wi == 0.0 {
-                continue;
-            }
-            for (o, &x) in block.iter_mut().zip(&base[start..end]) {
-                *o += wi * x;
-            }
         }
     }
 }

@@ -4,8 +4,8 @@
 
 use super::{Analysis, Method, PhaseReport, Stop};
 use crate::error::Result;
+use crate::kernels::{dot_difference, square_norm, BLOCK};
 use crate::space::{weights_from_coordinates, Space};
-use crate::synthesis::BLOCK;
 
 /// Below this ratio of residual^2 to |C - B0|^2 the closed-form residual
 /// |C - B0|^2 - b.x loses more than about 1e-11 of relative accuracy to
@@ -63,36 +63,12 @@ fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
         for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(b0) {
             *x = y - z;
         }
-        c2 += crate::distance::sum_pairs(&cd[..w], &cd[..w], |x, y| x * y);
+        c2 += square_norm(&cd[..w]);
         for (bi, base) in b.iter_mut().zip(&bases[1..]) {
             *bi += dot_difference(&cd[..w], &base[start..end], b0);
         }
     }
     (b, c2)
-}
-
-/// sum_k c[k] * (x[k] - y[k]) with eight accumulators, so that it vectorises.
-fn dot_difference(c: &[f64], x: &[f64], y: &[f64]) -> f64 {
-    const LANES: usize = 8;
-    let mut acc = [0.0f64; LANES];
-    let (cc, cx, cy) = (
-        c.chunks_exact(LANES),
-        x.chunks_exact(LANES),
-        y.chunks_exact(LANES),
-    );
-    let tail: f64 = cc
-        .remainder()
-        .iter()
-        .zip(cx.remainder())
-        .zip(cy.remainder())
-        .map(|((c, x), y)| c * (x - y))
-        .sum();
-    for ((c, x), y) in cc.zip(cx).zip(cy) {
-        for l in 0..LANES {
-            acc[l] += c[l] * (x[l] - y[l]);
-        }
-    }
-    acc.iter().sum::<f64>() + tail
 }
 
 /// |C - sum_i w_i B_i|, blocked so that nothing of object size is allocated.
@@ -108,7 +84,7 @@ fn residual_norm(bases: &[Vec<f64>], weights: &[f64], c: &[f64]) -> f64 {
                 *x -= wi * y;
             }
         }
-        sum += crate::distance::sum_pairs(&block[..w], &block[..w], |x, y| x * y);
+        sum += square_norm(&block[..w]);
     }
     sum.sqrt()
 }

@@ -4,6 +4,7 @@
 
 mod animate;
 mod api;
+mod architecture;
 mod common;
 mod contract;
 mod cutoff;

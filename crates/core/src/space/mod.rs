@@ -1,6 +1,8 @@
 //! A morph space: ordered bases B0..B(n-1), a morph and a distance (5.3),
 //! with weights and coordinates (eq. 5.17, 5.18) and the per-space caches.
 
+mod precompute;
+
 use std::fmt;
 use std::sync::{Arc, OnceLock};
 

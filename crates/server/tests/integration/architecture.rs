@@ -1,0 +1,219 @@
+//! The layout the README draws, checked: no import circles in either
+//! crate, `sqlx` named only under `store/`, and nothing in `jobs/` speaks
+//! HTTP.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// Module path (`store::sqlite`) to its file, for every `.rs` of the
+/// library under `src`.
+fn modules(src: &Path) -> BTreeMap<String, PathBuf> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![src.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                let rel = p.strip_prefix(src).unwrap().with_extension("");
+                let mut parts: Vec<String> = rel
+                    .components()
+                    .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                    .collect();
+                // `main.rs` is the binary, a crate of its own over the library.
+                if parts == ["main"] || parts.first().is_some_and(|p| p == "bin") {
+                    continue;
+                }
+                if matches!(parts.last().map(String::as_str), Some("mod" | "lib")) {
+                    parts.pop();
+                }
+                out.insert(parts.join("::"), p);
+            }
+        }
+    }
+    out
+}
+
+/// The source without its `#[cfg(test)] mod tests` (tests may import
+/// anything) and without comments.
+fn code(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let text = match text.find("#[cfg(test)]\nmod tests") {
+        Some(i) => &text[..i],
+        None => &text[..],
+    };
+    text.lines()
+        .map(|l| l.split("//").next().unwrap())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Module -> modules it names through `crate::` or `super::` paths,
+/// including `use crate::{a, b::c}` groups. A module naming its own parent
+/// or child is the module tree, not an import.
+fn imports(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
+    let mods = modules(src);
+    let mut graph = BTreeMap::new();
+    for (m, path) in &mods {
+        let text = code(path);
+        let here: Vec<&str> = if m.is_empty() {
+            vec![]
+        } else {
+            m.split("::").collect()
+        };
+        let mut targets = BTreeSet::new();
+        let mut resolve = |base: Vec<&str>, rest: &str| {
+            let mut full: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+            full.extend(
+                rest.split("::")
+                    .map(|s| s.trim().to_string())
+                    .filter(|s| !s.is_empty()),
+            );
+            for k in (1..=full.len()).rev() {
+                let cand = full[..k].join("::");
+                if mods.contains_key(&cand) {
+                    let related = cand == *m
+                        || m.starts_with(&format!("{cand}::"))
+                        || cand.starts_with(&format!("{m}::"));
+                    if !related && !cand.is_empty() {
+                        targets.insert(cand);
+                    }
+                    break;
+                }
+            }
+        };
+        let parent = here[..here.len().saturating_sub(1)].to_vec();
+        for (kw, base) in [("crate::", vec![]), ("super::", parent)] {
+            let mut at = 0;
+            while let Some(i) = text[at..].find(kw) {
+                let start = at + i;
+                at = start + kw.len();
+                let prev = text[..start].chars().last();
+                if prev.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
+                    continue;
+                }
+                let rest = &text[at..];
+                if let Some(group) = rest.strip_prefix('{') {
+                    let inner = &group[..group.find('}').unwrap_or(group.len())];
+                    for item in inner.split(',') {
+                        let item = item.split(" as ").next().unwrap();
+                        resolve(base.clone(), item);
+                    }
+                } else {
+                    let end = rest
+                        .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
+                        .unwrap_or(rest.len());
+                    resolve(base.clone(), &rest[..end]);
+                }
+            }
+        }
+        graph.insert(m.clone(), targets);
+    }
+    graph
+}
+
+/// Strongly connected components of more than one module (Tarjan).
+fn circles(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
+    struct Walk<'g> {
+        graph: &'g BTreeMap<String, BTreeSet<String>>,
+        index: BTreeMap<&'g str, usize>,
+        low: BTreeMap<&'g str, usize>,
+        stack: Vec<&'g str>,
+        on: BTreeSet<&'g str>,
+        out: Vec<Vec<String>>,
+    }
+    fn visit<'g>(w: &mut Walk<'g>, v: &'g str) {
+        let i = w.index.len();
+        w.index.insert(v, i);
+        w.low.insert(v, i);
+        w.stack.push(v);
+        w.on.insert(v);
+        for t in &w.graph[v] {
+            if !w.index.contains_key(t.as_str()) {
+                visit(w, t);
+                let l = w.low[t.as_str()].min(w.low[v]);
+                w.low.insert(v, l);
+            } else if w.on.contains(t.as_str()) {
+                let l = w.index[t.as_str()].min(w.low[v]);
+                w.low.insert(v, l);
+            }
+        }
+        if w.low[v] == w.index[v] {
+            let mut comp = vec![];
+            loop {
+                let x = w.stack.pop().unwrap();
+                w.on.remove(x);
+                comp.push(x.to_string());
+                if x == v {
+                    break;
+                }
+            }
+            if comp.len() > 1 {
+                comp.sort();
+                w.out.push(comp);
+            }
+        }
+    }
+    let mut w = Walk {
+        graph,
+        index: BTreeMap::new(),
+        low: BTreeMap::new(),
+        stack: vec![],
+        on: BTreeSet::new(),
+        out: vec![],
+    };
+    for v in graph.keys() {
+        if !w.index.contains_key(v.as_str()) {
+            visit(&mut w, v);
+        }
+    }
+    w.out
+}
+
+fn src(krate: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(krate)
+        .join("src")
+}
+
+#[test]
+fn neither_crate_has_an_import_circle() {
+    for krate in ["core", "server"] {
+        let graph = imports(&src(krate));
+        assert!(graph.len() > 10, "{krate}: the scan found its modules");
+        assert_eq!(circles(&graph), Vec::<Vec<String>>::new(), "{krate}");
+    }
+}
+
+#[test]
+fn the_circle_finder_finds_a_circle() {
+    let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let edge = |g: &mut BTreeMap<String, BTreeSet<String>>, a: &str, b: &str| {
+        g.entry(a.into()).or_default().insert(b.into());
+        g.entry(b.into()).or_default();
+    };
+    edge(&mut g, "a", "b");
+    edge(&mut g, "b", "c");
+    edge(&mut g, "c", "a");
+    edge(&mut g, "c", "d");
+    assert_eq!(circles(&g), vec![vec!["a", "b", "c"]]);
+    // And the scan sees real imports: the router imports the state.
+    let server = imports(&src("server"));
+    assert!(server["router"].contains("state"), "{:?}", server["router"]);
+    assert!(server["routes::jobs"].contains("jobs::view"));
+}
+
+#[test]
+fn sqlx_lives_in_the_store_and_jobs_do_not_speak_http() {
+    for (m, path) in modules(&src("server")) {
+        let text = code(&path);
+        if !m.starts_with("store") {
+            assert!(!text.contains("sqlx"), "{m} names sqlx");
+        }
+        if m.starts_with("jobs") {
+            assert!(!text.contains("axum"), "{m} names axum");
+        }
+    }
+}
