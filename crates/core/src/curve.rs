@@ -12,21 +12,12 @@
 
 use crate::error::{CoreError, Result};
 
-/// How the curve runs between keyframes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interpolation {
-    Linear,
-    CatmullRom,
-}
-
-impl Interpolation {
-    /// By its API name.
-    pub fn parse(s: &str) -> Option<Interpolation> {
-        match s {
-            "linear" => Some(Interpolation::Linear),
-            "catmull_rom" => Some(Interpolation::CatmullRom),
-            _ => None,
-        }
+crate::named_enum! {
+    /// How the curve runs between keyframes.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub enum Interpolation {
+        Linear = "linear",
+        CatmullRom = "catmull_rom",
     }
 }
 

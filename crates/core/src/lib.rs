@@ -17,6 +17,7 @@ pub mod error;
 mod kernels;
 pub mod line;
 pub mod morph;
+pub mod names;
 pub mod object;
 pub mod properties;
 pub mod quality;

@@ -4,7 +4,6 @@
 //! f64 values. Morphs and distances work on the flat values; the shape says
 //! how many there are and, for meshes, which faces connect the vertices.
 
-use std::fmt;
 use std::sync::Arc;
 
 use crate::error::{CoreError, Result};
@@ -14,45 +13,18 @@ use crate::error::{CoreError, Result};
 /// door instead of turning into infinities deep inside an analysis.
 pub const MAX_ABS_VALUE: f64 = 1e150;
 
-/// The four kinds of object.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Kind {
-    /// d numbers.
-    Vector,
-    /// width x height x channels, row-major, channels interleaved.
-    Image,
-    /// A closed 2-D polygon of N points.
-    Polygon,
-    /// V vertices in 2-D or 3-D and triangle faces.
-    Mesh,
-}
-
-impl Kind {
-    /// The stable lowercase name used in the API.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Kind::Vector => "vector",
-            Kind::Image => "image",
-            Kind::Polygon => "polygon",
-            Kind::Mesh => "mesh",
-        }
-    }
-
-    /// Parses the API name.
-    pub fn parse(s: &str) -> Option<Kind> {
-        match s {
-            "vector" => Some(Kind::Vector),
-            "image" => Some(Kind::Image),
-            "polygon" => Some(Kind::Polygon),
-            "mesh" => Some(Kind::Mesh),
-            _ => None,
-        }
-    }
-}
-
-impl fmt::Display for Kind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
+crate::named_enum! {
+    /// The four kinds of object.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+    pub enum Kind {
+        /// d numbers.
+        Vector = "vector",
+        /// width x height x channels, row-major, channels interleaved.
+        Image = "image",
+        /// A closed 2-D polygon of N points.
+        Polygon = "polygon",
+        /// V vertices in 2-D or 3-D and triangle faces.
+        Mesh = "mesh",
     }
 }
 

@@ -2,7 +2,8 @@
 //! weights summing to 1, i.e. x = G+ A^T (C - B0) with A = [B1 - B0 ...],
 //! from the Gram factor cached per space.
 
-use super::{Analysis, Method, PhaseReport, Stop};
+use super::{Analysis, Method, PhaseReport, Solver, Stop};
+use crate::control::Control;
 use crate::error::Result;
 use crate::kernels::{dot_difference, square_norm, BLOCK};
 use crate::space::{weights_from_coordinates, Space};
@@ -12,23 +13,31 @@ use crate::space::{weights_from_coordinates, Space};
 /// cancellation, so the residual is measured by a second pass instead.
 const CLOSED_FORM_RESIDUAL_MIN: f64 = 1e-4;
 
-impl Space {
+/// The solver; it has no settings.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LeastSquares;
+
+impl Solver for LeastSquares {
     /// Least-squares analysis: one pass over the bases for A^T (C - B0), a
     /// small solve with the cached G+, and the residual in closed form (or a
     /// second pass when the target lies almost in the space, see above).
-    pub fn analyze_least_squares(&self, target: &[f64]) -> Result<Analysis> {
-        self.resolve_method(Method::LeastSquares)?;
-        let factor = self.linear_factor();
-        let (b, c2) = project_differences(self.bases(), target);
+    fn method(&self) -> Method {
+        Method::LeastSquares
+    }
+
+    fn solve(&self, space: &Space, target: &[f64], _control: &Control) -> Result<Analysis> {
+        space.resolve_method(Method::LeastSquares)?;
+        let factor = space.linear_factor();
+        let (b, c2) = project_differences(space.bases(), target);
         let coordinates = factor.solve(&b);
         let weights = weights_from_coordinates(&coordinates);
         let bx: f64 = b.iter().zip(&coordinates).map(|(x, y)| x * y).sum();
         let r2 = c2 - bx;
-        let full_rank = factor.rank() == self.dimension();
+        let full_rank = factor.rank() == space.dimension();
         let distance = if full_rank && r2 >= CLOSED_FORM_RESIDUAL_MIN * c2 {
             r2.sqrt()
         } else {
-            residual_norm(self.bases(), &weights, target)
+            residual_norm(space.bases(), &weights, target)
         };
         Ok(Analysis {
             method: Method::LeastSquares,

@@ -9,66 +9,35 @@ mod projection;
 mod refine;
 
 pub use iterative::PhaseReport;
+pub use least_squares::LeastSquares;
 pub use options::{Options, Stop};
-
-use std::fmt;
+pub use projection::Projection;
 
 use crate::control::Control;
 use crate::error::{CoreError, Result};
 use crate::space::Space;
 
-/// An analysis method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// `least_squares` for linear l2 spaces, `projection` for other linear ones.
-    Auto,
-    /// The exact least-squares solution of a linear morph with l2.
-    LeastSquares,
-    /// The seed's black-box method for linear spaces: axis projections and M+ (5.5.3).
-    Projection,
-    /// Cyclic line minimisation along morph lines to the bases (eq. 5.33).
-    Cyclic,
-    /// Simulated annealing along morph lines (eq. 5.34, 5.35).
-    Annealing,
+crate::named_enum! {
+    /// An analysis method.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+    pub enum Method {
+        /// `least_squares` for linear l2 spaces, `projection` for other linear ones.
+        Auto = "auto",
+        /// The exact least-squares solution of a linear morph with l2.
+        LeastSquares = "least_squares",
+        /// The seed's black-box method for linear spaces: axis projections and M+ (5.5.3).
+        Projection = "projection",
+        /// Cyclic line minimisation along morph lines to the bases (eq. 5.33).
+        Cyclic = "cyclic",
+        /// Simulated annealing along morph lines (eq. 5.34, 5.35).
+        Annealing = "annealing",
+    }
 }
 
 impl Method {
-    /// The stable API name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Method::Auto => "auto",
-            Method::LeastSquares => "least_squares",
-            Method::Projection => "projection",
-            Method::Cyclic => "cyclic",
-            Method::Annealing => "annealing",
-        }
-    }
-
-    /// Parses the API name.
-    pub fn parse(s: &str) -> Option<Method> {
-        match s {
-            "auto" => Some(Method::Auto),
-            "least_squares" => Some(Method::LeastSquares),
-            "projection" => Some(Method::Projection),
-            "cyclic" => Some(Method::Cyclic),
-            "annealing" => Some(Method::Annealing),
-            _ => None,
-        }
-    }
-
-    /// All API names.
-    pub const NAMES: &'static [&'static str] =
-        &["auto", "least_squares", "projection", "cyclic", "annealing"];
-
     /// Whether the method is iterative (takes [`Options`]).
     pub fn is_iterative(self) -> bool {
         matches!(self, Method::Cyclic | Method::Annealing)
-    }
-}
-
-impl fmt::Display for Method {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
     }
 }
 
@@ -138,28 +107,55 @@ impl Space {
         control: &Control,
     ) -> Result<Analysis> {
         self.check_values(target).map_err(|e| e.within("object"))?;
-        match self.resolve_method(method)? {
-            Method::LeastSquares => self.analyze_least_squares(target),
-            Method::Projection => self.analyze_projection(target, control),
-            m @ (Method::Cyclic | Method::Annealing) => {
-                self.analyze_iterative(target, m, options, control)
-            }
-            Method::Auto => unreachable!("resolve_method never returns Auto"),
-        }
+        let method = self.resolve_method(method)?;
+        let solver: Box<dyn Solver + '_> = match method {
+            Method::LeastSquares => Box::new(least_squares::LeastSquares),
+            Method::Projection => Box::new(projection::Projection),
+            // `Auto` resolves to one of the others; taken as `cyclic` here,
+            // so the match needs no unreachable arm.
+            Method::Cyclic | Method::Annealing | Method::Auto => Box::new(Iterative {
+                method: if method == Method::Annealing {
+                    Method::Annealing
+                } else {
+                    Method::Cyclic
+                },
+                options,
+            }),
+        };
+        solver.solve(self, target, control)
+    }
+}
+
+/// An analysis method over a space, in the shape of argmin's solvers: the
+/// solver holds its settings, the problem (a space and a target) is handed
+/// to it, and it reports what it found with its evaluation counts.
+pub trait Solver {
+    /// The method this solver implements.
+    fn method(&self) -> Method;
+    /// The weights of the object of `space` closest to `target`.
+    fn solve(&self, space: &Space, target: &[f64], control: &Control) -> Result<Analysis>;
+}
+
+/// Cyclic search (5.33) or annealing (5.34, 5.35), then refinement: the
+/// iterative methods, with their options.
+pub struct Iterative<'o> {
+    /// `Cyclic` or `Annealing`.
+    pub method: Method,
+    pub options: &'o Options,
+}
+
+impl Solver for Iterative<'_> {
+    fn method(&self) -> Method {
+        self.method
     }
 
-    fn analyze_iterative(
-        &self,
-        target: &[f64],
-        method: Method,
-        options: &Options,
-        control: &Control,
-    ) -> Result<Analysis> {
+    fn solve(&self, space: &Space, target: &[f64], control: &Control) -> Result<Analysis> {
+        let (method, options) = (self.method, self.options);
         options.validate()?;
-        let mut run = iterative::Run::new(self, target, control, options);
+        let mut run = iterative::Run::new(space, target, control, options);
         let outcome = match method {
-            Method::Cyclic => cyclic::cyclic(&mut run),
-            _ => annealing::annealing(&mut run),
+            Method::Annealing => annealing::annealing(&mut run),
+            _ => cyclic::cyclic(&mut run),
         };
         let first = match outcome {
             Ok(v) => v,
@@ -180,9 +176,9 @@ impl Space {
             (r.weights, r.distance, r.stop)
         } else {
             // What the user gets is synthesis at the weights, measured.
-            let s = self.synthesize_chain(&weights)?;
+            let s = space.synthesize_chain(&weights)?;
             run.progress.morph_evaluations += s.morph_calls;
-            let d = self.distance().distance(&s.values, target);
+            let d = space.distance().distance(&s.values, target);
             run.progress.distance_evaluations += 1;
             (weights, d, stopped)
         };

@@ -78,33 +78,25 @@ impl Options {
     }
 }
 
-/// Why an iterative analysis stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Stop {
-    /// The last cycle improved by less than the tolerance (or the target was hit).
-    Converged,
-    /// `max_cycles` of the seed's scheme were run (refinement goes on from there).
-    MaxCycles,
-    /// `max_evaluations` was reached.
-    MaxEvaluations,
-    /// `max_seconds` passed.
-    MaxSeconds,
+crate::named_enum! {
+    /// Why an iterative analysis stopped.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub enum Stop {
+        /// The last cycle improved by less than the tolerance (or the target was hit).
+        Converged = "converged",
+        /// `max_cycles` of the seed's scheme were run (refinement goes on from there).
+        MaxCycles = "max_cycles",
+        /// `max_evaluations` was reached.
+        MaxEvaluations = "max_evaluations",
+        /// `max_seconds` passed.
+        MaxSeconds = "max_seconds",
+    }
 }
 
 impl Stop {
     /// True for a stop on a budget (evaluations or time), not on convergence.
     pub fn on_budget(self) -> bool {
         matches!(self, Stop::MaxEvaluations | Stop::MaxSeconds)
-    }
-
-    /// The stable API name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Stop::Converged => "converged",
-            Stop::MaxCycles => "max_cycles",
-            Stop::MaxEvaluations => "max_evaluations",
-            Stop::MaxSeconds => "max_seconds",
-        }
     }
 }
 

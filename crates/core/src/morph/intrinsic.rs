@@ -5,7 +5,7 @@
 
 use std::f64::consts::PI;
 
-use super::{Morph, Prepared};
+use super::{polygons_only, Morph, Prepared};
 use crate::error::{CoreError, Result};
 use crate::object::Shape;
 
@@ -64,13 +64,7 @@ impl Morph for Intrinsic {
     }
 
     fn prepare(&self, shape: &Shape, _reference: &[f64]) -> Result<Prepared> {
-        match shape {
-            Shape::Polygon { .. } => Ok(Prepared::Itself),
-            other => Err(CoreError::invalid(
-                "morph",
-                format!("`intrinsic` morphs polygons, not {}", other.kind()),
-            )),
-        }
+        polygons_only("`intrinsic`", shape)
     }
 
     fn morph_into(

@@ -94,6 +94,18 @@ pub fn prepare(
     })
 }
 
+/// [`Prepared::Itself`] for polygons; for any other shape the error that
+/// `what` morphs polygons only.
+pub(crate) fn polygons_only(what: &str, shape: &Shape) -> Result<Prepared> {
+    match shape {
+        Shape::Polygon { .. } => Ok(Prepared::Itself),
+        other => Err(crate::error::CoreError::invalid(
+            "morph",
+            format!("{what} morphs polygons, not {}", other.kind()),
+        )),
+    }
+}
+
 /// The morph for an API name, if it is one this build knows.
 pub fn by_name(name: &str) -> Option<std::sync::Arc<dyn Morph>> {
     match name {

@@ -47,10 +47,12 @@ pub async fn list(
     let status = match q.get("status") {
         None => None,
         Some(s) => Some(JobStatus::parse(s).ok_or_else(|| {
-            let names: Vec<&str> = JobStatus::ALL.iter().map(|s| s.as_str()).collect();
             ApiError::invalid(
                 "status",
-                format!("unknown status `{s}`; expected one of {}", names.join(", ")),
+                format!(
+                    "unknown status `{s}`; expected one of {}",
+                    JobStatus::NAMES.join(", ")
+                ),
             )
         })?),
     };

@@ -10,29 +10,12 @@ use serde_json::Value;
 
 use crate::problem::Problem;
 
-/// How a space's bases were aligned at registration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Align {
-    None,
-    Pca,
-}
-
-impl Align {
-    pub const NAMES: &'static [&'static str] = &["none", "pca"];
-
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Align::None => "none",
-            Align::Pca => "pca",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<Align> {
-        match s {
-            "none" => Some(Align::None),
-            "pca" => Some(Align::Pca),
-            _ => None,
-        }
+morphspace_core::named_enum! {
+    /// How a space's bases were aligned at registration.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub enum Align {
+        None = "none",
+        Pca = "pca",
     }
 }
 
@@ -76,39 +59,19 @@ pub struct StoredSpace {
     pub precomputed: Precomputed,
 }
 
-/// A job's status, in the order a job moves through them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum JobStatus {
-    Enqueued,
-    Processing,
-    Succeeded,
-    Failed,
-    Canceled,
+morphspace_core::named_enum! {
+    /// A job's status, in the order a job moves through them.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+    pub enum JobStatus {
+        Enqueued = "enqueued",
+        Processing = "processing",
+        Succeeded = "succeeded",
+        Failed = "failed",
+        Canceled = "canceled",
+    }
 }
 
 impl JobStatus {
-    pub const ALL: &'static [JobStatus] = &[
-        JobStatus::Enqueued,
-        JobStatus::Processing,
-        JobStatus::Succeeded,
-        JobStatus::Failed,
-        JobStatus::Canceled,
-    ];
-
-    pub fn as_str(self) -> &'static str {
-        match self {
-            JobStatus::Enqueued => "enqueued",
-            JobStatus::Processing => "processing",
-            JobStatus::Succeeded => "succeeded",
-            JobStatus::Failed => "failed",
-            JobStatus::Canceled => "canceled",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<JobStatus> {
-        JobStatus::ALL.iter().copied().find(|j| j.as_str() == s)
-    }
-
     /// Succeeded, failed or canceled: it will not change again.
     pub fn is_finished(self) -> bool {
         !matches!(self, JobStatus::Enqueued | JobStatus::Processing)

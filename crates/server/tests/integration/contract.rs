@@ -147,3 +147,12 @@ fn the_validator_rejects_bodies_that_break_the_spec() {
         .validate(&object, &json!({ "values": [] }), "$")
         .is_err());
 }
+
+#[tokio::test]
+async fn health_and_readiness_answer_ok() {
+    let app = spawn_app(0).await;
+    let (s, h) = app.get("/healthz", "/healthz").await;
+    assert_eq!((s, h), (reqwest::StatusCode::OK, json!({"status": "ok"})));
+    let (s, h) = app.get("/readyz", "/readyz").await;
+    assert_eq!((s, h), (reqwest::StatusCode::OK, json!({"status": "ok"})));
+}

@@ -3,7 +3,6 @@
 //! own SQLite file) through the `common` helpers.
 
 mod animate;
-mod api;
 mod architecture;
 mod common;
 mod contract;
@@ -12,9 +11,13 @@ mod hostile;
 mod jobs;
 mod limits;
 mod memory;
+mod morph;
 mod nonlinear;
+mod queue;
 mod reliability;
 mod schemathesis;
 mod soak;
+mod spaces;
 mod storage_faults;
+mod tenants;
 mod web;

@@ -174,13 +174,7 @@ impl Morph for ArapPolygon {
     }
 
     fn prepare(&self, shape: &Shape, _reference: &[f64]) -> Result<Prepared> {
-        match shape {
-            Shape::Polygon { .. } => Ok(Prepared::Itself),
-            other => Err(CoreError::invalid(
-                "morph",
-                format!("this `arap` morphs polygons, not {}", other.kind()),
-            )),
-        }
+        super::polygons_only("this `arap`", shape)
     }
 
     fn morph_into(

@@ -6,6 +6,9 @@ pub mod spec;
 use std::time::Duration;
 
 use morphspace_server::{Config, Server};
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use reqwest::{Client, Response, StatusCode};
 use serde_json::{json, Value};
 
@@ -272,4 +275,28 @@ pub fn status_bytes(key: &str) -> u64 {
         .and_then(|v| v.parse::<u64>().ok())
         .unwrap_or(0)
         * 1024
+}
+
+/// `n` random bases of `d` values from `seed`.
+pub fn random_bases(seed: u64, n: usize, d: usize) -> Vec<Vec<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| (0..d).map(|_| rng.gen_range(-1.0..1.0)).collect())
+        .collect()
+}
+
+/// Independent least squares by nalgebra's SVD of [B1 - B0, ...]: the
+/// coordinates nearest to `c` and the residual norm.
+pub fn lstsq(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
+    let d = c.len();
+    let a = DMatrix::from_fn(d, bases.len() - 1, |r, j| bases[j + 1][r] - bases[0][r]);
+    let rhs = DVector::from_iterator(d, c.iter().zip(&bases[0]).map(|(x, y)| x - y));
+    let x = a.clone().svd(true, true).solve(&rhs, 1e-12).unwrap();
+    let r = (&a * &x - &rhs).norm();
+    (x.iter().copied().collect(), r)
+}
+
+/// A vector space's registration body.
+pub fn vector_space(bases: &[Vec<f64>]) -> Value {
+    json!({ "name": "test", "kind": "vector", "bases": bases.iter().map(|b| vector(b)).collect::<Vec<_>>() })
 }
