@@ -1,18 +1,17 @@
 //! The factor of a source mesh: face frames, the adjacency walk, the
 //! cotangent Laplacian's sparse Cholesky factor, and the morph at any t.
 
-use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::sync::{Arc, Mutex};
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Llt;
-use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, MatMut, Side};
+use faer::{Mat, MatMut};
 use nalgebra::{Matrix2, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
+use super::components::{pin_components, Pinned};
 use super::polar::polar3;
-use super::stiffness::stiffness;
+use super::stiffness::laplacian_factor;
 use super::walk::{bfs_order, NONE};
 use super::{fail, mesh_parts};
 use crate::error::Result;
@@ -77,157 +76,20 @@ impl ArapFactor {
     /// components, and the Cholesky factor of the reduced Laplacian.
     pub fn new(shape: &Shape, source: &[f64]) -> Result<ArapFactor> {
         let (dim, nv, faces_all) = mesh_parts(shape)?;
-        let p = |i: usize| -> [f64; 3] {
-            let mut x = [0.0; 3];
-            x[..dim].copy_from_slice(&source[i * dim..i * dim + dim]);
-            x
-        };
-        let mut faces = Vec::with_capacity(faces_all.len());
-        let mut ws = Vec::with_capacity(faces_all.len());
-        let mut ps = Vec::with_capacity(faces_all.len() * 2 * dim);
-        let mut invs = Vec::with_capacity(faces_all.len() * dim * dim);
-        let mut gs = Vec::with_capacity(faces_all.len());
-        for f in faces_all.iter() {
-            let v = [f[0] as usize, f[1] as usize, f[2] as usize];
-            let (p0, p1, p2) = (p(v[0]), p(v[1]), p(v[2]));
-            let e1 = [p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]];
-            let e2 = [p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]];
-            let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-            let (g11, g12, g22) = (dot(&e1, &e1), dot(&e1, &e2), dot(&e2, &e2));
-            let det = g11 * g22 - g12 * g12;
-            // (NaN-free: the coordinates are finite.)
-            if det <= DEGENERATE_SIN2 * g11 * g22 {
-                continue;
-            }
-            if dim == 2 {
-                let m = Matrix2::new(e1[0], e2[0], e1[1], e2[1]);
-                let i = m
-                    .try_inverse()
-                    .ok_or_else(|| fail("degenerate source triangle"))?;
-                invs.extend_from_slice(&[i[(0, 0)], i[(0, 1)], i[(1, 0)], i[(1, 1)]]);
-            } else {
-                let (a, b) = (Vector3::from(e1), Vector3::from(e2));
-                let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
-                let i = frame
-                    .try_inverse()
-                    .ok_or_else(|| fail("degenerate source triangle"))?;
-                for r in 0..3 {
-                    for c in 0..3 {
-                        invs.push(i[(r, c)]);
-                    }
-                }
-            }
-            let w = 0.5 * det.sqrt();
-            let g = [[g22 / det, -g12 / det], [-g12 / det, g11 / det]];
-            // P = w G D^T, D = [e1 e2] (dim x 2).
-            for row in &g {
-                for k in 0..dim {
-                    ps.push(w * (row[0] * e1[k] + row[1] * e2[k]));
-                }
-            }
-            faces.push([v[0] as u32, v[1] as u32, v[2] as u32]);
-            ws.push(w);
-            gs.push(g);
-        }
-        // Components over the faces that count; their first vertex is pinned.
-        let mut parent: Vec<usize> = (0..nv).collect();
-        fn root(parent: &mut [usize], mut i: usize) -> usize {
-            while parent[i] != i {
-                parent[i] = parent[parent[i]];
-                i = parent[i];
-            }
-            i
-        }
-        let mut used = vec![false; nv];
-        for f in &faces {
-            for &v in f {
-                used[v as usize] = true;
-            }
-            let r0 = root(&mut parent, f[0] as usize);
-            for &v in &f[1..] {
-                let r = root(&mut parent, v as usize);
-                parent[r] = r0;
-            }
-        }
-        let mut comp_of_root: HashMap<usize, usize> = HashMap::new();
-        let mut components: Vec<Vec<usize>> = Vec::new();
-        let mut isolated = Vec::new();
-        let mut unknown = vec![NONE; nv];
-        let mut n_unknown = 0;
-        for v in 0..nv {
-            if !used[v] {
-                isolated.push(v);
-                continue;
-            }
-            let r = root(&mut parent, v);
-            match comp_of_root.get(&r) {
-                Some(&c) => {
-                    components[c].push(v);
-                    unknown[v] = n_unknown as u32;
-                    n_unknown += 1;
-                }
-                None => {
-                    // First vertex of a component: pinned at the origin.
-                    comp_of_root.insert(r, components.len());
-                    components.push(vec![v]);
-                }
-            }
-        }
-        // Reduced Laplacian, lower triangle, duplicates merged.
-        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(faces.len() * 6);
-        for ((f, g), &w) in faces.iter().zip(&gs).zip(&ws) {
-            let k = stiffness(g, w);
-            for a in 0..3 {
-                for b in 0..3 {
-                    let (ua, ub) = (unknown[f[a] as usize], unknown[f[b] as usize]);
-                    if ua != NONE && ub != NONE && ua >= ub {
-                        entries.push((ua as usize, ub as usize, k[a][b]));
-                    }
-                }
-            }
-        }
-        entries.sort_unstable_by_key(|&(r, c, _)| (c, r));
-        let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(entries.len() / 2);
-        for (r, c, v) in entries {
-            match triplets.last_mut() {
-                Some(t) if t.row == r && t.col == c => t.val += v,
-                _ => triplets.push(Triplet {
-                    row: r,
-                    col: c,
-                    val: v,
-                }),
-            }
-        }
-        let llt = if n_unknown == 0 {
-            None
-        } else {
-            let m =
-                SparseColMat::<usize, f64>::try_new_from_triplets(n_unknown, n_unknown, &triplets)
-                    .map_err(|e| fail(format!("could not assemble the Laplacian: {e:?}")))?;
-            Some(m.sp_cholesky(Side::Lower).map_err(|e| {
-                fail(format!(
-                    "the Laplacian is not positive definite ({e:?}); is the mesh valid?"
-                ))
-            })?)
-        };
-        let llt = match llt {
-            Some(l) => l,
-            None => {
-                // A mesh of single triangles only: a 1x1 identity keeps the type simple.
-                let m = SparseColMat::<usize, f64>::try_new_from_triplets(
-                    1,
-                    1,
-                    &[Triplet {
-                        row: 0,
-                        col: 0,
-                        val: 1.0,
-                    }],
-                )
-                .map_err(|e| fail(format!("{e:?}")))?;
-                m.sp_cholesky(Side::Lower)
-                    .map_err(|e| fail(format!("{e:?}")))?
-            }
-        };
+        let Frames {
+            faces,
+            w: ws,
+            p: ps,
+            inv: invs,
+            g: gs,
+        } = face_frames(dim, source, faces_all)?;
+        let Pinned {
+            unknown,
+            components,
+            isolated,
+            n_unknown,
+        } = pin_components(nv, &faces);
+        let llt = laplacian_factor(&faces, &gs, &ws, &unknown, n_unknown)?;
         let order = bfs_order(&faces);
         Ok(ArapFactor {
             dim,
@@ -580,4 +442,81 @@ fn sumner_normal(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
     } else {
         Vector3::zeros()
     }
+}
+
+/// Per-face data of the non-degenerate faces of a source mesh.
+struct Frames {
+    faces: Vec<[u32; 3]>,
+    /// Area weights.
+    w: Vec<f64>,
+    /// w G D^T per face, 2 x dim row-major.
+    p: Vec<f64>,
+    /// D^-1 (2-D) or the inverse of Sumner's frame (3-D), dim x dim row-major.
+    inv: Vec<f64>,
+    /// G = (D^T D)^-1 per face.
+    g: Vec<[[f64; 2]; 2]>,
+}
+
+/// The frames of every face whose edges span more than [`DEGENERATE_SIN2`];
+/// degenerate faces carry no rotation and are left out.
+fn face_frames(dim: usize, source: &[f64], faces_all: &[[u32; 3]]) -> Result<Frames> {
+    let p = |i: usize| -> [f64; 3] {
+        let mut x = [0.0; 3];
+        x[..dim].copy_from_slice(&source[i * dim..i * dim + dim]);
+        x
+    };
+    let mut faces = Vec::with_capacity(faces_all.len());
+    let mut ws = Vec::with_capacity(faces_all.len());
+    let mut ps = Vec::with_capacity(faces_all.len() * 2 * dim);
+    let mut invs = Vec::with_capacity(faces_all.len() * dim * dim);
+    let mut gs = Vec::with_capacity(faces_all.len());
+    for f in faces_all.iter() {
+        let v = [f[0] as usize, f[1] as usize, f[2] as usize];
+        let (p0, p1, p2) = (p(v[0]), p(v[1]), p(v[2]));
+        let e1 = [p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]];
+        let e2 = [p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]];
+        let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let (g11, g12, g22) = (dot(&e1, &e1), dot(&e1, &e2), dot(&e2, &e2));
+        let det = g11 * g22 - g12 * g12;
+        // (NaN-free: the coordinates are finite.)
+        if det <= DEGENERATE_SIN2 * g11 * g22 {
+            continue;
+        }
+        if dim == 2 {
+            let m = Matrix2::new(e1[0], e2[0], e1[1], e2[1]);
+            let i = m
+                .try_inverse()
+                .ok_or_else(|| fail("degenerate source triangle"))?;
+            invs.extend_from_slice(&[i[(0, 0)], i[(0, 1)], i[(1, 0)], i[(1, 1)]]);
+        } else {
+            let (a, b) = (Vector3::from(e1), Vector3::from(e2));
+            let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
+            let i = frame
+                .try_inverse()
+                .ok_or_else(|| fail("degenerate source triangle"))?;
+            for r in 0..3 {
+                for c in 0..3 {
+                    invs.push(i[(r, c)]);
+                }
+            }
+        }
+        let w = 0.5 * det.sqrt();
+        let g = [[g22 / det, -g12 / det], [-g12 / det, g11 / det]];
+        // P = w G D^T, D = [e1 e2] (dim x 2).
+        for row in &g {
+            for k in 0..dim {
+                ps.push(w * (row[0] * e1[k] + row[1] * e2[k]));
+            }
+        }
+        faces.push([v[0] as u32, v[1] as u32, v[2] as u32]);
+        ws.push(w);
+        gs.push(g);
+    }
+    Ok(Frames {
+        faces,
+        w: ws,
+        p: ps,
+        inv: invs,
+        g: gs,
+    })
 }

@@ -17,6 +17,7 @@
 //! triangular solves. One vertex per connected component is pinned and the
 //! component then translated so that its centroid moves linearly.
 
+mod components;
 mod factor;
 mod polar;
 mod stiffness;
