@@ -5,8 +5,10 @@ use morphspace_server::config::{Cli, Command, LogFormat};
 async fn main() {
     let cli = Cli::parse();
     let Command::Serve(config) = cli.command;
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info,sqlx=warn"));
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| {
+        let quiet = morphspace_server::store::sqlite::QUIET_LOGS;
+        tracing_subscriber::EnvFilter::new(format!("info,{quiet}"))
+    });
     let builder = tracing_subscriber::fmt().with_env_filter(filter);
     match config.log_format {
         LogFormat::Json => builder.json().init(),

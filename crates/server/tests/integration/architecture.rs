@@ -216,4 +216,6 @@ fn sqlx_lives_in_the_store_and_jobs_do_not_speak_http() {
             assert!(!text.contains("axum"), "{m} names axum");
         }
     }
+    let main = code(&src("server").join("main.rs"));
+    assert!(!main.contains("sqlx"), "the binary names sqlx");
 }

@@ -24,6 +24,10 @@ use super::{
 };
 use crate::problem::Problem;
 
+/// The log filter that keeps the driver's per-statement logs out of the
+/// service's default `info` level (slow-statement warnings stay).
+pub const QUIET_LOGS: &str = "sqlx=warn";
+
 /// Durability of commits (`PRAGMA synchronous`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Durability {
