@@ -67,8 +67,16 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         config::Synchronous::Full => store::sqlite::Durability::Full,
         config::Synchronous::Normal => store::sqlite::Durability::Normal,
     };
-    let store: store::SharedStore =
-        Arc::new(store::sqlite::SqliteStore::open_with(&config.database, durability, busy).await?);
+    // `postgres://` (or `postgresql://`) selects the PostgreSQL backend;
+    // anything else is SQLite, the embedded default.
+    let postgres = ["postgres://", "postgresql://"]
+        .iter()
+        .any(|p| config.database.starts_with(p));
+    let store: store::SharedStore = if postgres {
+        Arc::new(store::postgres::PgStore::open(&config.database).await?)
+    } else {
+        Arc::new(store::sqlite::SqliteStore::open_with(&config.database, durability, busy).await?)
+    };
     let listener = tokio::net::TcpListener::bind(&config.bind).await?;
     let addr = listener.local_addr()?;
     let (stop, stopped) = watch::channel(false);

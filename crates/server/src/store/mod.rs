@@ -3,7 +3,9 @@
 //! database's error codes stay inside a backend (`sqlite`). A second
 //! backend is a second implementation of the trait.
 
+mod errors;
 pub mod format;
+pub mod postgres;
 pub mod records;
 pub mod sqlite;
 

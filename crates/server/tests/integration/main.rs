@@ -13,6 +13,7 @@ mod limits;
 mod memory;
 mod morph;
 mod nonlinear;
+mod postgres;
 mod queue;
 mod reliability;
 mod schemathesis;

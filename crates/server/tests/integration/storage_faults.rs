@@ -71,9 +71,11 @@ impl Mount {
     /// The operator's fix: unmount, check, mount again.
     fn repair(&self) {
         // sqlx closes SQLite handles on their worker threads, a moment after
-        // the pool reports closed: retry while the mount is still busy. A
-        // handle that never closes is a leak, and fails the test.
-        let unmounted = (0..20).any(|_| {
+        // the pool reports closed: retry while the mount is still busy, for
+        // up to 10 s (with the whole suite sharing 2 cores in one binary, 2 s
+        // was once too short). A handle that never closes is a leak, and
+        // fails the test.
+        let unmounted = (0..100).any(|_| {
             let done = run("umount", &[], self.path());
             if !done {
                 std::thread::sleep(std::time::Duration::from_millis(100));

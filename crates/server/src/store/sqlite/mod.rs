@@ -1,7 +1,7 @@
 //! The SQLite backend through sqlx: WAL, a busy timeout, migrations at
 //! start. Split by aggregate: `spaces`, `jobs` and `idempotency` each own
-//! their SQL; this file holds the connection, the write transaction and the
-//! mapping of SQLite's result codes to [`StoreError`].
+//! their SQL; this file holds the connection and the write transaction
+//! (`store/errors.rs` maps SQLite's result codes).
 
 mod idempotency;
 mod jobs;
@@ -44,43 +44,6 @@ pub struct SqliteStore {
     pool: SqlitePool,
 }
 
-impl From<sqlx::Error> for StoreError {
-    /// Busy, locked, read-only, full, I/O or cannot-open (by SQLite's primary
-    /// result code), a pool timeout or a closed pool: unavailable, retry. A
-    /// unique violation is a conflict; anything else is internal.
-    fn from(e: sqlx::Error) -> Self {
-        const BUSY: i32 = 5;
-        const LOCKED: i32 = 6;
-        const READONLY: i32 = 8;
-        const IOERR: i32 = 10;
-        const FULL: i32 = 13;
-        const CANTOPEN: i32 = 14;
-        let unavailable = |cause: String| StoreError::Unavailable {
-            retry_after: 1,
-            cause,
-        };
-        match &e {
-            sqlx::Error::PoolTimedOut | sqlx::Error::PoolClosed | sqlx::Error::Io(_) => {
-                unavailable(e.to_string())
-            }
-            sqlx::Error::Database(d) => {
-                let primary = d
-                    .code()
-                    .and_then(|c| c.parse::<i32>().ok())
-                    .map(|c| c & 0xff);
-                match primary {
-                    Some(BUSY | LOCKED | READONLY | IOERR | FULL | CANTOPEN) => {
-                        unavailable(e.to_string())
-                    }
-                    _ if d.is_unique_violation() => StoreError::Conflict(d.message().to_string()),
-                    _ => StoreError::Internal(e.to_string()),
-                }
-            }
-            _ => StoreError::Internal(e.to_string()),
-        }
-    }
-}
-
 /// Marks a write as no longer wanted when its caller's future is dropped.
 struct Abandon(Arc<AtomicBool>);
 
@@ -119,7 +82,7 @@ impl SqliteStore {
             .acquire_timeout(Duration::from_secs(15))
             .connect_with(opts)
             .await?;
-        sqlx::migrate!("../../migrations")
+        sqlx::migrate!("../../migrations/sqlite")
             .run(&pool)
             .await
             .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?;

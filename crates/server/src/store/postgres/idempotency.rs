@@ -1,0 +1,92 @@
+//! The idempotency aggregate on PostgreSQL: keys, their request fingerprints and the
+//! responses kept for replay.
+
+use sqlx::PgPool;
+
+use crate::clock::{now, unix_now};
+use crate::store::{KeptResponse, StoreResult, StoredResponse};
+
+pub(super) async fn claim(
+    pool: &PgPool,
+    key: &str,
+    fingerprint: &str,
+    stale_before: f64,
+) -> StoreResult<bool> {
+    let n = sqlx::query(
+        "INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix)
+         VALUES ($1, $2, 'in_progress', $3, $4)
+         ON CONFLICT (key) DO UPDATE SET fingerprint = excluded.fingerprint,
+             created_at = excluded.created_at, created_unix = excluded.created_unix
+         WHERE idempotency.state = 'in_progress' AND idempotency.created_unix < $5",
+    )
+    .bind(key)
+    .bind(fingerprint)
+    .bind(now())
+    .bind(unix_now())
+    .bind(stale_before)
+    .execute(pool)
+    .await?
+    .rows_affected();
+    Ok(n == 1)
+}
+
+#[derive(sqlx::FromRow)]
+struct Row {
+    fingerprint: String,
+    state: String,
+    status: Option<i64>,
+    location: Option<String>,
+    content_type: Option<String>,
+    body: Option<Vec<u8>>,
+}
+
+pub(super) async fn kept(pool: &PgPool, key: &str) -> StoreResult<Option<KeptResponse>> {
+    let row: Option<Row> = sqlx::query_as(
+        "SELECT fingerprint, state, status, location, content_type, body FROM idempotency WHERE key = $1",
+    )
+    .bind(key)
+    .fetch_optional(pool)
+    .await?;
+    Ok(row.map(|r| KeptResponse {
+        response: (r.state == "done").then(|| StoredResponse {
+            status: r.status.and_then(|s| u16::try_from(s).ok()).unwrap_or(200),
+            location: r.location,
+            content_type: r.content_type,
+            body: r.body.unwrap_or_default(),
+        }),
+        fingerprint: r.fingerprint,
+    }))
+}
+
+pub(super) async fn done(pool: &PgPool, key: &str, r: StoredResponse) -> StoreResult<()> {
+    sqlx::query(
+        "UPDATE idempotency SET state = 'done', status = $1, location = $2, content_type = $3, body = $4 WHERE key = $5",
+    )
+    .bind(i64::from(r.status))
+    .bind(r.location)
+    .bind(r.content_type)
+    .bind(r.body)
+    .bind(key)
+    .persistent(false)
+    .execute(pool)
+    .await?;
+    Ok(())
+}
+
+pub(super) async fn release(pool: &PgPool, key: &str) -> StoreResult<()> {
+    sqlx::query("DELETE FROM idempotency WHERE key = $1 AND state = 'in_progress'")
+        .bind(key)
+        .execute(pool)
+        .await?;
+    Ok(())
+}
+
+pub(super) async fn expire(pool: &PgPool, before: f64) -> StoreResult<u64> {
+    Ok(
+        sqlx::query("DELETE FROM idempotency WHERE created_unix < $1")
+            .bind(before)
+            .execute(pool)
+            .await?
+            .rows_affected(),
+    )
+}

@@ -1,0 +1,387 @@
+//! The jobs aggregate on PostgreSQL: the queue, leases fenced by attempt,
+//! progress and outcomes.
+
+use morphspace_core::Method;
+use serde_json::Value;
+use sqlx::{PgPool, Postgres, QueryBuilder};
+
+use crate::clock::{now, unix_now};
+use crate::problem::{ErrorCode, Problem};
+use crate::store::format::{from_blob, options_from_doc, options_to_doc, to_blob};
+use crate::store::{
+    ClaimedJob, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome, StoreError, StoreResult,
+};
+
+const COLUMNS: &str = "seq, id, space_id, status, method, progress, result, error, attempts, enqueued_at, started_at, finished_at, tenant";
+
+#[derive(sqlx::FromRow)]
+struct Row {
+    seq: i64,
+    id: String,
+    space_id: String,
+    status: String,
+    method: String,
+    progress: Option<String>,
+    result: Option<String>,
+    error: Option<String>,
+    attempts: i64,
+    enqueued_at: String,
+    started_at: Option<String>,
+    finished_at: Option<String>,
+    tenant: String,
+}
+
+fn corrupt(id: &str, what: &str) -> StoreError {
+    StoreError::Corrupt(format!("job {id}: a bad {what}"))
+}
+
+fn document<T: serde::de::DeserializeOwned>(
+    id: &str,
+    what: &str,
+    s: Option<String>,
+) -> StoreResult<Option<T>> {
+    s.map(|s| serde_json::from_str(&s).map_err(|_| corrupt(id, what)))
+        .transpose()
+}
+
+fn method(id: &str, name: &str) -> StoreResult<Method> {
+    Method::parse(name)
+        .filter(|m| *m != Method::Auto)
+        .ok_or_else(|| corrupt(id, "method"))
+}
+
+impl TryFrom<Row> for JobRecord {
+    type Error = StoreError;
+
+    fn try_from(r: Row) -> StoreResult<JobRecord> {
+        Ok(JobRecord {
+            status: JobStatus::parse(&r.status).ok_or_else(|| corrupt(&r.id, "status"))?,
+            method: method(&r.id, &r.method)?,
+            progress: document(&r.id, "progress", r.progress)?,
+            result: document(&r.id, "result", r.result)?,
+            error: document(&r.id, "error", r.error)?,
+            seq: r.seq,
+            space_id: r.space_id,
+            tenant: r.tenant,
+            attempts: r.attempts,
+            enqueued_at: r.enqueued_at,
+            started_at: r.started_at,
+            finished_at: r.finished_at,
+            id: r.id,
+        })
+    }
+}
+
+fn records(rows: Vec<Row>) -> StoreResult<Vec<JobRecord>> {
+    rows.into_iter().map(JobRecord::try_from).collect()
+}
+
+fn problem_doc(p: &Problem) -> String {
+    serde_json::to_string(p).expect("a problem serialises")
+}
+
+pub(super) async fn insert(pool: &PgPool, job: NewJob) -> StoreResult<JobRecord> {
+    let row: Row = sqlx::query_as(&format!(
+        "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant)
+         VALUES ($1, $2, 'enqueued', $3, $4, $5, $6, $7) RETURNING {COLUMNS}"
+    ))
+    .bind(&job.id)
+    .bind(&job.space_id)
+    .bind(job.spec.method.as_str())
+    .bind(options_to_doc(&job.spec.options))
+    .bind(to_blob(&job.target))
+    .bind(now())
+    .bind(&job.tenant)
+    .persistent(false)
+    .fetch_one(pool)
+    .await?;
+    row.try_into()
+}
+
+pub(super) async fn get(pool: &PgPool, id: &str, tenant: &str) -> StoreResult<Option<JobRecord>> {
+    let row: Option<Row> = sqlx::query_as(&format!(
+        "SELECT {COLUMNS} FROM jobs WHERE id = $1 AND tenant = $2"
+    ))
+    .bind(id)
+    .bind(tenant)
+    .fetch_optional(pool)
+    .await?;
+    row.map(JobRecord::try_from).transpose()
+}
+
+pub(super) async fn page(
+    pool: &PgPool,
+    filter: &JobFilter,
+    from: i64,
+    limit: i64,
+) -> StoreResult<(Vec<JobRecord>, i64)> {
+    fn filtered<'a>(q: &mut QueryBuilder<'a, Postgres>, f: &'a JobFilter) {
+        q.push(" AND tenant = ").push_bind(&f.tenant);
+        if let Some(s) = f.status {
+            q.push(" AND status = ").push_bind(s.as_str());
+        }
+        if let Some(s) = &f.space_id {
+            q.push(" AND space_id = ").push_bind(s);
+        }
+    }
+    let mut q = QueryBuilder::new(format!("SELECT {COLUMNS} FROM jobs WHERE seq >= "));
+    q.push_bind(from);
+    filtered(&mut q, filter);
+    q.push(" ORDER BY seq LIMIT ").push_bind(limit);
+    let rows: Vec<Row> = q.build_query_as().fetch_all(pool).await?;
+    let mut c = QueryBuilder::new("SELECT COUNT(*) FROM jobs WHERE 1 = 1");
+    filtered(&mut c, filter);
+    let total: i64 = c.build_query_scalar().fetch_one(pool).await?;
+    Ok((records(rows)?, total))
+}
+
+pub(super) async fn unfinished(pool: &PgPool, tenant: &str) -> StoreResult<i64> {
+    Ok(sqlx::query_scalar(
+        "SELECT COUNT(*) FROM jobs WHERE tenant = $1 AND status IN ('enqueued', 'processing')",
+    )
+    .bind(tenant)
+    .fetch_one(pool)
+    .await?)
+}
+
+pub(super) async fn counts(pool: &PgPool) -> StoreResult<Vec<(JobStatus, i64)>> {
+    let rows: Vec<(String, i64)> =
+        sqlx::query_as("SELECT status, COUNT(*) FROM jobs GROUP BY status")
+            .fetch_all(pool)
+            .await?;
+    rows.into_iter()
+        .map(|(s, n)| {
+            JobStatus::parse(&s)
+                .map(|s| (s, n))
+                .ok_or_else(|| StoreError::Corrupt(format!("a job status `{s}`")))
+        })
+        .collect()
+}
+
+#[derive(sqlx::FromRow)]
+struct Claimed {
+    id: String,
+    space_id: String,
+    method: String,
+    options: String,
+    target: Vec<u8>,
+    attempts: i64,
+    tenant: String,
+}
+
+/// Claims skip rows another replica holds locked (`FOR UPDATE SKIP
+/// LOCKED`), so replicas never wait on one another's claims. They are fair
+/// across tenants as in the SQLite backend: the job taken is the oldest of the
+/// tenant with the fewest jobs running now, so one tenant's queue of long
+/// jobs delays another's next job by at most one job's length, not by the
+/// whole queue. Within a tenant the order stays first in, first out.
+///
+/// A claimed job whose method, options or target do not read is a corrupt
+/// row: it is failed with an internal error at once (running it with
+/// defaults would answer a question nobody asked), and the claim looks on.
+pub(super) async fn claim(
+    pool: &PgPool,
+    owner: &str,
+    lease: f64,
+) -> StoreResult<Option<ClaimedJob>> {
+    loop {
+        let t = unix_now();
+        let c: Option<Claimed> = sqlx::query_as(
+            "WITH running AS (
+                 SELECT tenant, COUNT(*) AS n FROM jobs
+                 WHERE status = 'processing' AND lease_expires >= $1 GROUP BY tenant),
+             next AS (
+                 SELECT j.seq FROM jobs j LEFT JOIN running r ON r.tenant = j.tenant
+                 WHERE (j.status = 'enqueued' AND (j.not_before IS NULL OR j.not_before <= $1))
+                    OR (j.status = 'processing' AND (j.lease_expires IS NULL OR j.lease_expires < $1))
+                 ORDER BY COALESCE(r.n, 0), j.seq
+                 LIMIT 1
+                 FOR UPDATE OF j SKIP LOCKED)
+             UPDATE jobs SET status = 'processing', started_at = $2, attempts = attempts + 1,
+                 lease_owner = $3, lease_expires = $4
+             WHERE seq = (SELECT seq FROM next)
+             RETURNING id, space_id, method, options, target, attempts, tenant",
+        )
+        .bind(t)
+        .bind(now())
+        .bind(owner)
+        .bind(t + lease)
+        .fetch_optional(pool)
+        .await?;
+        let Some(c) = c else { return Ok(None) };
+        let spec = method(&c.id, &c.method).and_then(|method| {
+            Ok(JobSpec {
+                method,
+                options: options_from_doc(&c.options)?,
+            })
+        });
+        match spec.and_then(|spec| Ok((spec, from_blob(&c.target)?))) {
+            Ok((spec, target)) => {
+                return Ok(Some(ClaimedJob {
+                    id: c.id,
+                    space_id: c.space_id,
+                    tenant: c.tenant,
+                    spec,
+                    target,
+                    attempt: c.attempts,
+                }))
+            }
+            Err(e) => {
+                tracing::error!(job = %c.id, error = %e, "a stored job does not read; failing it");
+                let error = Problem::new(
+                    ErrorCode::Internal,
+                    "the stored job does not read back; submit it again",
+                    None,
+                );
+                let outcome = Outcome::Failed {
+                    progress: None,
+                    error,
+                };
+                finish(pool, &c.id, c.attempts, outcome).await?;
+            }
+        }
+    }
+}
+
+pub(super) async fn heartbeat(
+    pool: &PgPool,
+    id: &str,
+    attempt: i64,
+    lease: f64,
+) -> StoreResult<bool> {
+    let n = sqlx::query(
+        "UPDATE jobs SET lease_expires = $1 WHERE id = $2 AND attempts = $3 AND status = 'processing'",
+    )
+    .bind(unix_now() + lease)
+    .bind(id)
+    .bind(attempt)
+    .execute(pool)
+    .await?
+    .rows_affected();
+    Ok(n == 1)
+}
+
+pub(super) async fn set_progress(
+    pool: &PgPool,
+    id: &str,
+    attempt: i64,
+    progress: &Value,
+) -> StoreResult<()> {
+    sqlx::query(
+        "UPDATE jobs SET progress = $1 WHERE id = $2 AND attempts = $3 AND status = 'processing'",
+    )
+    .bind(progress.to_string())
+    .bind(id)
+    .bind(attempt)
+    .execute(pool)
+    .await?;
+    Ok(())
+}
+
+pub(super) async fn retry(
+    pool: &PgPool,
+    id: &str,
+    attempt: i64,
+    backoff: f64,
+    error: &Problem,
+) -> StoreResult<bool> {
+    let n = sqlx::query(
+        "UPDATE jobs SET status = 'enqueued', not_before = $1, error = $2, lease_owner = NULL, lease_expires = NULL
+         WHERE id = $3 AND attempts = $4 AND status = 'processing'",
+    )
+    .bind(unix_now() + backoff)
+    .bind(problem_doc(error))
+    .bind(id)
+    .bind(attempt)
+    .execute(pool)
+    .await?
+    .rows_affected();
+    Ok(n == 1)
+}
+
+pub(super) async fn release(pool: &PgPool, owner: &str) -> StoreResult<u64> {
+    Ok(sqlx::query(
+        "UPDATE jobs SET status = 'enqueued', lease_owner = NULL, lease_expires = NULL
+         WHERE status = 'processing' AND lease_owner = $1",
+    )
+    .bind(owner)
+    .execute(pool)
+    .await?
+    .rows_affected())
+}
+
+pub(super) async fn set_canceled_progress(
+    pool: &PgPool,
+    id: &str,
+    progress: &Value,
+) -> StoreResult<()> {
+    sqlx::query("UPDATE jobs SET progress = $1 WHERE id = $2 AND status = 'canceled'")
+        .bind(progress.to_string())
+        .bind(id)
+        .execute(pool)
+        .await?;
+    Ok(())
+}
+
+/// Only the job's current attempt, still `processing`, can end it: a job
+/// canceled meanwhile keeps its state and a stale attempt (whose lease
+/// expired and was reclaimed) is refused.
+pub(super) async fn finish(
+    pool: &PgPool,
+    id: &str,
+    attempt: i64,
+    outcome: Outcome,
+) -> StoreResult<bool> {
+    let (status, progress, result, error) = match outcome {
+        Outcome::Succeeded { progress, result } => (
+            JobStatus::Succeeded,
+            Some(progress.to_string()),
+            Some(result.to_string()),
+            None,
+        ),
+        Outcome::Failed { progress, error } => (
+            JobStatus::Failed,
+            progress.map(|p| p.to_string()),
+            None,
+            Some(problem_doc(&error)),
+        ),
+    };
+    let n = sqlx::query(
+        "UPDATE jobs SET status = $1, progress = COALESCE($2, progress), result = $3, error = $4, finished_at = $5,
+             lease_owner = NULL, lease_expires = NULL, target = ''::bytea
+         WHERE id = $6 AND attempts = $7 AND status = 'processing'",
+    )
+    .bind(status.as_str())
+    .bind(progress)
+    .bind(result)
+    .bind(error)
+    .bind(now())
+    .bind(id)
+    .bind(attempt)
+    .execute(pool)
+    .await?
+    .rows_affected();
+    Ok(n == 1)
+}
+
+pub(super) async fn cancel(
+    pool: &PgPool,
+    id: &str,
+    tenant: &str,
+) -> StoreResult<Option<(JobRecord, bool)>> {
+    let error = Problem::new(ErrorCode::Canceled, "the job was canceled on request", None);
+    let changed: Option<Row> = sqlx::query_as(&format!(
+        "UPDATE jobs SET status = 'canceled', finished_at = $1, target = ''::bytea, error = $2
+         WHERE id = $3 AND tenant = $4 AND status IN ('enqueued', 'processing') RETURNING {COLUMNS}"
+    ))
+    .bind(now())
+    .bind(problem_doc(&error))
+    .bind(id)
+    .bind(tenant)
+    .fetch_optional(pool)
+    .await?;
+    match changed {
+        Some(row) => Ok(Some((row.try_into()?, true))),
+        None => Ok(get(pool, id, tenant).await?.map(|r| (r, false))),
+    }
+}

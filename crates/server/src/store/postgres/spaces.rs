@@ -1,0 +1,259 @@
+//! The spaces aggregate on PostgreSQL: a space's row, its bases, and deleting it with its
+//! unfinished jobs.
+
+use std::sync::Arc;
+
+use morphspace_core::{Kind, Space};
+use sqlx::PgPool;
+
+use super::PgStore;
+use crate::clock::now;
+use crate::problem::{ErrorCode, Problem};
+use crate::store::format::{
+    alignment_from_doc, alignment_to_doc, blob_view, from_blob, quality_from_doc, quality_to_doc,
+    shape_from_doc, shape_to_doc, to_blob,
+};
+use crate::store::{Align, Precomputed, SpaceRecord, StoreError, StoreResult, StoredSpace};
+
+/// The columns of a listed space: no blobs, no shape.
+const COLUMNS: &str = "seq, id, name, kind, morph, distance, base_count, object_size, quality, align, alignment, tenant, created_at";
+
+#[derive(sqlx::FromRow)]
+struct Row {
+    seq: i64,
+    id: String,
+    name: Option<String>,
+    kind: String,
+    morph: String,
+    distance: String,
+    base_count: i64,
+    object_size: i64,
+    quality: String,
+    align: String,
+    alignment: Option<String>,
+    tenant: String,
+    created_at: String,
+}
+
+impl TryFrom<Row> for SpaceRecord {
+    type Error = StoreError;
+
+    fn try_from(r: Row) -> StoreResult<SpaceRecord> {
+        let bad = |what: &str| StoreError::Corrupt(format!("space {}: a bad {what}", r.id));
+        Ok(SpaceRecord {
+            kind: Kind::parse(&r.kind).ok_or_else(|| bad("kind"))?,
+            morph: morphspace_core::morph::by_name(&r.morph).ok_or_else(|| bad("morph"))?,
+            distance: morphspace_core::distance::by_name(&r.distance)
+                .ok_or_else(|| bad("distance"))?,
+            base_count: usize::try_from(r.base_count).map_err(|_| bad("base count"))?,
+            object_size: usize::try_from(r.object_size).map_err(|_| bad("object size"))?,
+            quality: quality_from_doc(&r.quality)?,
+            align: Align::parse(&r.align).ok_or_else(|| bad("alignment mode"))?,
+            alignment: r.alignment.as_deref().map(alignment_from_doc).transpose()?,
+            seq: r.seq,
+            name: r.name,
+            tenant: r.tenant,
+            created_at: r.created_at,
+            id: r.id,
+        })
+    }
+}
+
+/// Stores a space and its bases in one transaction.
+///
+/// Statements that bind large blobs are not kept in the connection's
+/// statement cache (`persistent(false)`): sqlx clears a cached statement's
+/// bindings only before its next use, so every pooled connection kept its
+/// last base (hundreds of MB) alive for good.
+pub(super) async fn insert(
+    store: &PgStore,
+    r: SpaceRecord,
+    pre: Precomputed,
+    space: Arc<Space>,
+) -> StoreResult<()> {
+    store
+        .write_transaction(move |tx| {
+            Box::pin(async move {
+                sqlx::query(
+                    "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, tenant, created_at)
+                     VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16)",
+                )
+                .bind(&r.id)
+                .bind(&r.name)
+                .bind(r.kind.as_str())
+                .bind(r.morph.name())
+                .bind(r.distance.name())
+                .bind(r.base_count as i64)
+                .bind(r.object_size as i64)
+                .bind(shape_to_doc(space.shape()))
+                .bind(quality_to_doc(&r.quality))
+                .bind(pre.gram.as_deref().map(to_blob))
+                .bind(pre.projection.as_ref().map(|(p, _)| to_blob(p)))
+                .bind(pre.projection.as_ref().map(|(_, e)| *e as i64))
+                .bind(r.align.as_str())
+                .bind(r.alignment.as_deref().map(alignment_to_doc))
+                .bind(&r.tenant)
+                .bind(&r.created_at)
+                .persistent(false)
+                .execute(&mut *tx)
+                .await?;
+                for (i, b) in space.bases().iter().enumerate() {
+                    sqlx::query("INSERT INTO bases (space_id, idx, data) VALUES ($1, $2, $3)")
+                        .bind(&r.id)
+                        .bind(i as i64)
+                        .bind(blob_view(b).as_ref())
+                        .persistent(false)
+                        .execute(&mut *tx)
+                        .await?;
+                }
+                Ok(())
+            })
+        })
+        .await
+}
+
+pub(super) async fn get(pool: &PgPool, id: &str, tenant: &str) -> StoreResult<Option<SpaceRecord>> {
+    let row: Option<Row> = sqlx::query_as(&format!(
+        "SELECT {COLUMNS} FROM spaces WHERE id = $1 AND tenant = $2"
+    ))
+    .bind(id)
+    .bind(tenant)
+    .fetch_optional(pool)
+    .await?;
+    row.map(SpaceRecord::try_from).transpose()
+}
+
+#[derive(sqlx::FromRow)]
+struct Heavy {
+    shape: String,
+    gram: Option<Vec<u8>>,
+    projection: Option<Vec<u8>>,
+    projection_evaluations: Option<i64>,
+}
+
+pub(super) async fn load(
+    pool: &PgPool,
+    id: &str,
+    tenant: &str,
+) -> StoreResult<Option<StoredSpace>> {
+    let Some(record) = get(pool, id, tenant).await? else {
+        return Ok(None);
+    };
+    let heavy: Heavy = sqlx::query_as(
+        "SELECT shape, gram, projection, projection_evaluations FROM spaces WHERE id = $1",
+    )
+    .bind(id)
+    .fetch_optional(pool)
+    .await?
+    .ok_or(StoreError::NotFound)?;
+    let blobs: Vec<(Vec<u8>,)> =
+        sqlx::query_as("SELECT data FROM bases WHERE space_id = $1 ORDER BY idx")
+            .bind(id)
+            .fetch_all(pool)
+            .await?;
+    let bases = blobs
+        .into_iter()
+        .map(|(b,)| from_blob(&b))
+        .collect::<StoreResult<Vec<_>>>()?;
+    let projection = match heavy.projection {
+        Some(p) => Some((
+            from_blob(&p)?,
+            heavy.projection_evaluations.unwrap_or(0).max(0) as u64,
+        )),
+        None => None,
+    };
+    Ok(Some(StoredSpace {
+        shape: shape_from_doc(record.kind, &heavy.shape)?,
+        record,
+        bases,
+        precomputed: Precomputed {
+            gram: heavy.gram.as_deref().map(from_blob).transpose()?,
+            projection,
+        },
+    }))
+}
+
+pub(super) async fn page(
+    pool: &PgPool,
+    tenant: &str,
+    from: i64,
+    limit: i64,
+) -> StoreResult<(Vec<SpaceRecord>, i64)> {
+    let rows: Vec<Row> = sqlx::query_as(&format!(
+        "SELECT {COLUMNS} FROM spaces WHERE tenant = $1 AND seq >= $2 ORDER BY seq LIMIT $3"
+    ))
+    .bind(tenant)
+    .bind(from)
+    .bind(limit)
+    .fetch_all(pool)
+    .await?;
+    let records = rows
+        .into_iter()
+        .map(SpaceRecord::try_from)
+        .collect::<StoreResult<Vec<_>>>()?;
+    Ok((records, count(pool, tenant).await?))
+}
+
+pub(super) async fn count(pool: &PgPool, tenant: &str) -> StoreResult<i64> {
+    Ok(
+        sqlx::query_scalar("SELECT COUNT(*) FROM spaces WHERE tenant = $1")
+            .bind(tenant)
+            .fetch_one(pool)
+            .await?,
+    )
+}
+
+pub(super) async fn set_projection(
+    pool: &PgPool,
+    id: &str,
+    entries: Vec<f64>,
+    evaluations: u64,
+) -> StoreResult<()> {
+    sqlx::query("UPDATE spaces SET projection = $1, projection_evaluations = $2 WHERE id = $3")
+        .persistent(false)
+        .bind(blob_view(&entries).as_ref())
+        .bind(evaluations as i64)
+        .bind(id)
+        .execute(pool)
+        .await?;
+    Ok(())
+}
+
+pub(super) async fn delete(
+    store: &PgStore,
+    id: &str,
+    tenant: &str,
+) -> StoreResult<Option<Vec<String>>> {
+    let (id, tenant) = (id.to_string(), tenant.to_string());
+    let error = serde_json::to_string(&Problem::new(
+        ErrorCode::SpaceDeleted,
+        "the space was deleted",
+        None,
+    ))
+    .expect("a problem serialises");
+    store
+        .write_transaction(move |tx| {
+            Box::pin(async move {
+                let gone = sqlx::query("DELETE FROM spaces WHERE id = $1 AND tenant = $2")
+                    .bind(&id)
+                    .bind(&tenant)
+                    .execute(&mut *tx)
+                    .await?
+                    .rows_affected();
+                if gone == 0 {
+                    return Ok(None);
+                }
+                let canceled: Vec<(String,)> = sqlx::query_as(
+                    "UPDATE jobs SET status = 'canceled', finished_at = $1, target = ''::bytea, error = $2
+                     WHERE space_id = $3 AND status IN ('enqueued', 'processing') RETURNING id",
+                )
+                .bind(now())
+                .bind(&error)
+                .bind(&id)
+                .fetch_all(&mut *tx)
+                .await?;
+                Ok(Some(canceled.into_iter().map(|(i,)| i).collect()))
+            })
+        })
+        .await
+}
