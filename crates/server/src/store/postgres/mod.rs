@@ -5,10 +5,6 @@
 //! safe) and the write transaction. Commits are durable as the server is
 //! configured (`synchronous_commit` on by default).
 
-mod idempotency;
-mod jobs;
-mod spaces;
-
 use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -25,6 +21,41 @@ use super::{
     SpaceRecord, Store, StoreError, StoreResult, StoredResponse, StoredSpace,
 };
 use crate::problem::Problem;
+
+// The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
+// which both SQLite and PostgreSQL take) and compiled for each backend with
+// that backend's `Db`, `Backend`, `EMPTY_BLOB` and `CLAIM`.
+#[path = "../sql/idempotency.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod idempotency;
+#[path = "../sql/jobs.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod jobs;
+#[path = "../sql/spaces.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod spaces;
+
+type Db = sqlx::Postgres;
+type Backend = PgStore;
+/// An empty bytea literal.
+const EMPTY_BLOB: &str = "''::bytea";
+/// Takes the next job as the SQLite backend does, skipping rows another
+/// replica holds locked (`FOR UPDATE SKIP LOCKED`), so replicas never wait
+/// on one another's claims and never take the same job.
+const CLAIM: &str = "WITH running AS (
+         SELECT tenant, COUNT(*) AS n FROM jobs
+         WHERE status = 'processing' AND lease_expires >= $1 GROUP BY tenant),
+     next AS (
+         SELECT j.seq FROM jobs j LEFT JOIN running r ON r.tenant = j.tenant
+         WHERE (j.status = 'enqueued' AND (j.not_before IS NULL OR j.not_before <= $1))
+            OR (j.status = 'processing' AND (j.lease_expires IS NULL OR j.lease_expires < $1))
+         ORDER BY COALESCE(r.n, 0), j.seq
+         LIMIT 1
+         FOR UPDATE OF j SKIP LOCKED)
+     UPDATE jobs SET status = 'processing', started_at = $2, attempts = attempts + 1,
+         lease_owner = $3, lease_expires = $4
+     WHERE seq = (SELECT seq FROM next)
+     RETURNING id, space_id, method, options, target, attempts, tenant";
 
 /// The PostgreSQL store.
 #[derive(Debug, Clone)]

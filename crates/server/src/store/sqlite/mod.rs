@@ -1,11 +1,7 @@
 //! The SQLite backend through sqlx: WAL, a busy timeout, migrations at
 //! start. Split by aggregate: `spaces`, `jobs` and `idempotency` each own
-//! their SQL; this file holds the connection and the write transaction
+//! their SQL (`store/sql/`); this file holds the connection and the write transaction
 //! (`store/errors.rs` maps SQLite's result codes).
-
-mod idempotency;
-mod jobs;
-mod spaces;
 
 use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -23,6 +19,40 @@ use super::{
     SpaceRecord, Store, StoreError, StoreResult, StoredResponse, StoredSpace,
 };
 use crate::problem::Problem;
+
+// The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
+// which both SQLite and PostgreSQL take) and compiled for each backend with
+// that backend's `Db`, `Backend`, `EMPTY_BLOB` and `CLAIM`.
+#[path = "../sql/idempotency.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod idempotency;
+#[path = "../sql/jobs.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod jobs;
+#[path = "../sql/spaces.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod spaces;
+
+type Db = sqlx::Sqlite;
+type Backend = SqliteStore;
+/// An empty blob literal.
+const EMPTY_BLOB: &str = "X''";
+/// Takes the next job: the oldest of the tenant with the fewest jobs
+/// running (an expired lease counts as free), leased to `$3` until `$4`.
+/// SQLite serialises writers, so the one UPDATE is the claim.
+const CLAIM: &str = "WITH running AS (
+         SELECT tenant, COUNT(*) AS n FROM jobs
+         WHERE status = 'processing' AND lease_expires >= $1 GROUP BY tenant),
+     next AS (
+         SELECT tenant, MIN(seq) AS seq FROM jobs
+         WHERE (status = 'enqueued' AND (not_before IS NULL OR not_before <= $1))
+            OR (status = 'processing' AND (lease_expires IS NULL OR lease_expires < $1))
+         GROUP BY tenant)
+     UPDATE jobs SET status = 'processing', started_at = $2, attempts = attempts + 1,
+         lease_owner = $3, lease_expires = $4
+     WHERE seq = (SELECT next.seq FROM next LEFT JOIN running ON running.tenant = next.tenant
+          ORDER BY COALESCE(running.n, 0), next.seq LIMIT 1)
+     RETURNING id, space_id, method, options, target, attempts, tenant";
 
 /// The log filter that keeps the driver's per-statement logs out of the
 /// service's default `info` level (slow-statement warnings stay).

@@ -1,23 +1,25 @@
 //! The idempotency aggregate: keys, their request fingerprints and the
 //! responses kept for replay.
 
-use sqlx::SqlitePool;
-
+use super::Db;
 use crate::clock::{now, unix_now};
 use crate::store::{KeptResponse, StoreResult, StoredResponse};
 
+/// The backend's pool (this file is compiled once per backend).
+type Pool = sqlx::Pool<Db>;
+
 pub(super) async fn claim(
-    pool: &SqlitePool,
+    pool: &Pool,
     key: &str,
     fingerprint: &str,
     stale_before: f64,
 ) -> StoreResult<bool> {
     let n = sqlx::query(
         "INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix)
-         VALUES (?1, ?2, 'in_progress', ?3, ?4)
+         VALUES ($1, $2, 'in_progress', $3, $4)
          ON CONFLICT (key) DO UPDATE SET fingerprint = excluded.fingerprint,
              created_at = excluded.created_at, created_unix = excluded.created_unix
-         WHERE idempotency.state = 'in_progress' AND idempotency.created_unix < ?5",
+         WHERE idempotency.state = 'in_progress' AND idempotency.created_unix < $5",
     )
     .bind(key)
     .bind(fingerprint)
@@ -40,9 +42,9 @@ struct Row {
     body: Option<Vec<u8>>,
 }
 
-pub(super) async fn kept(pool: &SqlitePool, key: &str) -> StoreResult<Option<KeptResponse>> {
+pub(super) async fn kept(pool: &Pool, key: &str) -> StoreResult<Option<KeptResponse>> {
     let row: Option<Row> = sqlx::query_as(
-        "SELECT fingerprint, state, status, location, content_type, body FROM idempotency WHERE key = ?",
+        "SELECT fingerprint, state, status, location, content_type, body FROM idempotency WHERE key = $1",
     )
     .bind(key)
     .fetch_optional(pool)
@@ -58,9 +60,9 @@ pub(super) async fn kept(pool: &SqlitePool, key: &str) -> StoreResult<Option<Kep
     }))
 }
 
-pub(super) async fn done(pool: &SqlitePool, key: &str, r: StoredResponse) -> StoreResult<()> {
+pub(super) async fn done(pool: &Pool, key: &str, r: StoredResponse) -> StoreResult<()> {
     sqlx::query(
-        "UPDATE idempotency SET state = 'done', status = ?, location = ?, content_type = ?, body = ? WHERE key = ?",
+        "UPDATE idempotency SET state = 'done', status = $1, location = $2, content_type = $3, body = $4 WHERE key = $5",
     )
     .bind(i64::from(r.status))
     .bind(r.location)
@@ -73,17 +75,17 @@ pub(super) async fn done(pool: &SqlitePool, key: &str, r: StoredResponse) -> Sto
     Ok(())
 }
 
-pub(super) async fn release(pool: &SqlitePool, key: &str) -> StoreResult<()> {
-    sqlx::query("DELETE FROM idempotency WHERE key = ? AND state = 'in_progress'")
+pub(super) async fn release(pool: &Pool, key: &str) -> StoreResult<()> {
+    sqlx::query("DELETE FROM idempotency WHERE key = $1 AND state = 'in_progress'")
         .bind(key)
         .execute(pool)
         .await?;
     Ok(())
 }
 
-pub(super) async fn expire(pool: &SqlitePool, before: f64) -> StoreResult<u64> {
+pub(super) async fn expire(pool: &Pool, before: f64) -> StoreResult<u64> {
     Ok(
-        sqlx::query("DELETE FROM idempotency WHERE created_unix < ?")
+        sqlx::query("DELETE FROM idempotency WHERE created_unix < $1")
             .bind(before)
             .execute(pool)
             .await?

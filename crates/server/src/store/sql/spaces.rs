@@ -1,12 +1,11 @@
-//! The spaces aggregate on PostgreSQL: a space's row, its bases, and deleting it with its
+//! The spaces aggregate: a space's row, its bases, and deleting it with its
 //! unfinished jobs.
 
 use std::sync::Arc;
 
 use morphspace_core::{Kind, Space};
-use sqlx::PgPool;
 
-use super::PgStore;
+use super::{Backend, Db, EMPTY_BLOB};
 use crate::clock::now;
 use crate::problem::{ErrorCode, Problem};
 use crate::store::format::{
@@ -14,6 +13,9 @@ use crate::store::format::{
     shape_from_doc, shape_to_doc, to_blob,
 };
 use crate::store::{Align, Precomputed, SpaceRecord, StoreError, StoreResult, StoredSpace};
+
+/// The backend's pool (this file is compiled once per backend).
+type Pool = sqlx::Pool<Db>;
 
 /// The columns of a listed space: no blobs, no shape.
 const COLUMNS: &str = "seq, id, name, kind, morph, distance, base_count, object_size, quality, align, alignment, tenant, created_at";
@@ -66,7 +68,7 @@ impl TryFrom<Row> for SpaceRecord {
 /// bindings only before its next use, so every pooled connection kept its
 /// last base (hundreds of MB) alive for good.
 pub(super) async fn insert(
-    store: &PgStore,
+    store: &Backend,
     r: SpaceRecord,
     pre: Precomputed,
     space: Arc<Space>,
@@ -112,7 +114,7 @@ pub(super) async fn insert(
         .await
 }
 
-pub(super) async fn get(pool: &PgPool, id: &str, tenant: &str) -> StoreResult<Option<SpaceRecord>> {
+pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<SpaceRecord>> {
     let row: Option<Row> = sqlx::query_as(&format!(
         "SELECT {COLUMNS} FROM spaces WHERE id = $1 AND tenant = $2"
     ))
@@ -131,11 +133,7 @@ struct Heavy {
     projection_evaluations: Option<i64>,
 }
 
-pub(super) async fn load(
-    pool: &PgPool,
-    id: &str,
-    tenant: &str,
-) -> StoreResult<Option<StoredSpace>> {
+pub(super) async fn load(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<StoredSpace>> {
     let Some(record) = get(pool, id, tenant).await? else {
         return Ok(None);
     };
@@ -174,7 +172,7 @@ pub(super) async fn load(
 }
 
 pub(super) async fn page(
-    pool: &PgPool,
+    pool: &Pool,
     tenant: &str,
     from: i64,
     limit: i64,
@@ -194,7 +192,7 @@ pub(super) async fn page(
     Ok((records, count(pool, tenant).await?))
 }
 
-pub(super) async fn count(pool: &PgPool, tenant: &str) -> StoreResult<i64> {
+pub(super) async fn count(pool: &Pool, tenant: &str) -> StoreResult<i64> {
     Ok(
         sqlx::query_scalar("SELECT COUNT(*) FROM spaces WHERE tenant = $1")
             .bind(tenant)
@@ -204,7 +202,7 @@ pub(super) async fn count(pool: &PgPool, tenant: &str) -> StoreResult<i64> {
 }
 
 pub(super) async fn set_projection(
-    pool: &PgPool,
+    pool: &Pool,
     id: &str,
     entries: Vec<f64>,
     evaluations: u64,
@@ -220,7 +218,7 @@ pub(super) async fn set_projection(
 }
 
 pub(super) async fn delete(
-    store: &PgStore,
+    store: &Backend,
     id: &str,
     tenant: &str,
 ) -> StoreResult<Option<Vec<String>>> {
@@ -243,10 +241,10 @@ pub(super) async fn delete(
                 if gone == 0 {
                     return Ok(None);
                 }
-                let canceled: Vec<(String,)> = sqlx::query_as(
-                    "UPDATE jobs SET status = 'canceled', finished_at = $1, target = ''::bytea, error = $2
+                let canceled: Vec<(String,)> = sqlx::query_as(&format!(
+                    "UPDATE jobs SET status = 'canceled', finished_at = $1, target = {EMPTY_BLOB}, error = $2
                      WHERE space_id = $3 AND status IN ('enqueued', 'processing') RETURNING id",
-                )
+                ))
                 .bind(now())
                 .bind(&error)
                 .bind(&id)

@@ -3,7 +3,9 @@
 
 use morphspace_core::Method;
 use serde_json::Value;
-use sqlx::{QueryBuilder, Sqlite, SqlitePool};
+use sqlx::QueryBuilder;
+
+use super::{Db, CLAIM, EMPTY_BLOB};
 
 use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
@@ -11,6 +13,9 @@ use crate::store::format::{from_blob, options_from_doc, options_to_doc, to_blob}
 use crate::store::{
     ClaimedJob, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome, StoreError, StoreResult,
 };
+
+/// The backend's pool (this file is compiled once per backend).
+type Pool = sqlx::Pool<Db>;
 
 const COLUMNS: &str = "seq, id, space_id, status, method, progress, result, error, attempts, enqueued_at, started_at, finished_at, tenant";
 
@@ -80,10 +85,10 @@ fn problem_doc(p: &Problem) -> String {
     serde_json::to_string(p).expect("a problem serialises")
 }
 
-pub(super) async fn insert(pool: &SqlitePool, job: NewJob) -> StoreResult<JobRecord> {
+pub(super) async fn insert(pool: &Pool, job: NewJob) -> StoreResult<JobRecord> {
     let row: Row = sqlx::query_as(&format!(
         "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant)
-         VALUES (?, ?, 'enqueued', ?, ?, ?, ?, ?) RETURNING {COLUMNS}"
+         VALUES ($1, $2, 'enqueued', $3, $4, $5, $6, $7) RETURNING {COLUMNS}"
     ))
     .bind(&job.id)
     .bind(&job.space_id)
@@ -98,13 +103,9 @@ pub(super) async fn insert(pool: &SqlitePool, job: NewJob) -> StoreResult<JobRec
     row.try_into()
 }
 
-pub(super) async fn get(
-    pool: &SqlitePool,
-    id: &str,
-    tenant: &str,
-) -> StoreResult<Option<JobRecord>> {
+pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<JobRecord>> {
     let row: Option<Row> = sqlx::query_as(&format!(
-        "SELECT {COLUMNS} FROM jobs WHERE id = ? AND tenant = ?"
+        "SELECT {COLUMNS} FROM jobs WHERE id = $1 AND tenant = $2"
     ))
     .bind(id)
     .bind(tenant)
@@ -114,12 +115,12 @@ pub(super) async fn get(
 }
 
 pub(super) async fn page(
-    pool: &SqlitePool,
+    pool: &Pool,
     filter: &JobFilter,
     from: i64,
     limit: i64,
 ) -> StoreResult<(Vec<JobRecord>, i64)> {
-    fn filtered<'a>(q: &mut QueryBuilder<'a, Sqlite>, f: &'a JobFilter) {
+    fn filtered<'a>(q: &mut QueryBuilder<'a, Db>, f: &'a JobFilter) {
         q.push(" AND tenant = ").push_bind(&f.tenant);
         if let Some(s) = f.status {
             q.push(" AND status = ").push_bind(s.as_str());
@@ -139,16 +140,16 @@ pub(super) async fn page(
     Ok((records(rows)?, total))
 }
 
-pub(super) async fn unfinished(pool: &SqlitePool, tenant: &str) -> StoreResult<i64> {
+pub(super) async fn unfinished(pool: &Pool, tenant: &str) -> StoreResult<i64> {
     Ok(sqlx::query_scalar(
-        "SELECT COUNT(*) FROM jobs WHERE tenant = ? AND status IN ('enqueued', 'processing')",
+        "SELECT COUNT(*) FROM jobs WHERE tenant = $1 AND status IN ('enqueued', 'processing')",
     )
     .bind(tenant)
     .fetch_one(pool)
     .await?)
 }
 
-pub(super) async fn counts(pool: &SqlitePool) -> StoreResult<Vec<(JobStatus, i64)>> {
+pub(super) async fn counts(pool: &Pool) -> StoreResult<Vec<(JobStatus, i64)>> {
     let rows: Vec<(String, i64)> =
         sqlx::query_as("SELECT status, COUNT(*) FROM jobs GROUP BY status")
             .fetch_all(pool)
@@ -173,7 +174,8 @@ struct Claimed {
     tenant: String,
 }
 
-/// Claims are fair across tenants: the job taken is the oldest of the
+/// Claims (each backend's `CLAIM`) are fair across tenants: the job taken is
+/// the oldest of the
 /// tenant with the fewest jobs running now, so one tenant's queue of long
 /// jobs delays another's next job by at most one job's length, not by the
 /// whole queue. Within a tenant the order stays first in, first out.
@@ -181,34 +183,16 @@ struct Claimed {
 /// A claimed job whose method, options or target do not read is a corrupt
 /// row: it is failed with an internal error at once (running it with
 /// defaults would answer a question nobody asked), and the claim looks on.
-pub(super) async fn claim(
-    pool: &SqlitePool,
-    owner: &str,
-    lease: f64,
-) -> StoreResult<Option<ClaimedJob>> {
+pub(super) async fn claim(pool: &Pool, owner: &str, lease: f64) -> StoreResult<Option<ClaimedJob>> {
     loop {
         let t = unix_now();
-        let c: Option<Claimed> = sqlx::query_as(
-            "WITH running AS (
-                 SELECT tenant, COUNT(*) AS n FROM jobs
-                 WHERE status = 'processing' AND lease_expires >= ?1 GROUP BY tenant),
-             next AS (
-                 SELECT tenant, MIN(seq) AS seq FROM jobs
-                 WHERE (status = 'enqueued' AND (not_before IS NULL OR not_before <= ?1))
-                    OR (status = 'processing' AND (lease_expires IS NULL OR lease_expires < ?1))
-                 GROUP BY tenant)
-             UPDATE jobs SET status = 'processing', started_at = ?2, attempts = attempts + 1,
-                 lease_owner = ?3, lease_expires = ?4
-             WHERE seq = (SELECT next.seq FROM next LEFT JOIN running ON running.tenant = next.tenant
-                          ORDER BY COALESCE(running.n, 0), next.seq LIMIT 1)
-             RETURNING id, space_id, method, options, target, attempts, tenant",
-        )
-        .bind(t)
-        .bind(now())
-        .bind(owner)
-        .bind(t + lease)
-        .fetch_optional(pool)
-        .await?;
+        let c: Option<Claimed> = sqlx::query_as(CLAIM)
+            .bind(t)
+            .bind(now())
+            .bind(owner)
+            .bind(t + lease)
+            .fetch_optional(pool)
+            .await?;
         let Some(c) = c else { return Ok(None) };
         let spec = method(&c.id, &c.method).and_then(|method| {
             Ok(JobSpec {
@@ -245,13 +229,13 @@ pub(super) async fn claim(
 }
 
 pub(super) async fn heartbeat(
-    pool: &SqlitePool,
+    pool: &Pool,
     id: &str,
     attempt: i64,
     lease: f64,
 ) -> StoreResult<bool> {
     let n = sqlx::query(
-        "UPDATE jobs SET lease_expires = ? WHERE id = ? AND attempts = ? AND status = 'processing'",
+        "UPDATE jobs SET lease_expires = $1 WHERE id = $2 AND attempts = $3 AND status = 'processing'",
     )
     .bind(unix_now() + lease)
     .bind(id)
@@ -263,13 +247,13 @@ pub(super) async fn heartbeat(
 }
 
 pub(super) async fn set_progress(
-    pool: &SqlitePool,
+    pool: &Pool,
     id: &str,
     attempt: i64,
     progress: &Value,
 ) -> StoreResult<()> {
     sqlx::query(
-        "UPDATE jobs SET progress = ? WHERE id = ? AND attempts = ? AND status = 'processing'",
+        "UPDATE jobs SET progress = $1 WHERE id = $2 AND attempts = $3 AND status = 'processing'",
     )
     .bind(progress.to_string())
     .bind(id)
@@ -280,15 +264,15 @@ pub(super) async fn set_progress(
 }
 
 pub(super) async fn retry(
-    pool: &SqlitePool,
+    pool: &Pool,
     id: &str,
     attempt: i64,
     backoff: f64,
     error: &Problem,
 ) -> StoreResult<bool> {
     let n = sqlx::query(
-        "UPDATE jobs SET status = 'enqueued', not_before = ?, error = ?, lease_owner = NULL, lease_expires = NULL
-         WHERE id = ? AND attempts = ? AND status = 'processing'",
+        "UPDATE jobs SET status = 'enqueued', not_before = $1, error = $2, lease_owner = NULL, lease_expires = NULL
+         WHERE id = $3 AND attempts = $4 AND status = 'processing'",
     )
     .bind(unix_now() + backoff)
     .bind(problem_doc(error))
@@ -300,10 +284,10 @@ pub(super) async fn retry(
     Ok(n == 1)
 }
 
-pub(super) async fn release(pool: &SqlitePool, owner: &str) -> StoreResult<u64> {
+pub(super) async fn release(pool: &Pool, owner: &str) -> StoreResult<u64> {
     Ok(sqlx::query(
         "UPDATE jobs SET status = 'enqueued', lease_owner = NULL, lease_expires = NULL
-         WHERE status = 'processing' AND lease_owner = ?",
+         WHERE status = 'processing' AND lease_owner = $1",
     )
     .bind(owner)
     .execute(pool)
@@ -312,11 +296,11 @@ pub(super) async fn release(pool: &SqlitePool, owner: &str) -> StoreResult<u64> 
 }
 
 pub(super) async fn set_canceled_progress(
-    pool: &SqlitePool,
+    pool: &Pool,
     id: &str,
     progress: &Value,
 ) -> StoreResult<()> {
-    sqlx::query("UPDATE jobs SET progress = ? WHERE id = ? AND status = 'canceled'")
+    sqlx::query("UPDATE jobs SET progress = $1 WHERE id = $2 AND status = 'canceled'")
         .bind(progress.to_string())
         .bind(id)
         .execute(pool)
@@ -328,7 +312,7 @@ pub(super) async fn set_canceled_progress(
 /// canceled meanwhile keeps its state and a stale attempt (whose lease
 /// expired and was reclaimed) is refused.
 pub(super) async fn finish(
-    pool: &SqlitePool,
+    pool: &Pool,
     id: &str,
     attempt: i64,
     outcome: Outcome,
@@ -347,11 +331,11 @@ pub(super) async fn finish(
             Some(problem_doc(&error)),
         ),
     };
-    let n = sqlx::query(
-        "UPDATE jobs SET status = ?, progress = COALESCE(?, progress), result = ?, error = ?, finished_at = ?,
-             lease_owner = NULL, lease_expires = NULL, target = X''
-         WHERE id = ? AND attempts = ? AND status = 'processing'",
-    )
+    let n = sqlx::query(&format!(
+        "UPDATE jobs SET status = $1, progress = COALESCE($2, progress), result = $3, error = $4, finished_at = $5,
+             lease_owner = NULL, lease_expires = NULL, target = {EMPTY_BLOB}
+         WHERE id = $6 AND attempts = $7 AND status = 'processing'",
+    ))
     .bind(status.as_str())
     .bind(progress)
     .bind(result)
@@ -366,14 +350,14 @@ pub(super) async fn finish(
 }
 
 pub(super) async fn cancel(
-    pool: &SqlitePool,
+    pool: &Pool,
     id: &str,
     tenant: &str,
 ) -> StoreResult<Option<(JobRecord, bool)>> {
     let error = Problem::new(ErrorCode::Canceled, "the job was canceled on request", None);
     let changed: Option<Row> = sqlx::query_as(&format!(
-        "UPDATE jobs SET status = 'canceled', finished_at = ?, target = X'', error = ?
-         WHERE id = ? AND tenant = ? AND status IN ('enqueued', 'processing') RETURNING {COLUMNS}"
+        "UPDATE jobs SET status = 'canceled', finished_at = $1, target = {EMPTY_BLOB}, error = $2
+         WHERE id = $3 AND tenant = $4 AND status IN ('enqueued', 'processing') RETURNING {COLUMNS}"
     ))
     .bind(now())
     .bind(problem_doc(&error))
