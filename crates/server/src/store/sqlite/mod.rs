@@ -9,16 +9,10 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use futures_util::future::BoxFuture;
-use morphspace_core::Space;
-use serde_json::Value;
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
 use sqlx::{SqliteConnection, SqlitePool};
 
-use super::{
-    Call, ClaimedJob, JobFilter, JobRecord, JobStatus, KeptResponse, NewJob, Outcome, Precomputed,
-    SpaceRecord, Store, StoreError, StoreResult, StoredResponse, StoredSpace,
-};
-use crate::problem::Problem;
+use super::{StoreError, StoreResult};
 
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
@@ -32,6 +26,9 @@ mod jobs;
 #[path = "../sql/spaces.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod spaces;
+#[path = "../sql/store.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod store;
 
 type Db = sqlx::Sqlite;
 type Backend = SqliteStore;
@@ -173,175 +170,5 @@ impl SqliteStore {
         Ok(task
             .await
             .map_err(|e| StoreError::Internal(format!("write task ended: {e}")))??)
-    }
-}
-
-impl Store for SqliteStore {
-    fn insert_space(
-        &self,
-        record: SpaceRecord,
-        precomputed: Precomputed,
-        space: Arc<Space>,
-    ) -> Call<'_, ()> {
-        Box::pin(spaces::insert(self, record, precomputed, space))
-    }
-
-    fn space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<SpaceRecord>> {
-        Box::pin(spaces::get(&self.pool, id, tenant))
-    }
-
-    fn load_space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<StoredSpace>> {
-        Box::pin(spaces::load(&self.pool, id, tenant))
-    }
-
-    fn spaces<'a>(
-        &'a self,
-        tenant: &'a str,
-        from: i64,
-        limit: i64,
-    ) -> Call<'a, (Vec<SpaceRecord>, i64)> {
-        Box::pin(spaces::page(&self.pool, tenant, from, limit))
-    }
-
-    fn space_count<'a>(&'a self, tenant: &'a str) -> Call<'a, i64> {
-        Box::pin(spaces::count(&self.pool, tenant))
-    }
-
-    fn set_projection<'a>(
-        &'a self,
-        id: &'a str,
-        entries: Vec<f64>,
-        evaluations: u64,
-    ) -> Call<'a, ()> {
-        Box::pin(spaces::set_projection(&self.pool, id, entries, evaluations))
-    }
-
-    fn delete_space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<Vec<String>>> {
-        Box::pin(spaces::delete(self, id, tenant))
-    }
-
-    fn insert_job(&self, job: NewJob) -> Call<'_, JobRecord> {
-        Box::pin(jobs::insert(&self.pool, job))
-    }
-
-    fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>> {
-        Box::pin(jobs::get(&self.pool, id, tenant))
-    }
-
-    fn jobs<'a>(
-        &'a self,
-        filter: &'a JobFilter,
-        from: i64,
-        limit: i64,
-    ) -> Call<'a, (Vec<JobRecord>, i64)> {
-        Box::pin(jobs::page(&self.pool, filter, from, limit))
-    }
-
-    fn unfinished_jobs<'a>(&'a self, tenant: &'a str) -> Call<'a, i64> {
-        Box::pin(jobs::unfinished(&self.pool, tenant))
-    }
-
-    fn job_counts(&self) -> Call<'_, Vec<(JobStatus, i64)>> {
-        Box::pin(jobs::counts(&self.pool))
-    }
-
-    fn claim<'a>(&'a self, owner: &'a str, lease: f64) -> Call<'a, Option<ClaimedJob>> {
-        Box::pin(jobs::claim(&self.pool, owner, lease))
-    }
-
-    fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool> {
-        Box::pin(jobs::heartbeat(&self.pool, id, attempt, lease))
-    }
-
-    fn set_progress<'a>(&'a self, id: &'a str, attempt: i64, progress: &'a Value) -> Call<'a, ()> {
-        Box::pin(jobs::set_progress(&self.pool, id, attempt, progress))
-    }
-
-    fn retry<'a>(
-        &'a self,
-        id: &'a str,
-        attempt: i64,
-        backoff: f64,
-        error: &'a Problem,
-    ) -> Call<'a, bool> {
-        Box::pin(jobs::retry(&self.pool, id, attempt, backoff, error))
-    }
-
-    fn release<'a>(&'a self, owner: &'a str) -> Call<'a, u64> {
-        Box::pin(jobs::release(&self.pool, owner))
-    }
-
-    fn set_canceled_progress<'a>(&'a self, id: &'a str, progress: &'a Value) -> Call<'a, ()> {
-        Box::pin(jobs::set_canceled_progress(&self.pool, id, progress))
-    }
-
-    fn finish<'a>(&'a self, id: &'a str, attempt: i64, outcome: Outcome) -> Call<'a, bool> {
-        Box::pin(jobs::finish(&self.pool, id, attempt, outcome))
-    }
-
-    fn cancel<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<(JobRecord, bool)>> {
-        Box::pin(jobs::cancel(&self.pool, id, tenant))
-    }
-
-    fn idempotency_claim<'a>(
-        &'a self,
-        key: &'a str,
-        fingerprint: &'a str,
-        stale_before: f64,
-    ) -> Call<'a, bool> {
-        Box::pin(idempotency::claim(
-            &self.pool,
-            key,
-            fingerprint,
-            stale_before,
-        ))
-    }
-
-    fn idempotency_kept<'a>(&'a self, key: &'a str) -> Call<'a, Option<KeptResponse>> {
-        Box::pin(idempotency::kept(&self.pool, key))
-    }
-
-    fn idempotency_done<'a>(&'a self, key: &'a str, response: StoredResponse) -> Call<'a, ()> {
-        Box::pin(idempotency::done(&self.pool, key, response))
-    }
-
-    fn idempotency_release<'a>(&'a self, key: &'a str) -> Call<'a, ()> {
-        Box::pin(idempotency::release(&self.pool, key))
-    }
-
-    fn idempotency_expire(&self, before: f64) -> Call<'_, u64> {
-        Box::pin(idempotency::expire(&self.pool, before))
-    }
-
-    fn setting<'a>(&'a self, name: &'a str) -> Call<'a, Option<Vec<u8>>> {
-        Box::pin(async move {
-            Ok(
-                sqlx::query_scalar("SELECT value FROM settings WHERE name = ?")
-                    .bind(name)
-                    .fetch_optional(&self.pool)
-                    .await?,
-            )
-        })
-    }
-
-    /// Readiness means writes work, not only reads: the probe begins and
-    /// rolls back an empty write transaction on its own task, so giving up
-    /// on it early leaves nothing open.
-    fn can_write(&self, within: Duration) -> Call<'_, ()> {
-        Box::pin(async move {
-            let probe = self.write_transaction(|tx| {
-                Box::pin(async move { sqlx::query("SELECT 1").execute(&mut *tx).await.map(|_| ()) })
-            });
-            tokio::time::timeout(within, probe)
-                .await
-                .map_err(|_| StoreError::Unavailable {
-                    retry_after: 1,
-                    cause: "the write lock was not free within the readiness bound".into(),
-                })?
-        })
-    }
-
-    fn close(&self) -> BoxFuture<'_, ()> {
-        Box::pin(self.pool.close())
     }
 }
