@@ -1,10 +1,12 @@
-//! morphspace-server: the HTTP face of morphspace-core, with state in SQLite.
+//! morphspace-server: the HTTP face of morphspace-core, with state in SQLite
+//! (one process) or PostgreSQL (N replicas).
 //!
 //! Data flows one way: `router` sends a request through its layers (`auth`,
 //! `limits`, `metrics`, `idempotency`) to a handler in `routes`, which
 //! decodes with `codec`, computes with the core in the `compute` pool, and
 //! persists typed records through the `store` seam; workers (`jobs`) claim
-//! jobs from the store, run the core and write the outcome back. `state`
+//! jobs from the store, run the core and write the outcome back; `relay`
+//! acts on the store's signals from every replica. `state`
 //! ties the pieces together; no module below it imports it, save the
 //! handlers and the workers.
 
@@ -24,6 +26,7 @@ pub mod keyed;
 pub mod limits;
 pub mod metrics;
 pub mod problem;
+pub mod relay;
 pub mod router;
 pub mod routes;
 pub mod serve;
@@ -53,6 +56,7 @@ pub struct Server {
     http: JoinHandle<()>,
     workers: Vec<JoinHandle<()>>,
     expiry: JoinHandle<()>,
+    relay: JoinHandle<()>,
     metrics: Option<JoinHandle<()>>,
 }
 
@@ -73,7 +77,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         .iter()
         .any(|p| config.database.starts_with(p));
     let store: store::SharedStore = if postgres {
-        Arc::new(store::postgres::PgStore::open(&config.database).await?)
+        Arc::new(store::postgres::PgStore::open_with(&config.database, busy).await?)
     } else {
         Arc::new(store::sqlite::SqliteStore::open_with(&config.database, durability, busy).await?)
     };
@@ -88,7 +92,10 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         keys: Arc::new(keys),
         failures: Default::default(),
     };
+    // Subscribed before anything can publish, so no signal is missed.
+    let signals = store.subscribe();
     let state = Arc::new(AppState::new(store, config.clone(), cursor_key, gate));
+    let relay = tokio::spawn(relay::follow(state.clone(), signals));
     let workers = (0..config.worker_count())
         .map(|i| tokio::spawn(jobs::worker::run(state.clone(), i, stopped.clone())))
         .collect();
@@ -140,6 +147,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         http,
         workers,
         expiry,
+        relay,
         metrics,
     })
 }
@@ -184,10 +192,16 @@ impl Server {
         }
         for i in 0..self.state.config.worker_count() {
             let owner = jobs::worker::owner(&self.state, i);
-            if let Err(e) = self.state.store.release(&owner).await {
-                tracing::warn!(error = %e, "could not hand jobs back to the queue; their leases will expire");
+            match self.state.store.release(&owner).await {
+                // Another replica's workers may take them now.
+                Ok(n) if n > 0 => self.state.store.publish(store::Signal::Enqueued),
+                Ok(_) => {}
+                Err(e) => {
+                    tracing::warn!(error = %e, "could not hand jobs back to the queue; their leases will expire")
+                }
             }
         }
+        self.relay.abort();
         self.state.store.close().await;
     }
 

@@ -13,12 +13,14 @@ use crate::cache::LoadedSpace;
 use crate::error::ApiError;
 use crate::problem::{core_problem, ErrorCode, Problem};
 use crate::state::AppState;
-use crate::store::{ClaimedJob, Outcome, StoreResult};
+use crate::store::{ClaimedJob, Outcome, Signal, StoreResult};
 
 /// How often a running job's progress is written (at most).
 const PROGRESS_EVERY: Duration = Duration::from_millis(500);
-/// How long an idle worker sleeps before looking again without a wake-up.
-const IDLE_POLL: Duration = Duration::from_millis(500);
+/// How long an idle worker waits for a wake-up before it looks again
+/// anyway: jobs whose retry backoff ends, or whose lease expires, signal
+/// nothing, and signals are hints that can be lost.
+const IDLE_POLL: Duration = Duration::from_secs(1);
 
 /// The lease owner name of worker `index` of this process.
 pub fn owner(state: &AppState, index: usize) -> String {
@@ -34,10 +36,16 @@ pub async fn run(state: Arc<AppState>, index: usize, mut stop: watch::Receiver<b
         }
         match state.store.claim(&me, state.config.lease_seconds).await {
             Ok(Some(job)) => {
+                // There may be more: wake the next idle worker, so one
+                // wake-up for a burst of jobs (signals are coalesced) sets
+                // every idle worker going, one after another.
+                state.running.wake.notify_one();
+                state.store.publish(Signal::Changed(job.id.clone()));
                 let id = job.id.clone();
                 if let Err(e) = run_job(&state, job).await {
                     tracing::warn!(worker = index, job = %id, error = %e, "could not record the job's outcome; it will be retried");
                 }
+                state.store.publish(Signal::Changed(id));
             }
             Ok(None) => {
                 tokio::select! {
@@ -106,7 +114,9 @@ async fn run_job(state: &Arc<AppState>, mut job: ClaimedJob) -> StoreResult<()> 
             _ = ticker.tick() => {
                 let p = snapshot.lock().expect("progress lock").clone();
                 if p != last_written {
-                    let _ = state.store.set_progress(&job.id, job.attempt, &progress_json(&p)).await;
+                    if state.store.set_progress(&job.id, job.attempt, &progress_json(&p)).await.is_ok() {
+                        state.store.publish(Signal::Changed(job.id.clone()));
+                    }
                     last_written = p;
                 }
             }

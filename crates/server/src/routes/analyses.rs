@@ -16,7 +16,7 @@ use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::extract::ApiJson;
 use crate::jobs::view::job_json;
 use crate::router::AppS;
-use crate::store::{JobSpec, NewJob};
+use crate::store::{JobSpec, NewJob, Signal};
 
 /// Body of the submission.
 #[derive(Debug, Deserialize)]
@@ -94,7 +94,7 @@ pub async fn submit(
         target: object.into_values(),
     };
     let row = state.store.insert_job(job).await?;
-    state.running.wake.notify_one();
+    state.store.publish(Signal::Enqueued);
     Ok((
         StatusCode::ACCEPTED,
         [(header::LOCATION, format!("/v1/jobs/{job_id}"))],

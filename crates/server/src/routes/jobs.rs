@@ -15,7 +15,7 @@ use crate::jobs::view::job_json;
 use crate::router::AppS;
 use crate::routes::{only_params, page, paging};
 use crate::state::AppState;
-use crate::store::{JobFilter, JobRecord, JobStatus};
+use crate::store::{JobFilter, JobRecord, JobStatus, Signal};
 
 /// `GET /v1/jobs/{id}`.
 pub async fn get(
@@ -73,21 +73,32 @@ pub async fn list(
     )))
 }
 
-/// How often the event stream looks at the job.
-const EVENT_POLL: std::time::Duration = std::time::Duration::from_millis(200);
+/// How long an event stream waits for a signal before it looks at the job
+/// anyway (signals are hints; see `store::signals`).
+const EVENT_FALLBACK: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// `GET /v1/jobs/{id}/events`: server-sent events. `progress` carries the
 /// job each time its status or progress changes; `end` carries the final job,
 /// after which the stream closes. A comment line every 15 s keeps proxies open.
+/// The stream looks at the job when a signal says it changed, from whichever
+/// replica runs it, so it keeps the cadence of the job's progress writes.
 pub async fn events(
     State(state): AppS,
     tenant: Tenant,
     Path(id): Path<String>,
 ) -> ApiResult<Sse<impl futures_util::Stream<Item = Result<Event, std::convert::Infallible>>>> {
+    // Subscribed before the first read, so no change after it is missed.
+    let signals = state.store.subscribe();
     let first = tenant_job(&state, &tenant, &id).await?;
-    // State: (the job to send next, if any; what was sent last; finished).
-    let init = (Some(first), None::<(JobStatus, Option<Value>)>, false);
-    let stream = futures_util::stream::unfold(init, move |(pending, last, done)| {
+    // State: (the job to send next, if any; what was sent last; finished;
+    // the signals).
+    let init = (
+        Some(first),
+        None::<(JobStatus, Option<Value>)>,
+        false,
+        signals,
+    );
+    let stream = futures_util::stream::unfold(init, move |(pending, last, done, mut signals)| {
         let state = state.clone();
         let (id, tenant) = (id.clone(), tenant.clone());
         async move {
@@ -99,7 +110,16 @@ pub async fn events(
                 let row = match pending.take() {
                     Some(r) => r,
                     None => {
-                        tokio::time::sleep(EVENT_POLL).await;
+                        let _ = tokio::time::timeout(EVENT_FALLBACK, async {
+                            while let Some(s) = signals.recv().await {
+                                if s.touches_job(&id) {
+                                    return;
+                                }
+                            }
+                            // No sender left: the store is closing.
+                            std::future::pending::<()>().await
+                        })
+                        .await;
                         match state.store.job(&id, &tenant.0).await {
                             Ok(Some(r)) => r,
                             // Gone or unreadable: end the stream.
@@ -112,13 +132,13 @@ pub async fn events(
                     let ev = Event::default()
                         .event("end")
                         .data(job_json(&row).to_string());
-                    return Some((Ok(ev), (None, Some(key), true)));
+                    return Some((Ok(ev), (None, Some(key), true, signals)));
                 }
                 if last.as_ref() != Some(&key) {
                     let ev = Event::default()
                         .event("progress")
                         .data(job_json(&row).to_string());
-                    return Some((Ok(ev), (None, Some(key), false)));
+                    return Some((Ok(ev), (None, Some(key), false, signals)));
                 }
             }
         }
@@ -148,6 +168,6 @@ pub async fn cancel(
             ),
         ));
     }
-    state.running.signal_cancel(&id);
+    state.store.publish(Signal::Canceled(id));
     Ok((StatusCode::ACCEPTED, Json(job_json(&row))).into_response())
 }

@@ -23,7 +23,7 @@ use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::extract::ApiJson;
 use crate::router::AppS;
 use crate::routes::{only_params, page, paging, Encoded};
-use crate::store::{Align, Precomputed, SpaceRecord};
+use crate::store::{Align, Precomputed, Signal, SpaceRecord};
 
 /// Body of `POST /v1/spaces`.
 #[derive(Debug, Deserialize)]
@@ -362,9 +362,12 @@ pub async fn delete(
         .delete_space(&id, &tenant.0)
         .await?
         .ok_or_else(|| ApiError::not_found("space", &id))?;
+    // Dropped here at once, so this replica never serves it again; the
+    // signal drops it on the others (and stops its jobs wherever they run).
     state.spaces.forget(&id);
     for job in canceled {
-        state.running.signal_cancel(&job);
+        state.store.publish(Signal::Canceled(job));
     }
+    state.store.publish(Signal::SpaceDeleted(id));
     Ok(StatusCode::NO_CONTENT)
 }

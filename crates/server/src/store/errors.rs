@@ -9,7 +9,8 @@ impl From<sqlx::Error> for StoreError {
     /// cannot-open. PostgreSQL by SQLSTATE class: 08 (connection), 53
     /// (insufficient resources: disk full, too many connections), 57P
     /// (shutdown, cannot connect now), 40 (serialization failure, deadlock),
-    /// 25006 (read-only transaction). A pool timeout, a closed pool and an
+    /// 25006 (read-only transaction), 55P03 (a lock not had within
+    /// `lock_timeout`, PostgreSQL's busy timeout). A pool timeout, a closed pool and an
     /// I/O error are unavailable on both.
     fn from(e: sqlx::Error) -> Self {
         const BUSY: i32 = 5;
@@ -39,6 +40,7 @@ impl From<sqlx::Error> for StoreError {
                         .iter()
                         .any(|p| code.starts_with(p))
                         || code == "25006"
+                        || code == "55P03"
                 } else {
                     let primary = code.parse::<i32>().ok().map(|c| c & 0xff);
                     matches!(

@@ -1,12 +1,13 @@
 //! Persistence behind one seam: the [`Store`] trait. Only typed records
 //! ([`records`]) and [`StoreError`] cross it; SQL, connections and a
-//! database's error codes stay inside a backend (`sqlite`). A second
-//! backend is a second implementation of the trait.
+//! database's error codes stay inside a backend (`sqlite`, `postgres`), each
+//! one implementation of the trait.
 
 mod errors;
 pub mod format;
 pub mod postgres;
 pub mod records;
+pub mod signals;
 pub mod sqlite;
 
 use std::sync::Arc;
@@ -17,6 +18,7 @@ use morphspace_core::Space;
 use serde_json::Value;
 
 pub use records::*;
+pub use signals::Signal;
 
 use crate::problem::Problem;
 
@@ -156,6 +158,15 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     fn idempotency_release<'a>(&'a self, key: &'a str) -> Call<'a, ()>;
     /// Forgets every key taken before `before`.
     fn idempotency_expire(&self, before: f64) -> Call<'_, u64>;
+
+    // Signals between replicas (see `signals`).
+
+    /// Tells every replica, this one included, of `signal`. Never waits and
+    /// never fails: a signal that cannot go out is lost, and the fallback
+    /// polls find the change a second later.
+    fn publish(&self, signal: Signal);
+    /// A receiver of every replica's signals, from now on.
+    fn subscribe(&self) -> signals::Receiver;
 
     // The database.
 

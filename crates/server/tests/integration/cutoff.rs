@@ -97,6 +97,16 @@ async fn cut_off_registrations_leave_no_lock_and_no_half_written_space() {
     // Writes that had begun when their request went away finish on their
     // own task; give them a moment, then every listed space is whole.
     tokio::time::sleep(Duration::from_millis(1500)).await;
+    // Read back after a restart without the short request timeout: the
+    // first read of a space loads its 48 MB, which may take longer than
+    // 1.5 s with the suite sharing two cores (on PostgreSQL, about twice as
+    // long as on SQLite).
+    let (dir, db) = app.stop().await;
+    let app = spawn_with(dir, db.clone(), |c| {
+        c.api_keys = Some("alpha,beta".into());
+        c.workers = Some(0);
+    })
+    .await;
     let r = app
         .client
         .get(format!("{}/v1/spaces?limit=100", app.url))
@@ -121,26 +131,24 @@ async fn cut_off_registrations_leave_no_lock_and_no_half_written_space() {
                 .send()
                 .await
                 .unwrap();
-            assert_eq!(r.status(), 200, "space {id} base {i}");
+            let status = r.status();
+            if status != 200 {
+                panic!("space {id} base {i}: {status} {}", r.text().await.unwrap());
+            }
             let b: Value = r.json().await.unwrap();
             assert_eq!(b["pixels"].as_array().unwrap().len(), 1024 * 512 * 4);
         }
     }
     // The file agrees: no space without all its bases, and no damage.
-    use sqlx::Connection;
-    let mut conn = sqlx::SqliteConnection::connect(&db).await.unwrap();
-    let half: i64 = sqlx::query_scalar(
-        "SELECT COUNT(*) FROM spaces s WHERE s.base_count != (SELECT COUNT(*) FROM bases b WHERE b.space_id = s.id)",
+    use crate::common::database::{integrity, sql};
+    let half = sql(
+        &db,
+        "SELECT CAST(COUNT(*) AS TEXT) FROM spaces s WHERE s.base_count != (SELECT COUNT(*) FROM bases b WHERE b.space_id = s.id)",
+        &[],
     )
-    .fetch_one(&mut conn)
-    .await
-    .unwrap();
-    assert_eq!(half, 0);
-    let check: String = sqlx::query_scalar("PRAGMA integrity_check")
-        .fetch_one(&mut conn)
-        .await
-        .unwrap();
-    assert_eq!(check, "ok");
+    .await;
+    assert_eq!(half, ["0"]);
+    assert_eq!(integrity(&db).await, "ok");
     // And readiness says writes work.
     let r = app.get_raw("/readyz").await;
     assert_eq!(r.status(), 200);

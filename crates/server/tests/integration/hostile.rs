@@ -296,14 +296,7 @@ async fn a_cut_off_requests_idempotency_key_is_released_and_a_stale_one_taken_ov
     // A request cut off while its key's claim waits for the write lock
     // (held here by another connection), and later the lock clears: the
     // key must not stay `in_progress` with nobody to finish it.
-    use sqlx::Connection;
-    let mut other = sqlx::SqliteConnection::connect(&app.database)
-        .await
-        .unwrap();
-    sqlx::query("BEGIN EXCLUSIVE")
-        .execute(&mut other)
-        .await
-        .unwrap();
+    let other = crate::common::database::hold_lock(&app.database, "idempotency").await;
     let cut = app
         .client
         .post(format!("{}/v1/spaces", app.url))
@@ -313,7 +306,7 @@ async fn a_cut_off_requests_idempotency_key_is_released_and_a_stale_one_taken_ov
         .send()
         .await;
     assert!(cut.is_err(), "the client gave up");
-    sqlx::query("ROLLBACK").execute(&mut other).await.unwrap();
+    other.release().await;
     tokio::time::sleep(Duration::from_millis(300)).await;
     let send = |key: &'static str| {
         app.client
@@ -331,11 +324,9 @@ async fn a_cut_off_requests_idempotency_key_is_released_and_a_stale_one_taken_ov
     );
     // A key left in progress by a process that died is taken over once it
     // is older than the request timeout (60 s) plus 30 s.
-    let pool = &app.db().await;
-    sqlx::query("INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix) VALUES (':dead', 'x', 'in_progress', 'then', CAST(strftime('%s', 'now') AS REAL) - 91)")
-        .execute(pool)
-        .await
-        .unwrap();
+    let then = morphspace_server::clock::unix_now() - 91.0;
+    app.sql(&format!("INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix) VALUES (':dead', 'x', 'in_progress', 'then', {then})"), &[])
+        .await;
     let r = send("dead").await.unwrap();
     assert_eq!(r.status(), 201);
     // Expiry forgets keys older than the retention.

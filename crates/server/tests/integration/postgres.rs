@@ -1,39 +1,27 @@
 //! The PostgreSQL backend against a real PostgreSQL (127.0.0.1:5432 with
 //! trust auth, or `MORPHSPACE_TEST_POSTGRES`): each test makes a database of
-//! its own. Without a server the tests say SKIPPED, unless
-//! `MORPHSPACE_REQUIRE_TOOLS=1`.
+//! its own (`common::database`). Without a server the tests say SKIPPED,
+//! unless `MORPHSPACE_REQUIRE_TOOLS=1`.
+//!
+//! Beside these, the whole suite runs once more on PostgreSQL, with
+//! `MORPHSPACE_TEST_DATABASE=postgres` (the README's test command).
 
-use serde_json::json;
+use std::process::Child;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
-use crate::common::{random_bases, spawn_with, tool_ready, vector, vector_space, TestApp};
+use reqwest::Client;
+use serde_json::{json, Value};
 
-/// A fresh, empty database on the test server, or `None` without one.
-async fn fresh_database() -> Option<String> {
-    let admin = std::env::var("MORPHSPACE_TEST_POSTGRES")
-        .unwrap_or_else(|_| "postgres://postgres@127.0.0.1:5432/postgres".into());
-    use sqlx::{Connection, Executor};
-    let mut conn = match sqlx::PgConnection::connect(&admin).await {
-        Ok(c) => c,
-        Err(_) => return None,
-    };
-    let name = format!("morphspace_test_{}", uuid::Uuid::new_v4().simple());
-    conn.execute(format!("CREATE DATABASE {name}").as_str())
-        .await
-        .unwrap();
-    let (base, _) = admin.rsplit_once('/').unwrap();
-    Some(format!("{base}/{name}"))
-}
+use crate::common::database::{postgres_database, sql};
+use crate::common::{
+    random_bases, spawn_with, start_binary, tool_ready, vector, vector_space, Scratch, TestApp,
+};
 
-/// Drops a database [`fresh_database`] made.
-async fn drop_database(url: &str) {
-    use sqlx::{Connection, Executor};
-    let (base, name) = url.rsplit_once('/').unwrap();
-    let mut conn = sqlx::PgConnection::connect(&format!("{base}/postgres"))
-        .await
-        .unwrap();
-    conn.execute(format!("DROP DATABASE {name} WITH (FORCE)").as_str())
-        .await
-        .unwrap();
+/// A fresh database on the test server, or `None` (and SKIPPED) without one.
+fn fresh_database() -> Option<(Scratch, String)> {
+    let db = postgres_database();
+    tool_ready(db.is_some(), "PostgreSQL at 127.0.0.1:5432").then(|| db.unwrap())
 }
 
 async fn start(database: &str, workers: usize) -> TestApp {
@@ -45,11 +33,9 @@ async fn start(database: &str, workers: usize) -> TestApp {
 
 #[tokio::test]
 async fn a_space_and_its_jobs_live_in_postgres_across_restarts() {
-    let db = fresh_database().await;
-    if !tool_ready(db.is_some(), "PostgreSQL at 127.0.0.1:5432") {
+    let Some((_scratch, db)) = fresh_database() else {
         return;
-    }
-    let db = db.unwrap();
+    };
     let app = start(&db, 1).await;
     let bases = random_bases(7, 4, 50);
     let space = app.create_space(vector_space(&bases)).await;
@@ -80,8 +66,7 @@ async fn a_space_and_its_jobs_live_in_postgres_across_restarts() {
     let (_, list) = app.get("/v1/spaces", "/v1/spaces").await;
     assert_eq!(list["total"], 2);
     // Cancel an enqueued job (no worker after the restart below would take it).
-    let (dir, _) = app.stop().await;
-    drop(dir);
+    app.stop().await;
     let app = start(&db, 0).await;
     let queued = app.submit(&id, json!({"object": vector(&target)})).await;
     let qid = queued["id"].as_str().unwrap();
@@ -105,16 +90,13 @@ async fn a_space_and_its_jobs_live_in_postgres_across_restarts() {
     let (s, _) = app.get("/readyz", "/readyz").await;
     assert_eq!(s, 200);
     app.stop().await;
-    drop_database(&db).await;
 }
 
-#[tokio::test]
-async fn two_replicas_share_spaces_and_finish_every_job_once() {
-    let db = fresh_database().await;
-    if !tool_ready(db.is_some(), "PostgreSQL at 127.0.0.1:5432") {
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_thousand_submissions_over_two_replicas_are_each_done_once() {
+    let Some((_scratch, db)) = fresh_database() else {
         return;
-    }
-    let db = db.unwrap();
+    };
     let (a, b) = (start(&db, 2).await, start(&db, 2).await);
     let bases = random_bases(3, 3, 20);
     let space = a.create_space(vector_space(&bases)).await;
@@ -122,22 +104,464 @@ async fn two_replicas_share_spaces_and_finish_every_job_once() {
     // Registered on A, read and used on B.
     let (s, seen) = b.get("/v1/spaces/{id}", &format!("/v1/spaces/{id}")).await;
     assert_eq!((s.as_u16(), &seen["id"]), (200, &space["id"]));
-    let mut ids = vec![];
-    for k in 0..40 {
-        let app = if k % 2 == 0 { &a } else { &b };
-        let target: Vec<f64> = (0..20).map(|i| bases[k % 3][i] + 0.01 * k as f64).collect();
-        let job = app.submit(&id, json!({"object": vector(&target)})).await;
-        ids.push(job["id"].as_str().unwrap().to_string());
+    // 1000 submissions, 32 at a time, alternating between the replicas.
+    let client = Client::new();
+    let urls = [a.url.clone(), b.url.clone()];
+    let statuses = Arc::new(Mutex::new(Vec::new()));
+    let next = Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let tasks: Vec<_> = (0..32)
+        .map(|_| {
+            let (client, urls, id, bases) =
+                (client.clone(), urls.clone(), id.clone(), bases.clone());
+            let (statuses, next) = (statuses.clone(), next.clone());
+            tokio::spawn(async move {
+                loop {
+                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    if k >= 1000 {
+                        return;
+                    }
+                    let target: Vec<f64> =
+                        (0..20).map(|i| bases[k % 3][i] + 1e-3 * k as f64).collect();
+                    let r = client
+                        .post(format!("{}/v1/spaces/{id}/analyses", urls[k % 2]))
+                        .json(&json!({"object": vector(&target)}))
+                        .send()
+                        .await
+                        .unwrap();
+                    let status = r.status().as_u16();
+                    let v: Value = r.json().await.unwrap();
+                    statuses
+                        .lock()
+                        .unwrap()
+                        .push((status, v["id"].as_str().map(String::from)));
+                }
+            })
+        })
+        .collect();
+    for t in tasks {
+        t.await.unwrap();
     }
-    for (k, job) in ids.iter().enumerate() {
-        let reader = if k % 2 == 0 { &b } else { &a };
-        let done = reader.wait_job(job).await;
-        assert_eq!(done["status"], "succeeded", "{done}");
-        assert_eq!(done["attempts"], 1, "claimed once: {done}");
+    let statuses = std::mem::take(&mut *statuses.lock().unwrap());
+    assert_eq!(statuses.len(), 1000);
+    assert!(
+        statuses.iter().all(|(s, _)| *s == 202),
+        "no 5xx and no refusal"
+    );
+    let mut ids: Vec<String> = statuses.into_iter().filter_map(|(_, id)| id).collect();
+    ids.sort();
+    ids.dedup();
+    assert_eq!(ids.len(), 1000, "1000 distinct jobs");
+    // Every one ends succeeded, claimed once.
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        let n = sql(
+            &db,
+            "SELECT CAST(COUNT(*) AS TEXT) FROM jobs WHERE status = 'succeeded'",
+            &[],
+        )
+        .await
+        .remove(0);
+        if n == "1000" {
+            break;
+        }
+        assert!(Instant::now() < deadline, "only {n} of 1000 succeeded");
+        tokio::time::sleep(Duration::from_millis(100)).await;
     }
-    let (_, jobs) = a.get("/v1/jobs", "/v1/jobs?limit=100").await;
-    assert_eq!(jobs["total"], 40, "none lost or duplicated");
+    let again = sql(
+        &db,
+        "SELECT CAST(COUNT(*) AS TEXT) FROM jobs WHERE attempts != 1 OR result IS NULL",
+        &[],
+    )
+    .await;
+    assert_eq!(again, ["0"], "each claimed once, with one result");
+    let (_, jobs) = a.get("/v1/jobs", "/v1/jobs?limit=1").await;
+    assert_eq!(jobs["total"], 1000, "none lost or duplicated");
     a.stop().await;
     b.stop().await;
-    drop_database(&db).await;
+}
+
+/// Server-sent events of a job, read on a task of their own: each with the
+/// time it arrived, its event name and its data.
+type Events = Arc<Mutex<Vec<(Instant, String, Value)>>>;
+
+fn follow_events(client: &Client, url: String) -> Events {
+    let events: Events = Default::default();
+    let (client, seen) = (client.clone(), events.clone());
+    tokio::spawn(async move {
+        let mut r = client.get(url).send().await.unwrap();
+        assert_eq!(r.status(), 200);
+        let mut buf = String::new();
+        while let Ok(Some(chunk)) = r.chunk().await {
+            buf.push_str(std::str::from_utf8(&chunk).unwrap());
+            while let Some(end) = buf.find("\n\n") {
+                let block: String = buf.drain(..end + 2).collect();
+                let field = |name: &str| {
+                    block
+                        .lines()
+                        .find_map(|l| l.strip_prefix(name).map(|v| v.trim().to_string()))
+                };
+                if let (Some(e), Some(d)) = (field("event:"), field("data:")) {
+                    let data = serde_json::from_str(&d).unwrap_or(Value::Null);
+                    seen.lock().unwrap().push((Instant::now(), e, data));
+                }
+            }
+        }
+    });
+    events
+}
+
+/// The lease owner of a job once a worker has claimed it (the replica's
+/// instance and worker; empty once the job has finished).
+async fn owner(db: &str, job: &str) -> String {
+    let deadline = Instant::now() + Duration::from_secs(10);
+    loop {
+        let o = sql(
+            db,
+            "SELECT COALESCE(lease_owner, '') FROM jobs WHERE id = $1 AND started_at IS NOT NULL",
+            &[job],
+        )
+        .await;
+        if let Some(o) = o.into_iter().next() {
+            return o;
+        }
+        assert!(Instant::now() < deadline, "job {job} was not claimed");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+}
+
+async fn post(client: &Client, url: String, body: &Value) -> (u16, Value) {
+    let r = client.post(url).json(body).send().await.unwrap();
+    let s = r.status().as_u16();
+    (s, r.json().await.unwrap_or(Value::Null))
+}
+
+struct Killed(Child);
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn two_processes_share_work_progress_cancels_and_keys() {
+    let Some((_scratch, db)) = fresh_database() else {
+        return;
+    };
+    // One worker each; a 6 s lease, so a heartbeat every 2 s: a cancel that
+    // arrives within 1 s came by signal, not by the heartbeat.
+    let flags = ["--workers", "1", "--lease-seconds", "6"];
+    let (a, ua) = start_binary(&db, &flags);
+    let mut a = Killed(a);
+    let (b, ub) = start_binary(&db, &flags);
+    let _b = Killed(b);
+    let client = Client::new();
+    let (s, space) = post(
+        &client,
+        format!("{ua}/v1/spaces"),
+        &crate::reliability::mesh_space(),
+    )
+    .await;
+    assert_eq!(s, 201, "{space}");
+    let sid = space["id"].as_str().unwrap().to_string();
+    // Registered on A, synthesised on B.
+    let (s, target) = post(
+        &client,
+        format!("{ub}/v1/spaces/{sid}/synthesize"),
+        &json!({"weights": [0.2, 0.5, 0.3]}),
+    )
+    .await;
+    assert_eq!(s, 200, "{target}");
+    let object = target["object"].clone();
+
+    // The same Idempotency-Key on A and on B: one job.
+    let keyed = |url: &str| {
+        client
+            .post(format!("{url}/v1/spaces/{sid}/analyses"))
+            .header("idempotency-key", "one-job")
+            .json(&json!({"object": object, "method": "annealing", "options": {"max_seconds": 0.05, "refine": false}}))
+            .send()
+    };
+    let first: Value = keyed(&ua).await.unwrap().json().await.unwrap();
+    let r = keyed(&ub).await.unwrap();
+    assert_eq!(r.status(), 202);
+    assert_eq!(r.headers()["idempotent-replayed"], "true");
+    let second: Value = r.json().await.unwrap();
+    assert_eq!(first["id"], second["id"]);
+
+    // Two long jobs: one runs on each replica. Their events are followed
+    // on B, and both are canceled through B.
+    let long = json!({"object": object, "method": "annealing", "options": {"max_seconds": 60, "max_evaluations": 100_000_000u64, "cooling": 0.99999, "refine": false}});
+    let mut long_ids = vec![];
+    for _ in 0..2 {
+        let (s, j) = post(&client, format!("{ub}/v1/spaces/{sid}/analyses"), &long).await;
+        assert_eq!(s, 202, "{j}");
+        long_ids.push(j["id"].as_str().unwrap().to_string());
+    }
+    let owners = [
+        owner(&db, &long_ids[0]).await,
+        owner(&db, &long_ids[1]).await,
+    ];
+    let instance = |o: &str| o.rsplit_once('/').unwrap().0.to_string();
+    assert_ne!(
+        instance(&owners[0]),
+        instance(&owners[1]),
+        "one on each replica: {owners:?}"
+    );
+    let events: Vec<Events> = long_ids
+        .iter()
+        .map(|j| follow_events(&client, format!("{ub}/v1/jobs/{j}/events")))
+        .collect();
+    tokio::time::sleep(Duration::from_millis(2500)).await;
+    for (j, e) in long_ids.iter().zip(&events) {
+        let evals: Vec<u64> = e
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|(_, name, _)| name == "progress")
+            .filter_map(|(_, _, d)| d["progress"]["evaluations"]["morph"].as_u64())
+            .collect();
+        assert!(
+            evals.len() >= 3 && evals.windows(2).all(|w| w[0] < w[1]),
+            "B streams the progress of {j} wherever it runs, every 0.5 s: {evals:?}"
+        );
+    }
+    let canceled_at = Instant::now();
+    for j in &long_ids {
+        let (s, c) = post(&client, format!("{ub}/v1/jobs/{j}/cancel"), &json!({})).await;
+        assert_eq!((s, c["status"].as_str()), (202, Some("canceled")), "{c}");
+    }
+    // Both workers are free again within 1 s: two short jobs start at once.
+    let mut quick = vec![];
+    for _ in 0..2 {
+        let (s, j) = post(
+            &client,
+            format!("{ua}/v1/spaces/{sid}/analyses"),
+            &json!({"object": object, "method": "annealing", "options": {"max_seconds": 0.05, "refine": false}}),
+        )
+        .await;
+        assert_eq!(s, 202);
+        quick.push(j["id"].as_str().unwrap().to_string());
+    }
+    for j in &quick {
+        owner(&db, j).await;
+    }
+    let freed = canceled_at.elapsed();
+    assert!(
+        freed < Duration::from_secs(1),
+        "the cancels stopped both runs in {freed:?}"
+    );
+    for e in &events {
+        let ended = e
+            .lock()
+            .unwrap()
+            .iter()
+            .any(|(_, n, d)| n == "end" && d["status"] == "canceled");
+        assert!(ended, "B's stream ended with the cancel");
+    }
+
+    // 100 jobs through both; A is killed while it runs some: B finishes
+    // every one, A's after their lease expires.
+    let quick_job = json!({"object": object, "method": "annealing", "options": {"max_seconds": 0.1, "refine": false}});
+    let mut ids = vec![];
+    for k in 0..100 {
+        let url = if k % 2 == 0 { &ua } else { &ub };
+        let (s, j) = post(
+            &client,
+            format!("{url}/v1/spaces/{sid}/analyses"),
+            &quick_job,
+        )
+        .await;
+        assert_eq!(s, 202, "{j}");
+        ids.push(j["id"].as_str().unwrap().to_string());
+    }
+    tokio::time::sleep(Duration::from_millis(1500)).await;
+    a.0.kill().unwrap(); // SIGKILL
+    a.0.wait().unwrap();
+    let killed_at = Instant::now();
+    let deadline = killed_at + Duration::from_secs(90);
+    loop {
+        let v: Value = client
+            .get(format!("{ub}/v1/jobs?status=succeeded&limit=1"))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        if v["total"] == 100 + 3 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "not all jobs finished: {v}");
+        tokio::time::sleep(Duration::from_millis(200)).await;
+    }
+    let mut reclaimed = 0;
+    for id in &ids {
+        let row = sql(&db, "SELECT status || ' ' || CAST(attempts AS TEXT) || ' ' || CAST(result IS NOT NULL AS TEXT) FROM jobs WHERE id = $1", &[id]).await;
+        let parts: Vec<&str> = row[0].split(' ').collect();
+        assert_eq!((parts[0], parts[2]), ("succeeded", "true"), "{id}: {row:?}");
+        if parts[1] != "1" {
+            reclaimed += 1;
+        }
+    }
+    assert!(
+        reclaimed > 0,
+        "some jobs A held were finished by B after its lease expired"
+    );
+    eprintln!(
+        "{reclaimed} jobs A held when killed were finished by B; all done {:?} after the kill",
+        killed_at.elapsed()
+    );
+}
+
+/// A TCP proxy in front of the test PostgreSQL, which a test can cut (every
+/// connection dropped, new ones refused: the database is down as the
+/// service sees it) and mend.
+struct Proxy {
+    port: u16,
+    up: tokio::sync::watch::Sender<bool>,
+}
+
+impl Proxy {
+    async fn start(upstream: &'static str) -> Proxy {
+        let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+        let port = listener.local_addr().unwrap().port();
+        let (up, watch) = tokio::sync::watch::channel(true);
+        tokio::spawn(async move {
+            while let Ok((mut inbound, _)) = listener.accept().await {
+                if !*watch.borrow() {
+                    continue; // dropped: refused
+                }
+                let mut watch = watch.clone();
+                tokio::spawn(async move {
+                    let Ok(mut outbound) = tokio::net::TcpStream::connect(upstream).await else {
+                        return;
+                    };
+                    tokio::select! {
+                        _ = tokio::io::copy_bidirectional(&mut inbound, &mut outbound) => {}
+                        _ = watch.wait_for(|up| !*up) => {}
+                    }
+                });
+            }
+        });
+        Proxy { port, up }
+    }
+
+    fn set(&self, up: bool) {
+        self.up.send_replace(up);
+    }
+}
+
+#[test]
+fn postgres_down_at_start_is_a_clear_error_and_a_non_zero_exit() {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_morphspace"))
+        .args([
+            "serve",
+            "--bind",
+            "127.0.0.1:0",
+            "--database",
+            "postgres://postgres@127.0.0.1:1/nothing",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        assert!(Instant::now() < deadline, "it hangs instead of exiting");
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert!(!status.success());
+    // The log (on stdout) names the server and the cause.
+    let mut log = String::new();
+    std::io::Read::read_to_string(&mut child.stdout.take().unwrap(), &mut log).unwrap();
+    assert!(
+        log.contains("cannot connect to PostgreSQL at 127.0.0.1:1/nothing")
+            && log.contains("refused"),
+        "{log}"
+    );
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn postgres_lost_while_running_answers_503_and_recovers_by_itself() {
+    let Some((_scratch, db)) = fresh_database() else {
+        return;
+    };
+    let proxy = Proxy::start("127.0.0.1:5432").await;
+    let (_, name) = db.rsplit_once('/').unwrap();
+    let via = format!("postgres://postgres@127.0.0.1:{}/{name}", proxy.port);
+    let app = spawn_with(tempfile::tempdir().unwrap(), via, |c| c.workers = Some(1)).await;
+    let bases = random_bases(5, 3, 10);
+    let space = app.create_space(vector_space(&bases)).await;
+    let sid = space["id"].as_str().unwrap().to_string();
+    let target = vector(&bases[1]);
+    let before = app.submit(&sid, json!({"object": target})).await;
+
+    // Down: writes and readiness answer 503 with Retry-After; health stays.
+    proxy.set(false);
+    let r = app.post_json("/v1/spaces", &vector_space(&bases)).await;
+    let retry = r.headers().get("retry-after").cloned();
+    let (s, p) = app.checked("post", "/v1/spaces", r).await;
+    assert_eq!(
+        (s.as_u16(), p["code"].as_str()),
+        (503, Some("storage_unavailable")),
+        "{p}"
+    );
+    assert!(retry.is_some());
+    let r = app
+        .post_json(
+            &format!("/v1/spaces/{sid}/analyses"),
+            &json!({"object": target}),
+        )
+        .await;
+    assert_eq!(r.status(), 503, "a job not stored is refused, never lost");
+    assert_eq!(app.get_raw("/readyz").await.status(), 503);
+    assert_eq!(app.get_raw("/healthz").await.status(), 200);
+
+    // Back: the service recovers by itself, and its queue and signals too.
+    proxy.set(true);
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while app.get_raw("/readyz").await.status() != 200 {
+        assert!(Instant::now() < deadline, "not ready again");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let done = app.wait_job(before["id"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let after = app.submit(&sid, json!({"object": target})).await;
+    let done = app.wait_job(after["id"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+
+    // Every connection of the service terminated by the database itself.
+    let killed = sql(
+        &db,
+        "SELECT CAST(pg_terminate_backend(pid) AS TEXT) FROM pg_stat_activity WHERE datname = $1 AND pid <> pg_backend_pid()",
+        &[name],
+    )
+    .await;
+    assert!(!killed.is_empty(), "the service had connections");
+    let deadline = Instant::now() + Duration::from_secs(20);
+    loop {
+        let r = app.post_json("/v1/spaces", &vector_space(&bases)).await;
+        if r.status() == 201 {
+            break;
+        }
+        assert_eq!(r.status(), 503, "only 503 while it reconnects");
+        assert!(Instant::now() < deadline, "writes did not come back");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    // A job after the terminate is woken by a signal again (the listener
+    // reconnected), well before the 1 s fallback poll would find it.
+    tokio::time::sleep(Duration::from_millis(1500)).await;
+    let t = Instant::now();
+    let job = app.submit(&sid, json!({"object": target})).await;
+    let done = app.wait_job(job["id"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    eprintln!("a job after the terminate took {:?}", t.elapsed());
+    let (_, jobs) = app.get("/v1/jobs", "/v1/jobs?limit=1").await;
+    assert_eq!(jobs["total"], 3, "none lost, none doubled");
+    app.stop().await;
 }

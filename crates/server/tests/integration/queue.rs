@@ -94,11 +94,11 @@ async fn jobs_survive_a_restart_and_precomputation_is_reused() {
     }
     // The process dies with one job processing.
     let first = jobs[0]["id"].as_str().unwrap().to_string();
-    sqlx::query("UPDATE jobs SET status = 'processing', attempts = 1 WHERE id = ?")
-        .bind(&first)
-        .execute(&app.db().await)
-        .await
-        .unwrap();
+    app.sql(
+        "UPDATE jobs SET status = 'processing', attempts = 1 WHERE id = $1",
+        &[&first],
+    )
+    .await;
     let (dir, db) = app.stop().await;
     let app = spawn_on(dir, db, 2, None).await;
     // The l1 space's M came back from disk: no line searches at load.
@@ -180,8 +180,7 @@ async fn concurrent_submissions_are_all_accounted_for() {
 
 #[tokio::test]
 async fn a_full_queue_answers_429_and_metrics_count_requests() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = format!("sqlite://{}", dir.path().join("q.db").display());
+    let (_dir, db) = crate::common::temp_database();
     let mut config = morphspace_server::Config::for_database(db);
     config.workers = Some(0);
     config.max_queue = 2;

@@ -1,54 +1,14 @@
 //! Jobs that survive crashes: the real binary killed with SIGKILL mid-run,
 //! fenced writes of stale workers, panicking jobs retried then failed.
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::common::{spawn_app, spawn_on};
-use morphspace_server::store::sqlite::SqliteStore;
-use morphspace_server::store::{JobFilter, JobStatus, Outcome, Store};
+use crate::common::{spawn_app, spawn_on, start_binary};
+use morphspace_server::store::{JobFilter, JobStatus, Outcome};
 use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
 
-/// Starts the `morphspace` binary on `db` and returns it with its base URL,
-/// read from its JSON start-up log line.
-fn start_binary(db: &str) -> (Child, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_morphspace"))
-        .args([
-            "serve",
-            "--bind",
-            "127.0.0.1:0",
-            "--database",
-            db,
-            "--workers",
-            "2",
-            "--lease-seconds",
-            "1",
-            "--log-format",
-            "json",
-        ])
-        .env("RUST_LOG", "info")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("start morphspace");
-    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-    let deadline = Instant::now() + Duration::from_secs(30);
-    let url = loop {
-        assert!(Instant::now() < deadline, "no start-up line");
-        let line = lines.next().expect("log line").unwrap();
-        let v: Value = serde_json::from_str(&line).unwrap_or(Value::Null);
-        if let Some(addr) = v["fields"]["addr"].as_str() {
-            break format!("http://{addr}");
-        }
-    };
-    // Keep draining the log so that the child never blocks on a full pipe.
-    std::thread::spawn(move || for _ in lines {});
-    (child, url)
-}
-
-fn mesh_space() -> Value {
+pub fn mesh_space() -> Value {
     let (strip, faces) = crate::common::bent_strip(12, (1.0, 5.0), 10.0, 0.3, 0.2);
     let bases: Vec<Value> = strip
         .iter()
@@ -59,10 +19,9 @@ fn mesh_space() -> Value {
 
 #[tokio::test]
 async fn killed_mid_run_and_restarted_every_job_ends_with_one_result() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = format!("sqlite://{}", dir.path().join("crash.db").display());
+    let (_dir, db) = crate::common::temp_database();
     let client = reqwest::Client::new();
-    let (mut child, url) = start_binary(&db);
+    let (mut child, url) = start_binary(&db, &["--workers", "2", "--lease-seconds", "1"]);
     let space: Value = client
         .post(format!("{url}/v1/spaces"))
         .json(&mesh_space())
@@ -104,7 +63,7 @@ async fn killed_mid_run_and_restarted_every_job_ends_with_one_result() {
         tokio::time::sleep(Duration::from_millis(rng.gen_range(300..1500))).await;
         child.kill().unwrap(); // SIGKILL
         child.wait().unwrap();
-        let (c, u) = start_binary(&db);
+        let (c, u) = start_binary(&db, &["--workers", "2", "--lease-seconds", "1"]);
         child = c;
         url = u;
         let r = client
@@ -133,7 +92,7 @@ async fn killed_mid_run_and_restarted_every_job_ends_with_one_result() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let store = SqliteStore::open(&db).await.unwrap();
+    let store = crate::common::database::open_store(&db).await;
     let mut retried = 0;
     for id in &ids {
         let j = store.job(id, "").await.unwrap().unwrap();
@@ -209,8 +168,7 @@ async fn a_stale_workers_late_result_is_refused() {
 
 #[tokio::test]
 async fn a_panicking_job_is_retried_with_backoff_then_fails() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = format!("sqlite://{}", dir.path().join("poison.db").display());
+    let (dir, db) = crate::common::temp_database();
     let mut config = morphspace_server::Config::for_database(db.clone());
     config.fault_panic_jobs = true;
     config.max_attempts = 2;
@@ -283,9 +241,7 @@ async fn a_panicking_job_is_retried_with_backoff_then_fails() {
 
 #[tokio::test]
 async fn a_locked_database_answers_503_and_recovers() {
-    use sqlx::Connection;
-    let dir = tempfile::tempdir().unwrap();
-    let db = format!("sqlite://{}", dir.path().join("locked.db").display());
+    let (_dir, db) = crate::common::temp_database();
     let mut config = morphspace_server::Config::for_database(db.clone());
     config.busy_timeout = 0.2;
     config.workers = Some(0);
@@ -293,12 +249,9 @@ async fn a_locked_database_answers_503_and_recovers() {
     let url = server.url();
     let client = reqwest::Client::new();
     let body = json!({"kind": "vector", "bases": [{"values": [0, 0]}, {"values": [1, 0]}]});
-    // Another process holds the write lock.
-    let mut other = sqlx::SqliteConnection::connect(&db).await.unwrap();
-    sqlx::query("BEGIN EXCLUSIVE")
-        .execute(&mut other)
-        .await
-        .unwrap();
+    // Another process holds the write lock (on PostgreSQL, a lock on the
+    // spaces table).
+    let other = crate::common::database::hold_lock(&db, "spaces").await;
     let r = client
         .post(format!("{url}/v1/spaces"))
         .json(&body)
@@ -315,8 +268,11 @@ async fn a_locked_database_answers_503_and_recovers() {
         "the cause is logged, not shown"
     );
     // Not ready: a write cannot take the database (it used to say ok here).
+    // PostgreSQL has no lock on the whole database: a table locked by
+    // another session leaves it ready for every other write.
     let r = client.get(format!("{url}/readyz")).send().await.unwrap();
-    assert_eq!(r.status(), 503);
+    let sqlite = crate::common::database::is_sqlite(&db);
+    assert_eq!(r.status(), if sqlite { 503 } else { 200 });
     // Reads still work under the lock (WAL), and writes once it clears.
     assert_eq!(
         client
@@ -327,7 +283,7 @@ async fn a_locked_database_answers_503_and_recovers() {
             .status(),
         200
     );
-    sqlx::query("ROLLBACK").execute(&mut other).await.unwrap();
+    other.release().await;
     let r = client.get(format!("{url}/readyz")).send().await.unwrap();
     assert_eq!(r.status(), 200);
     let r = client

@@ -263,13 +263,7 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
         (end_rss as f64) < 1.2 * start_rss as f64 + 8.0 * 1048576.0,
         "{start_rss} -> {end_rss}"
     );
-    use sqlx::Connection;
-    let mut conn = sqlx::SqliteConnection::connect(&db).await.unwrap();
-    let check: String = sqlx::query_scalar("PRAGMA integrity_check")
-        .fetch_one(&mut conn)
-        .await
-        .unwrap();
-    assert_eq!(check, "ok");
+    assert_eq!(crate::common::database::integrity(&db).await, "ok");
 }
 
 use std::sync::Mutex;

@@ -255,8 +255,7 @@ async fn lists_page_with_a_cursor() {
 
 #[tokio::test]
 async fn bad_input_gets_a_problem_naming_the_field() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = format!("sqlite://{}", dir.path().join("t.db").display());
+    let (dir, db) = crate::common::temp_database();
     let app = spawn_on(dir, db, 0, Some(4096)).await;
     let cases: Vec<(Value, u16, &str, Option<&str>)> = vec![
         (

@@ -137,6 +137,12 @@ fn big_space(seed: f64) -> Value {
 
 #[tokio::test]
 async fn a_full_or_read_only_disk_answers_503_and_recovers() {
+    // The fault is SQLite's file on a full disk; PostgreSQL's disk is its
+    // server's (its faults: `postgres::*`).
+    if crate::common::database::on_postgres() {
+        eprintln!("SKIPPED on PostgreSQL: the SQLite file's disk faults");
+        return;
+    }
     let mount = Mount::new(32);
     if !crate::common::tool_ready(mount.is_some(), "an ext4 loop mount (needs root)") {
         return;

@@ -35,22 +35,21 @@ async fn idempotency_keys_replay_refuse_reuse_and_report_in_progress() {
         (s.as_u16(), p["code"].as_str()),
         (422, Some("idempotency_key_reused"))
     );
-    sqlx::query("INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix) VALUES (':k2', 'x', 'in_progress', 'now', CAST(strftime('%s', 'now') AS REAL))")
-        .execute(&app.db().await)
-        .await
-        .unwrap();
+    let now = morphspace_server::clock::unix_now();
+    app.sql(&format!("INSERT INTO idempotency (key, fingerprint, state, created_at, created_unix) VALUES (':k2', 'x', 'in_progress', 'now', {now})"), &[])
+        .await;
     let busy = send("k2", body.clone()).await.unwrap();
     // A different fingerprint is a reuse; the same one while in progress is a 409.
     assert_eq!(busy.status(), 422);
-    let fp_row: (String,) = sqlx::query_as("SELECT fingerprint FROM idempotency WHERE key = ':k1'")
-        .fetch_one(&app.db().await)
+    let fingerprint = app
+        .sql("SELECT fingerprint FROM idempotency WHERE key = ':k1'", &[])
         .await
-        .unwrap();
-    sqlx::query("UPDATE idempotency SET fingerprint = ?, state = 'in_progress' WHERE key = ':k2'")
-        .bind(&fp_row.0)
-        .execute(&app.db().await)
-        .await
-        .unwrap();
+        .remove(0);
+    app.sql(
+        "UPDATE idempotency SET fingerprint = $1, state = 'in_progress' WHERE key = ':k2'",
+        &[&fingerprint],
+    )
+    .await;
     let busy = send("k2", body).await.unwrap();
     assert_eq!(busy.headers()["retry-after"], "1");
     let (s, p) = app.checked("post", "/v1/spaces", busy).await;
@@ -62,8 +61,7 @@ async fn idempotency_keys_replay_refuse_reuse_and_report_in_progress() {
 
 #[tokio::test]
 async fn api_keys_make_tenants_that_see_only_their_own() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = format!("sqlite://{}", dir.path().join("t.db").display());
+    let (_dir, db) = crate::common::temp_database();
     let mut config = morphspace_server::Config::for_database(db);
     config.api_keys = Some("alpha-key, beta-key".into());
     config.workers = Some(1);

@@ -2,23 +2,23 @@
 //! Split by aggregate like the SQLite backend: `spaces`, `jobs` and
 //! `idempotency` each own their SQL; this file holds the pool, the
 //! migrations (run under sqlx's advisory lock, so concurrent starts are
-//! safe) and the write transaction. Commits are durable as the server is
+//! safe) and the signals between replicas (`NOTIFY` out, `LISTEN` in).
+//! Commits are durable as the server is
 //! configured (`synchronous_commit` on by default).
 
 use std::str::FromStr;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::Duration;
 
-use futures_util::future::BoxFuture;
-use sqlx::postgres::{PgConnectOptions, PgPoolOptions};
-use sqlx::{PgConnection, PgPool};
+use sqlx::postgres::{PgConnectOptions, PgListener, PgPoolOptions};
+use sqlx::{Connection, PgConnection, PgPool};
+use tokio::sync::mpsc;
 
-use super::{StoreError, StoreResult};
+use super::signals::{self, Hub};
+use super::{Signal, StoreError, StoreResult};
 
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
-// that backend's `Db`, `Backend`, `EMPTY_BLOB` and `CLAIM`.
+// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM` and `BEGIN`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -31,8 +31,13 @@ mod spaces;
 #[path = "../sql/store.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod store;
+#[path = "../sql/transaction.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod transaction;
 
 type Db = sqlx::Postgres;
+/// Begins a write transaction.
+const BEGIN: &str = "BEGIN";
 type Backend = PgStore;
 /// An empty bytea literal.
 const EMPTY_BLOB: &str = "''::bytea";
@@ -58,22 +63,129 @@ const CLAIM: &str = "WITH running AS (
 #[derive(Debug, Clone)]
 pub struct PgStore {
     pool: PgPool,
+    /// This process's receivers; fed by the listener with every replica's
+    /// signals, this one's included.
+    signals: Hub,
+    /// Signals waiting to go out with `NOTIFY`.
+    outbox: mpsc::Sender<Signal>,
 }
 
-/// Marks a write as no longer wanted when its caller's future is dropped.
-struct Abandon(Arc<AtomicBool>);
+/// The channel every replica listens on.
+const CHANNEL: &str = "morphspace";
+/// Signals waiting to go out; beyond this (the database is unreachable) new
+/// ones are dropped, which only costs latency.
+const OUTBOX: usize = 65_536;
 
-impl Drop for Abandon {
-    fn drop(&mut self) {
-        self.0.store(false, Ordering::Relaxed);
+/// Lets the signals queued so far go out (the hand-back of a shutdown's
+/// jobs, say), for at most a second, then closes the pool.
+async fn close(store: &PgStore) {
+    let deadline = tokio::time::Instant::now() + Duration::from_secs(1);
+    while store.outbox.capacity() < store.outbox.max_capacity()
+        && tokio::time::Instant::now() < deadline
+    {
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+    store.pool.close().await
+}
+
+/// Queues `signal` for `NOTIFY`; it comes back through `LISTEN`, here as on
+/// every other replica.
+fn publish(store: &PgStore, signal: Signal) {
+    let _ = store.outbox.try_send(signal);
+}
+
+/// Sends queued signals: all that are waiting go out together, repeats
+/// dropped, in as few `NOTIFY`s as the payload limit allows. Under load one
+/// `NOTIFY` carries many signals, so signalling does not cost a round trip
+/// per job.
+async fn send_signals(pool: PgPool, mut outbox: mpsc::Receiver<Signal>) {
+    let mut batch = Vec::new();
+    while outbox.recv_many(&mut batch, 4096).await > 0 {
+        for payload in signals::pack(&batch) {
+            if let Err(e) = sqlx::query("SELECT pg_notify($1, $2)")
+                .bind(CHANNEL)
+                .bind(&payload)
+                .execute(&pool)
+                .await
+            {
+                if matches!(e, sqlx::Error::PoolClosed) {
+                    return;
+                }
+                tracing::debug!(error = %e, "a signal was lost; the fallback polls will find the change");
+            }
+        }
+        batch.clear();
+    }
+}
+
+/// Hands every replica's signals to this process's hub. A lost connection
+/// is remade (after a second, so a database that is down is not hammered)
+/// and answered with `Resync`, since signals sent meanwhile are gone.
+async fn receive_signals(pool: PgPool, hub: Hub) {
+    loop {
+        let mut listener = match PgListener::connect_with(&pool).await {
+            Ok(l) => l,
+            Err(sqlx::Error::PoolClosed) => return,
+            Err(e) => {
+                tracing::debug!(error = %e, "cannot listen for signals yet");
+                tokio::time::sleep(Duration::from_secs(1)).await;
+                continue;
+            }
+        };
+        if let Err(e) = listener.listen(CHANNEL).await {
+            tracing::debug!(error = %e, "cannot listen for signals yet");
+            tokio::time::sleep(Duration::from_secs(1)).await;
+            continue;
+        }
+        hub.deliver(Signal::Resync);
+        loop {
+            match listener.try_recv().await {
+                Ok(Some(n)) => signals::unpack(n.payload()).for_each(|s| hub.deliver(s)),
+                // Reconnected by sqlx: what came meanwhile is lost.
+                Ok(None) => hub.deliver(Signal::Resync),
+                Err(sqlx::Error::PoolClosed) => return,
+                Err(e) => {
+                    tracing::warn!(error = %e, "the signal listener lost its connection; reconnecting");
+                    hub.deliver(Signal::Resync);
+                    tokio::time::sleep(Duration::from_secs(1)).await;
+                    break;
+                }
+            }
+        }
     }
 }
 
 impl PgStore {
     /// Connects to `url` (`postgres://user@host/db`; `sslmode` is honoured
-    /// from the URL) and runs the migrations.
+    /// from the URL) with a 10 s lock timeout, and runs the migrations.
     pub async fn open(url: &str) -> StoreResult<PgStore> {
-        let opts = PgConnectOptions::from_str(url)?;
+        PgStore::open_with(url, Duration::from_secs(10)).await
+    }
+
+    /// Connects with `busy` as `lock_timeout`: as on SQLite, a write that
+    /// waits longer than that for a lock another session holds fails as
+    /// unavailable (503) instead of holding its request until the request
+    /// timeout.
+    pub async fn open_with(url: &str, busy: Duration) -> StoreResult<PgStore> {
+        let lock_timeout = format!("{}ms", busy.as_millis().max(1));
+        let opts =
+            PgConnectOptions::from_str(url)?.options([("lock_timeout", lock_timeout.as_str())]);
+        // One connection first, on its own: a pool that cannot connect
+        // says only that it timed out, not why.
+        let server = format!(
+            "{}:{}/{}",
+            opts.get_host(),
+            opts.get_port(),
+            opts.get_database().unwrap_or("")
+        );
+        PgConnection::connect_with(&opts)
+            .await
+            .map_err(|e| StoreError::Unavailable {
+                retry_after: 1,
+                cause: format!("cannot connect to PostgreSQL at {server}: {e}"),
+            })?
+            .close()
+            .await?;
         let pool = PgPoolOptions::new()
             .max_connections(16)
             .acquire_timeout(Duration::from_secs(5))
@@ -83,50 +195,14 @@ impl PgStore {
             .run(&pool)
             .await
             .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?;
-        Ok(PgStore { pool })
-    }
-
-    /// Runs `f` in a transaction on a task of its own, as the SQLite
-    /// backend does: a request cut off mid-write drops only its wait, so a
-    /// write that has begun commits whole or rolls back whole. On any error
-    /// it rolls back before the connection goes back to the pool; a
-    /// connection whose rollback fails is closed.
-    async fn write_transaction<T: Send + 'static>(
-        &self,
-        f: impl for<'c> FnOnce(&'c mut PgConnection) -> BoxFuture<'c, Result<T, sqlx::Error>>
-            + Send
-            + 'static,
-    ) -> StoreResult<T> {
-        let pool = self.pool.clone();
-        let wanted = Arc::new(AtomicBool::new(true));
-        let _abandon = Abandon(wanted.clone());
-        let task = tokio::spawn(async move {
-            let mut conn = pool.acquire().await?;
-            sqlx::query("BEGIN").execute(&mut *conn).await?;
-            // A write whose request went away while it waited for the lock
-            // is not begun: nobody will hear of it, and it would only keep
-            // the writes queued behind it waiting.
-            if !wanted.load(Ordering::Relaxed) {
-                sqlx::query("ROLLBACK").execute(&mut *conn).await?;
-                return Err(sqlx::Error::PoolClosed);
-            }
-            let result = match f(&mut conn).await {
-                Ok(v) => sqlx::query("COMMIT").execute(&mut *conn).await.map(|_| v),
-                Err(e) => Err(e),
-            };
-            if result.is_err() {
-                match sqlx::query("ROLLBACK").execute(&mut *conn).await {
-                    Ok(_) => {}
-                    Err(e) => {
-                        tracing::warn!(error = %e, "rollback failed; closing the connection");
-                        let _ = conn.close().await;
-                    }
-                }
-            }
-            result
-        });
-        Ok(task
-            .await
-            .map_err(|e| StoreError::Internal(format!("write task ended: {e}")))??)
+        let hub = Hub::default();
+        let (outbox, queued) = mpsc::channel(OUTBOX);
+        tokio::spawn(send_signals(pool.clone(), queued));
+        tokio::spawn(receive_signals(pool.clone(), hub.clone()));
+        Ok(PgStore {
+            pool,
+            signals: hub,
+            outbox,
+        })
     }
 }

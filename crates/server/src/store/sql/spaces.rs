@@ -73,8 +73,7 @@ pub(super) async fn insert(
     pre: Precomputed,
     space: Arc<Space>,
 ) -> StoreResult<()> {
-    store
-        .write_transaction(move |tx| {
+    super::transaction::write(&store.pool, move |tx| {
             Box::pin(async move {
                 sqlx::query(
                     "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, tenant, created_at)
@@ -229,8 +228,7 @@ pub(super) async fn delete(
         None,
     ))
     .expect("a problem serialises");
-    store
-        .write_transaction(move |tx| {
+    super::transaction::write(&store.pool, move |tx| {
             Box::pin(async move {
                 let gone = sqlx::query("DELETE FROM spaces WHERE id = $1 AND tenant = $2")
                     .bind(&id)

@@ -11,8 +11,8 @@ use serde_json::Value;
 use super::Backend;
 use crate::problem::Problem;
 use crate::store::{
-    Call, ClaimedJob, JobFilter, JobRecord, JobStatus, KeptResponse, NewJob, Outcome, Precomputed,
-    SpaceRecord, Store, StoreError, StoredResponse, StoredSpace,
+    signals, Call, ClaimedJob, JobFilter, JobRecord, JobStatus, KeptResponse, NewJob, Outcome,
+    Precomputed, Signal, SpaceRecord, Store, StoreError, StoredResponse, StoredSpace,
 };
 
 impl Store for Backend {
@@ -157,6 +157,14 @@ impl Store for Backend {
         Box::pin(super::idempotency::expire(&self.pool, before))
     }
 
+    fn publish(&self, signal: Signal) {
+        super::publish(self, signal)
+    }
+
+    fn subscribe(&self) -> signals::Receiver {
+        self.signals.subscribe()
+    }
+
     fn setting<'a>(&'a self, name: &'a str) -> Call<'a, Option<Vec<u8>>> {
         Box::pin(async move {
             Ok(
@@ -173,7 +181,7 @@ impl Store for Backend {
     /// on it early leaves nothing open.
     fn can_write(&self, within: Duration) -> Call<'_, ()> {
         Box::pin(async move {
-            let probe = self.write_transaction(|tx| {
+            let probe = super::transaction::write(&self.pool, |tx| {
                 Box::pin(async move { sqlx::query("SELECT 1").execute(&mut *tx).await.map(|_| ()) })
             });
             tokio::time::timeout(within, probe)
@@ -186,6 +194,6 @@ impl Store for Backend {
     }
 
     fn close(&self) -> BoxFuture<'_, ()> {
-        Box::pin(self.pool.close())
+        Box::pin(super::close(self))
     }
 }

@@ -4,19 +4,17 @@
 //! (`store/errors.rs` maps SQLite's result codes).
 
 use std::str::FromStr;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::Duration;
 
-use futures_util::future::BoxFuture;
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
-use sqlx::{SqliteConnection, SqlitePool};
+use sqlx::SqlitePool;
 
-use super::{StoreError, StoreResult};
+use super::signals::Hub;
+use super::{Signal, StoreError, StoreResult};
 
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
-// that backend's `Db`, `Backend`, `EMPTY_BLOB` and `CLAIM`.
+// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM` and `BEGIN`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -29,8 +27,13 @@ mod spaces;
 #[path = "../sql/store.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod store;
+#[path = "../sql/transaction.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod transaction;
 
 type Db = sqlx::Sqlite;
+/// Begins a write transaction taking the write lock up front, so a writer waits for it at the start rather than failing at its first write.
+const BEGIN: &str = "BEGIN IMMEDIATE";
 type Backend = SqliteStore;
 /// An empty blob literal.
 const EMPTY_BLOB: &str = "X''";
@@ -69,15 +72,17 @@ pub enum Durability {
 #[derive(Debug, Clone)]
 pub struct SqliteStore {
     pool: SqlitePool,
+    /// One process owns the file, so a signal goes straight to it.
+    signals: Hub,
 }
 
-/// Marks a write as no longer wanted when its caller's future is dropped.
-struct Abandon(Arc<AtomicBool>);
+async fn close(store: &SqliteStore) {
+    store.pool.close().await
+}
 
-impl Drop for Abandon {
-    fn drop(&mut self) {
-        self.0.store(false, Ordering::Relaxed);
-    }
+/// One process: the signal is delivered here and now.
+fn publish(store: &SqliteStore, signal: Signal) {
+    store.signals.deliver(signal);
 }
 
 impl SqliteStore {
@@ -113,62 +118,9 @@ impl SqliteStore {
             .run(&pool)
             .await
             .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?;
-        Ok(SqliteStore { pool })
-    }
-
-    /// Runs `f` in a write transaction (`BEGIN IMMEDIATE`, so the write lock
-    /// is taken, or waited for, up front), on a task of its own: a request
-    /// cut off mid-write (a closed socket, `--request-timeout`) drops only
-    /// its wait for the answer, never the transaction, so a write that has
-    /// begun commits whole or rolls back whole. A dropped future used to hand
-    /// its connection back to the pool inside an open transaction, which held
-    /// the write lock for every tenant until a restart.
-    ///
-    /// On any error it rolls back on the same connection before that goes
-    /// back to the pool: after SQLITE_FULL or an I/O error a failed COMMIT may
-    /// leave its transaction open (SQLite says it "might or might not" roll
-    /// back), and a pooled connection inside a stale transaction served old
-    /// snapshots to later reads (the storage-fault test caught it). A
-    /// connection whose rollback fails for another reason than "no
-    /// transaction is active" is closed instead.
-    async fn write_transaction<T: Send + 'static>(
-        &self,
-        f: impl for<'c> FnOnce(&'c mut SqliteConnection) -> BoxFuture<'c, Result<T, sqlx::Error>>
-            + Send
-            + 'static,
-    ) -> StoreResult<T> {
-        let pool = self.pool.clone();
-        let wanted = Arc::new(AtomicBool::new(true));
-        let _abandon = Abandon(wanted.clone());
-        let task = tokio::spawn(async move {
-            let mut conn = pool.acquire().await?;
-            sqlx::query("BEGIN IMMEDIATE").execute(&mut *conn).await?;
-            // A write whose request went away while it waited for the lock
-            // is not begun: nobody will hear of it, and it would only keep
-            // the writes queued behind it waiting.
-            if !wanted.load(Ordering::Relaxed) {
-                sqlx::query("ROLLBACK").execute(&mut *conn).await?;
-                return Err(sqlx::Error::PoolClosed);
-            }
-            let result = match f(&mut conn).await {
-                Ok(v) => sqlx::query("COMMIT").execute(&mut *conn).await.map(|_| v),
-                Err(e) => Err(e),
-            };
-            if result.is_err() {
-                match sqlx::query("ROLLBACK").execute(&mut *conn).await {
-                    Ok(_) => {}
-                    Err(sqlx::Error::Database(d))
-                        if d.message().contains("no transaction is active") => {}
-                    Err(e) => {
-                        tracing::warn!(error = %e, "rollback failed; closing the connection");
-                        let _ = conn.close().await;
-                    }
-                }
-            }
-            result
-        });
-        Ok(task
-            .await
-            .map_err(|e| StoreError::Internal(format!("write task ended: {e}")))??)
+        Ok(SqliteStore {
+            pool,
+            signals: Hub::default(),
+        })
     }
 }

@@ -1,9 +1,18 @@
-//! `spawn_app` and helpers: the real app on 127.0.0.1:0 with its own SQLite
-//! file, driven over HTTP; responses checked against openapi.yaml.
+//! `spawn_app` and helpers: the real app on 127.0.0.1:0 with a database of
+//! its own, driven over HTTP; responses checked against openapi.yaml.
+//!
+//! The database is a fresh SQLite file, or, with
+//! `MORPHSPACE_TEST_DATABASE=postgres`, a fresh database on the test
+//! PostgreSQL (see [`database`]): the whole suite runs on either backend.
 
+pub mod database;
 pub mod spec;
 
-use std::time::Duration;
+pub use database::{temp_database, Scratch};
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
 
 use morphspace_server::{Config, Server};
 use nalgebra::{DMatrix, DVector};
@@ -12,12 +21,13 @@ use rand_chacha::ChaCha8Rng;
 use reqwest::{Client, Response, StatusCode};
 use serde_json::{json, Value};
 
-/// A running app, its client and its temp directory (kept alive).
+/// A running app, its client and its temp directory and database (kept
+/// alive).
 pub struct TestApp {
     pub server: Option<Server>,
     pub url: String,
     pub client: Client,
-    pub dir: tempfile::TempDir,
+    pub dir: Scratch,
     pub database: String,
     pub spec: spec::Spec,
 }
@@ -90,16 +100,9 @@ pub fn bent_strip(
     )
 }
 
-/// A fresh temp directory and a database URL inside it.
-pub fn temp_database() -> (tempfile::TempDir, String) {
-    let dir = tempfile::tempdir().unwrap();
-    let database = format!("sqlite://{}", dir.path().join("test.db").display());
-    (dir, database)
-}
-
 /// Starts the app on the given database (for restarts).
 pub async fn spawn_on(
-    dir: tempfile::TempDir,
+    dir: Scratch,
     database: String,
     workers: usize,
     max_body: Option<usize>,
@@ -115,10 +118,11 @@ pub async fn spawn_on(
 
 /// Starts the app on the given database with a configuration changed by `configure`.
 pub async fn spawn_with(
-    dir: tempfile::TempDir,
+    dir: impl Into<Scratch>,
     database: String,
     configure: impl FnOnce(&mut Config),
 ) -> TestApp {
+    let dir = dir.into();
     let mut config = Config::for_database(database.clone());
     configure(&mut config);
     let server = morphspace_server::start(config).await.expect("app starts");
@@ -134,17 +138,18 @@ pub async fn spawn_with(
 
 impl TestApp {
     /// Stops the app and hands back its directory and database for a restart.
-    pub async fn stop(mut self) -> (tempfile::TempDir, String) {
+    pub async fn stop(mut self) -> (Scratch, String) {
         if let Some(s) = self.server.take() {
             s.shutdown().await;
         }
         (self.dir, self.database)
     }
 
-    /// A connection pool to the app's database file, for checks and faults
-    /// behind the store's back.
-    pub async fn db(&self) -> sqlx::SqlitePool {
-        sqlx::SqlitePool::connect(&self.database).await.unwrap()
+    /// Runs `sql` (with `$n` parameters bound to `args`) on the app's
+    /// database behind the store's back, for checks and faults; the first
+    /// column of each row it returns, as text.
+    pub async fn sql(&self, sql: &str, args: &[&str]) -> Vec<String> {
+        database::sql(&self.database, sql, args).await
     }
 
     /// POSTs `body` as JSON to `path`.
@@ -248,6 +253,40 @@ impl TestApp {
         }
         panic!("job {job_id} did not finish in 30 s");
     }
+}
+
+/// Starts the `morphspace` binary on `db` and returns it with its base URL,
+/// read from its JSON start-up log line; `flags` are added to `serve`'s.
+pub fn start_binary(db: &str, flags: &[&str]) -> (Child, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_morphspace"))
+        .args([
+            "serve",
+            "--bind",
+            "127.0.0.1:0",
+            "--database",
+            db,
+            "--log-format",
+            "json",
+        ])
+        .args(flags)
+        .env("RUST_LOG", "info")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start morphspace");
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let url = loop {
+        assert!(Instant::now() < deadline, "no start-up line");
+        let line = lines.next().expect("log line").unwrap();
+        let v: Value = serde_json::from_str(&line).unwrap_or(Value::Null);
+        if let Some(addr) = v["fields"]["addr"].as_str() {
+            break format!("http://{addr}");
+        }
+    };
+    // Keep draining the log so that the child never blocks on a full pipe.
+    std::thread::spawn(move || for _ in lines {});
+    (child, url)
 }
 
 /// A vector object.

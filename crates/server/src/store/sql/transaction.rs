@@ -1,0 +1,76 @@
+//! The write transaction (compiled once per backend, with its `Db` and
+//! `BEGIN`).
+//!
+//! `f` runs in a transaction on a task of its own: a request cut off
+//! mid-write (a closed socket, `--request-timeout`) drops only its wait for
+//! the answer, never the transaction, so a write that has begun commits
+//! whole or rolls back whole. A dropped future used to hand its connection
+//! back to the pool inside an open transaction, which (on SQLite) held the
+//! write lock for every tenant until a restart.
+//!
+//! On any error it rolls back on the same connection before that goes back
+//! to the pool: after SQLITE_FULL or an I/O error a failed COMMIT may leave
+//! its transaction open (SQLite says it "might or might not" roll back), and
+//! a pooled connection inside a stale transaction served old snapshots to
+//! later reads (the storage-fault test caught it). A connection whose
+//! rollback fails for another reason than "no transaction is active" is
+//! closed instead.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use super::{Db, BEGIN};
+use crate::store::{StoreError, StoreResult};
+use futures_util::future::BoxFuture;
+
+/// The backend's connection.
+pub type Conn = <Db as sqlx::Database>::Connection;
+
+/// Marks a write as no longer wanted when its caller's future is dropped.
+struct Abandon(Arc<AtomicBool>);
+
+impl Drop for Abandon {
+    fn drop(&mut self) {
+        self.0.store(false, Ordering::Relaxed);
+    }
+}
+
+/// Runs `f` in a write transaction on `pool` (see the module's note).
+pub async fn write<T: Send + 'static>(
+    pool: &sqlx::Pool<Db>,
+    f: impl for<'c> FnOnce(&'c mut Conn) -> BoxFuture<'c, Result<T, sqlx::Error>> + Send + 'static,
+) -> StoreResult<T> {
+    let pool = pool.clone();
+    let wanted = Arc::new(AtomicBool::new(true));
+    let _abandon = Abandon(wanted.clone());
+    let task = tokio::spawn(async move {
+        let mut conn = pool.acquire().await?;
+        sqlx::query(BEGIN).execute(&mut *conn).await?;
+        // A write whose request went away while it waited for the lock is
+        // not begun: nobody will hear of it, and it would only keep the
+        // writes queued behind it waiting.
+        if !wanted.load(Ordering::Relaxed) {
+            sqlx::query("ROLLBACK").execute(&mut *conn).await?;
+            return Err(sqlx::Error::PoolClosed);
+        }
+        let result = match f(&mut conn).await {
+            Ok(v) => sqlx::query("COMMIT").execute(&mut *conn).await.map(|_| v),
+            Err(e) => Err(e),
+        };
+        if result.is_err() {
+            match sqlx::query("ROLLBACK").execute(&mut *conn).await {
+                Ok(_) => {}
+                Err(sqlx::Error::Database(d))
+                    if d.message().contains("no transaction is active") => {}
+                Err(e) => {
+                    tracing::warn!(error = %e, "rollback failed; closing the connection");
+                    let _ = conn.close().await;
+                }
+            }
+        }
+        result
+    });
+    Ok(task
+        .await
+        .map_err(|e| StoreError::Internal(format!("write task ended: {e}")))??)
+}
