@@ -75,16 +75,6 @@ pub async fn submit(
         }
         options.max_seconds = cap;
     }
-    if state.store.unfinished_jobs(&tenant.0).await? >= state.config.max_queue {
-        return Err(ApiError::new(
-            ErrorCode::QueueFull,
-            format!(
-                "{} jobs are waiting or running, the most this service accepts; retry later",
-                state.config.max_queue
-            ),
-        )
-        .retry_after(5));
-    }
     let job_id = uuid::Uuid::new_v4().to_string();
     let job = NewJob {
         id: job_id.clone(),
@@ -93,7 +83,21 @@ pub async fn submit(
         spec: JobSpec { method, options },
         target: object.into_values(),
     };
-    let row = state.store.insert_job(job).await?;
+    let full = || {
+        ApiError::new(
+            ErrorCode::QueueFull,
+            format!(
+                "{} jobs are waiting or running, the most this service accepts; retry later",
+                state.config.max_queue
+            ),
+        )
+        .retry_after(5)
+    };
+    let row = state
+        .store
+        .insert_job(job, state.config.max_queue)
+        .await?
+        .ok_or_else(full)?;
     state.store.publish(Signal::Enqueued);
     Ok((
         StatusCode::ACCEPTED,

@@ -134,15 +134,20 @@ pub async fn create(
             ),
         ));
     }
-    // Checked before the bases are decoded: a tenant at its quota pays nothing.
-    if state.store.space_count(&tenant.0).await? >= state.config.max_spaces {
-        return Err(ApiError::new(
+    // Checked before the bases are decoded, so a tenant at its quota pays
+    // nothing; and again as the space is stored, where it is exact across
+    // replicas.
+    let quota = || {
+        ApiError::new(
             ErrorCode::SpaceQuotaExceeded,
             format!(
                 "this tenant keeps {} spaces, the most allowed (--max-spaces); delete some first",
                 state.config.max_spaces
             ),
-        ));
+        )
+    };
+    if state.store.space_count(&tenant.0).await? >= state.config.max_spaces {
+        return Err(quota());
     }
     let max_object = state.config.max_object_values;
     let max_space = state.config.max_space_values;
@@ -241,10 +246,18 @@ pub async fn create(
     // The write runs on a task of its own: once begun it commits whole even
     // if this request is cut off, and the cache below only ever holds what
     // was committed.
-    state
+    let stored = state
         .store
-        .insert_space(record.clone(), precomputed, space.clone())
+        .insert_space(
+            record.clone(),
+            precomputed,
+            space.clone(),
+            state.config.max_spaces,
+        )
         .await?;
+    if !stored {
+        return Err(quota());
+    }
     let loaded = state.spaces.insert(LoadedSpace {
         projection_saved,
         record,

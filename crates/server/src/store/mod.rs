@@ -61,13 +61,16 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     // Spaces.
 
     /// Stores a space and its bases (taken from `space`) in one
-    /// transaction, which commits whole even if the caller goes away.
+    /// transaction, which commits whole even if the caller goes away, if
+    /// the tenant keeps fewer than `limit` spaces: false when it keeps that
+    /// many. Counting and storing are one step for every replica.
     fn insert_space(
         &self,
         record: SpaceRecord,
         shape_and_precomputed: Precomputed,
         space: Arc<Space>,
-    ) -> Call<'_, ()>;
+        limit: i64,
+    ) -> Call<'_, bool>;
     /// One space of `tenant` (`None` also for another tenant's).
     fn space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<SpaceRecord>>;
     /// One space of `tenant` with everything needed to rebuild it.
@@ -95,8 +98,10 @@ pub trait Store: Send + Sync + std::fmt::Debug {
 
     // Jobs.
 
-    /// Enqueues a job.
-    fn insert_job(&self, job: NewJob) -> Call<'_, JobRecord>;
+    /// Enqueues a job if its tenant has fewer than `limit` jobs enqueued
+    /// or processing (`None`: its queue is full). Counting and enqueueing
+    /// are one step for every replica.
+    fn insert_job(&self, job: NewJob, limit: i64) -> Call<'_, Option<JobRecord>>;
     /// One job of `tenant` (`None` also for another tenant's).
     fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>>;
     /// A page of jobs matching `filter` from sequence number `from`, and the
@@ -107,8 +112,6 @@ pub trait Store: Send + Sync + std::fmt::Debug {
         from: i64,
         limit: i64,
     ) -> Call<'a, (Vec<JobRecord>, i64)>;
-    /// A tenant's jobs enqueued or processing.
-    fn unfinished_jobs<'a>(&'a self, tenant: &'a str) -> Call<'a, i64>;
     /// Jobs of every tenant by status (for metrics).
     fn job_counts(&self) -> Call<'_, Vec<(JobStatus, i64)>>;
     /// Leases the next job to `owner` for `lease` seconds: fair across

@@ -565,3 +565,67 @@ async fn postgres_lost_while_running_answers_503_and_recovers_by_itself() {
     assert_eq!(jobs["total"], 3, "none lost, none doubled");
     app.stop().await;
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn queue_and_space_limits_hold_across_replicas_under_races() {
+    let Some((_scratch, db)) = fresh_database() else {
+        return;
+    };
+    let limited = |c: &mut morphspace_server::Config| {
+        c.workers = Some(0);
+        c.max_queue = 10;
+        c.max_spaces = 3;
+    };
+    let a = spawn_with(tempfile::tempdir().unwrap(), db.clone(), limited).await;
+    let b = spawn_with(tempfile::tempdir().unwrap(), db.clone(), limited).await;
+    let bases = random_bases(9, 3, 8);
+    let space = a.create_space(vector_space(&bases)).await;
+    let sid = space["id"].as_str().unwrap().to_string();
+    let client = Client::new();
+    // 40 submissions at once, half through each replica: exactly 10 fit.
+    let submits = (0..40).map(|k| {
+        let url = format!(
+            "{}/v1/spaces/{sid}/analyses",
+            if k % 2 == 0 { &a.url } else { &b.url }
+        );
+        let body = json!({"object": vector(&bases[k % 3])});
+        let client = client.clone();
+        async move {
+            client
+                .post(url)
+                .json(&body)
+                .send()
+                .await
+                .unwrap()
+                .status()
+                .as_u16()
+        }
+    });
+    let mut got = futures_util::future::join_all(submits).await;
+    got.sort();
+    assert_eq!(got.iter().filter(|s| **s == 202).count(), 10, "{got:?}");
+    assert!(got.iter().all(|s| *s == 202 || *s == 429), "{got:?}");
+    // 12 registrations at once: the tenant ends with exactly 3 spaces.
+    let registers = (0..12).map(|k| {
+        let url = format!("{}/v1/spaces", if k % 2 == 0 { &a.url } else { &b.url });
+        let body = vector_space(&random_bases(k, 2, 4));
+        let client = client.clone();
+        async move {
+            client
+                .post(url)
+                .json(&body)
+                .send()
+                .await
+                .unwrap()
+                .status()
+                .as_u16()
+        }
+    });
+    let got = futures_util::future::join_all(registers).await;
+    assert_eq!(got.iter().filter(|s| **s == 201).count(), 2, "{got:?}");
+    assert!(got.iter().all(|s| *s == 201 || *s == 403), "{got:?}");
+    let (_, list) = b.get("/v1/spaces", "/v1/spaces").await;
+    assert_eq!(list["total"], 3);
+    a.stop().await;
+    b.stop().await;
+}

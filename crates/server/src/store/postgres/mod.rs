@@ -18,7 +18,8 @@ use super::{Signal, StoreError, StoreResult};
 
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
-// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM` and `BEGIN`.
+// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `BEGIN` and
+// `TENANT_LOCK`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -36,6 +37,10 @@ mod store;
 mod transaction;
 
 type Db = sqlx::Postgres;
+/// Serialises a tenant's counted inserts (its queue and space limits)
+/// across replicas until the transaction ends: under READ COMMITTED two
+/// inserts would otherwise both count one below the limit and both go in.
+const TENANT_LOCK: Option<&str> = Some("SELECT pg_advisory_xact_lock(hashtext($1))");
 /// Begins a write transaction.
 const BEGIN: &str = "BEGIN";
 type Backend = PgStore;

@@ -5,7 +5,7 @@ use morphspace_core::Method;
 use serde_json::Value;
 use sqlx::QueryBuilder;
 
-use super::{Db, CLAIM, EMPTY_BLOB};
+use super::{Db, CLAIM, EMPTY_BLOB, TENANT_LOCK};
 
 use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
@@ -85,22 +85,36 @@ fn problem_doc(p: &Problem) -> String {
     serde_json::to_string(p).expect("a problem serialises")
 }
 
-pub(super) async fn insert(pool: &Pool, job: NewJob) -> StoreResult<JobRecord> {
-    let row: Row = sqlx::query_as(&format!(
-        "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant)
-         VALUES ($1, $2, 'enqueued', $3, $4, $5, $6, $7) RETURNING {COLUMNS}"
-    ))
-    .bind(&job.id)
-    .bind(&job.space_id)
-    .bind(job.spec.method.as_str())
-    .bind(options_to_doc(&job.spec.options))
-    .bind(to_blob(&job.target))
-    .bind(now())
-    .bind(&job.tenant)
-    .persistent(false)
-    .fetch_one(pool)
+/// Enqueues `job` if its tenant has fewer than `limit` jobs unfinished;
+/// the count and the insert are one step for every replica (`TENANT_LOCK`).
+pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<Option<JobRecord>> {
+    let row: Option<Row> = super::transaction::write(pool, move |tx| {
+        Box::pin(async move {
+            if let Some(lock) = TENANT_LOCK {
+                sqlx::query(lock).bind(&job.tenant).execute(&mut *tx).await?;
+            }
+            sqlx::query_as(&format!(
+                "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant)
+                 SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7
+                 WHERE (SELECT COUNT(*) FROM jobs
+                        WHERE tenant = $7 AND status IN ('enqueued', 'processing')) < $8
+                 RETURNING {COLUMNS}"
+            ))
+            .bind(&job.id)
+            .bind(&job.space_id)
+            .bind(job.spec.method.as_str())
+            .bind(options_to_doc(&job.spec.options))
+            .bind(to_blob(&job.target))
+            .bind(now())
+            .bind(&job.tenant)
+            .bind(limit)
+            .persistent(false)
+            .fetch_optional(&mut *tx)
+            .await
+        })
+    })
     .await?;
-    row.try_into()
+    row.map(JobRecord::try_from).transpose()
 }
 
 pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<JobRecord>> {
@@ -138,15 +152,6 @@ pub(super) async fn page(
     filtered(&mut c, filter);
     let total: i64 = c.build_query_scalar().fetch_one(pool).await?;
     Ok((records(rows)?, total))
-}
-
-pub(super) async fn unfinished(pool: &Pool, tenant: &str) -> StoreResult<i64> {
-    Ok(sqlx::query_scalar(
-        "SELECT COUNT(*) FROM jobs WHERE tenant = $1 AND status IN ('enqueued', 'processing')",
-    )
-    .bind(tenant)
-    .fetch_one(pool)
-    .await?)
 }
 
 pub(super) async fn counts(pool: &Pool) -> StoreResult<Vec<(JobStatus, i64)>> {

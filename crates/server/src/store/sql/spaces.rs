@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use morphspace_core::{Kind, Space};
 
-use super::{Backend, Db, EMPTY_BLOB};
+use super::{Backend, Db, EMPTY_BLOB, TENANT_LOCK};
 use crate::clock::now;
 use crate::problem::{ErrorCode, Problem};
 use crate::store::format::{
@@ -61,7 +61,9 @@ impl TryFrom<Row> for SpaceRecord {
     }
 }
 
-/// Stores a space and its bases in one transaction.
+/// Stores a space and its bases in one transaction, if its tenant keeps
+/// fewer than `limit` spaces (counted in the same step for every replica,
+/// see `TENANT_LOCK`); false when it keeps that many.
 ///
 /// Statements that bind large blobs are not kept in the connection's
 /// statement cache (`persistent(false)`): sqlx clears a cached statement's
@@ -72,9 +74,20 @@ pub(super) async fn insert(
     r: SpaceRecord,
     pre: Precomputed,
     space: Arc<Space>,
-) -> StoreResult<()> {
+    limit: i64,
+) -> StoreResult<bool> {
     super::transaction::write(&store.pool, move |tx| {
             Box::pin(async move {
+                if let Some(lock) = TENANT_LOCK {
+                    sqlx::query(lock).bind(&r.tenant).execute(&mut *tx).await?;
+                }
+                let kept: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM spaces WHERE tenant = $1")
+                    .bind(&r.tenant)
+                    .fetch_one(&mut *tx)
+                    .await?;
+                if kept >= limit {
+                    return Ok(false);
+                }
                 sqlx::query(
                     "INSERT INTO spaces (id, name, kind, morph, distance, base_count, object_size, shape, quality, gram, projection, projection_evaluations, align, alignment, tenant, created_at)
                      VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16)",
@@ -107,7 +120,7 @@ pub(super) async fn insert(
                         .execute(&mut *tx)
                         .await?;
                 }
-                Ok(())
+                Ok(true)
             })
         })
         .await

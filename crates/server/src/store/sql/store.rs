@@ -21,8 +21,15 @@ impl Store for Backend {
         record: SpaceRecord,
         precomputed: Precomputed,
         space: Arc<Space>,
-    ) -> Call<'_, ()> {
-        Box::pin(super::spaces::insert(self, record, precomputed, space))
+        limit: i64,
+    ) -> Call<'_, bool> {
+        Box::pin(super::spaces::insert(
+            self,
+            record,
+            precomputed,
+            space,
+            limit,
+        ))
     }
 
     fn space<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<SpaceRecord>> {
@@ -64,8 +71,8 @@ impl Store for Backend {
         Box::pin(super::spaces::delete(self, id, tenant))
     }
 
-    fn insert_job(&self, job: NewJob) -> Call<'_, JobRecord> {
-        Box::pin(super::jobs::insert(&self.pool, job))
+    fn insert_job(&self, job: NewJob, limit: i64) -> Call<'_, Option<JobRecord>> {
+        Box::pin(super::jobs::insert(&self.pool, job, limit))
     }
 
     fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>> {
@@ -79,10 +86,6 @@ impl Store for Backend {
         limit: i64,
     ) -> Call<'a, (Vec<JobRecord>, i64)> {
         Box::pin(super::jobs::page(&self.pool, filter, from, limit))
-    }
-
-    fn unfinished_jobs<'a>(&'a self, tenant: &'a str) -> Call<'a, i64> {
-        Box::pin(super::jobs::unfinished(&self.pool, tenant))
     }
 
     fn job_counts(&self) -> Call<'_, Vec<(JobStatus, i64)>> {

@@ -14,7 +14,8 @@ use super::{Signal, StoreError, StoreResult};
 
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
-// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM` and `BEGIN`.
+// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `BEGIN` and
+// `TENANT_LOCK`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -32,6 +33,9 @@ mod store;
 mod transaction;
 
 type Db = sqlx::Sqlite;
+/// Serialises a tenant's counted inserts: nothing to do, since SQLite
+/// serialises every writer (`BEGIN IMMEDIATE`).
+const TENANT_LOCK: Option<&str> = None;
 /// Begins a write transaction taking the write lock up front, so a writer waits for it at the start rather than failing at its first write.
 const BEGIN: &str = "BEGIN IMMEDIATE";
 type Backend = SqliteStore;
