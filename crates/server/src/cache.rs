@@ -113,6 +113,16 @@ impl SpaceCache {
         }
     }
 
+    /// The ids and tenants of the spaces held.
+    pub fn held(&self) -> Vec<(String, String)> {
+        let inner = self.inner.lock().expect("space cache lock");
+        inner
+            .entries
+            .values()
+            .map(|e| (e.space.record.id.clone(), e.space.record.tenant.clone()))
+            .collect()
+    }
+
     /// Bytes held now, and the number of spaces.
     pub fn usage(&self) -> (usize, usize) {
         let inner = self.inner.lock().expect("space cache lock");

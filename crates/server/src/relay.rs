@@ -1,6 +1,7 @@
 //! Acts on the store's signals in this process: wakes an idle worker for a
 //! new job, stops a job canceled on any replica, and drops a space deleted
-//! on any replica from the cache. (Event streams subscribe on their own.)
+//! on any replica from the cache. After signals may have been missed it
+//! looks at the database instead. (Event streams subscribe on their own.)
 
 use std::sync::Arc;
 
@@ -15,7 +16,10 @@ pub async fn follow(state: Arc<AppState>, mut signals: Receiver) {
             // One worker; it wakes the next if it finds a job (see
             // `jobs::worker::run`).
             Signal::Enqueued => state.running.wake.notify_one(),
-            Signal::Resync => state.running.wake.notify_waiters(),
+            Signal::Resync => {
+                state.running.wake.notify_waiters();
+                state.spaces.recheck().await;
+            }
             Signal::Canceled(job) => state.running.signal_cancel(&job),
             Signal::SpaceDeleted(space) => state.spaces.forget(&space),
             Signal::Changed(_) => {}

@@ -150,6 +150,17 @@ impl Spaces {
     pub fn forget(&self, id: &str) {
         self.cache.remove(id);
     }
+
+    /// Drops the cached spaces that are no longer stored: after signals
+    /// may have been missed, a delete on another replica among them. (Kept
+    /// on a failed look: the next resync looks again.)
+    pub async fn recheck(&self) {
+        for (id, tenant) in self.cache.held() {
+            if let Ok(None) = self.store.space(&id, &tenant).await {
+                self.cache.remove(&id);
+            }
+        }
+    }
 }
 
 fn rebuild(stored: StoredSpace) -> ApiResult<LoadedSpace> {

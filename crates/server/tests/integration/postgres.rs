@@ -629,3 +629,94 @@ async fn queue_and_space_limits_hold_across_replicas_under_races() {
     a.stop().await;
     b.stop().await;
 }
+
+#[test]
+fn the_compose_file_runs_two_replicas_on_postgres_beside_the_sqlite_default() {
+    // `docker compose` is not on every machine; this checks what it would
+    // read: YAML anchors merged as compose merges them.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docker-compose.yml"
+    ))
+    .unwrap();
+    let mut doc: serde_yaml::Value = serde_yaml::from_str(&text).unwrap();
+    doc.apply_merge().unwrap();
+    let services = &doc["services"];
+    let profiles = |s: &str| {
+        services[s]["profiles"]
+            .as_sequence()
+            .cloned()
+            .unwrap_or_default()
+    };
+    assert!(profiles("morphspace").is_empty(), "SQLite is the default");
+    assert_eq!(
+        services["morphspace"]["environment"]["MORPHSPACE_DATABASE"]
+            .as_str()
+            .map(|d| d.starts_with("sqlite://")),
+        Some(true)
+    );
+    let pg = &services["postgres"];
+    assert_eq!(profiles("postgres"), [serde_yaml::Value::from("postgres")]);
+    assert!(pg["image"].as_str().unwrap().starts_with("postgres:"));
+    assert!(pg["healthcheck"]["test"].is_sequence());
+    assert!(pg["volumes"].as_sequence().is_some_and(|v| !v.is_empty()));
+    let mut ports = vec![];
+    for r in ["replica-a", "replica-b"] {
+        assert_eq!(profiles(r), [serde_yaml::Value::from("postgres")], "{r}");
+        let url = services[r]["environment"]["MORPHSPACE_DATABASE"]
+            .as_str()
+            .unwrap();
+        assert!(
+            url.starts_with("postgres://") && url.contains("@postgres:5432/"),
+            "{r}: {url}"
+        );
+        assert_eq!(
+            services[r]["depends_on"]["postgres"]["condition"].as_str(),
+            Some("service_healthy")
+        );
+        ports.push(services[r]["ports"][0].as_str().unwrap().to_string());
+    }
+    assert_ne!(ports[0], ports[1], "two replicas on two ports");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_space_deleted_on_one_replica_leaves_the_others_cache() {
+    let Some((_scratch, db)) = fresh_database() else {
+        return;
+    };
+    let (a, b) = (start(&db, 0).await, start(&db, 0).await);
+    let bases = random_bases(4, 3, 6);
+    let space = a.create_space(vector_space(&bases)).await;
+    let id = space["id"].as_str().unwrap().to_string();
+    // B loads it into its cache by synthesising from it.
+    let synth = json!({"weights": [0.2, 0.3, 0.5]});
+    let path = format!("/v1/spaces/{id}/synthesize");
+    let (s, _) = b.post("/v1/spaces/{id}/synthesize", &path, &synth).await;
+    assert_eq!(s, 200);
+    let r = a
+        .client
+        .delete(format!("{}/v1/spaces/{id}", a.url))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 204);
+    // B serves it from its cache no more: the delete's signal dropped it.
+    let t = Instant::now();
+    loop {
+        let (s, _) = b.post("/v1/spaces/{id}/synthesize", &path, &synth).await;
+        if s == 404 {
+            break;
+        }
+        assert!(
+            t.elapsed() < Duration::from_secs(1),
+            "B still serves a deleted space"
+        );
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    eprintln!(
+        "B dropped the deleted space {:?} after the delete",
+        t.elapsed()
+    );
+    a.stop().await;
+    b.stop().await;
+}

@@ -68,6 +68,14 @@ const CLAIM: &str = "WITH running AS (
 #[derive(Debug, Clone)]
 pub struct PgStore {
     pool: PgPool,
+    /// For the writes a crash may lose without harm: claims, heartbeats
+    /// and progress. A lost claim leaves its job enqueued, and the attempt
+    /// it began can write no result (writes are fenced by attempt); and
+    /// since the log is written in order, a durable commit after it (the
+    /// job's result) makes it durable too. So these do not wait for the
+    /// disk, which halves the flushes a job costs its worker.
+    /// (`synchronous_commit = off`.)
+    relaxed: PgPool,
     /// This process's receivers; fed by the listener with every replica's
     /// signals, this one's included.
     signals: Hub,
@@ -90,6 +98,7 @@ async fn close(store: &PgStore) {
     {
         tokio::time::sleep(Duration::from_millis(5)).await;
     }
+    store.relaxed.close().await;
     store.pool.close().await
 }
 
@@ -194,8 +203,12 @@ impl PgStore {
         let pool = PgPoolOptions::new()
             .max_connections(16)
             .acquire_timeout(Duration::from_secs(5))
-            .connect_with(opts)
+            .connect_with(opts.clone())
             .await?;
+        let relaxed = PgPoolOptions::new()
+            .max_connections(8)
+            .acquire_timeout(Duration::from_secs(5))
+            .connect_lazy_with(opts.options([("synchronous_commit", "off")]));
         sqlx::migrate!("../../migrations/postgres")
             .run(&pool)
             .await
@@ -206,6 +219,7 @@ impl PgStore {
         tokio::spawn(receive_signals(pool.clone(), hub.clone()));
         Ok(PgStore {
             pool,
+            relaxed,
             signals: hub,
             outbox,
         })

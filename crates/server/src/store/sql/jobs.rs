@@ -85,32 +85,67 @@ fn problem_doc(p: &Problem) -> String {
     serde_json::to_string(p).expect("a problem serialises")
 }
 
-/// Enqueues `job` if its tenant has fewer than `limit` jobs unfinished;
-/// the count and the insert are one step for every replica (`TENANT_LOCK`).
+/// The insert, if the tenant has fewer than `$8` jobs unfinished.
+fn insert_below() -> &'static str {
+    static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    SQL.get_or_init(|| {
+        format!(
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant)
+         SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7
+         WHERE (SELECT COUNT(*) FROM jobs
+                WHERE tenant = $7 AND status IN ('enqueued', 'processing')) < $8
+         RETURNING {COLUMNS}"
+        )
+    })
+}
+
+/// Enqueues `job` if its tenant has fewer than `limit` jobs unfinished,
+/// exactly, across replicas.
+///
+/// Far below the limit (by more than `RACING` inserts) one statement
+/// does it: no set of racing inserts can reach the limit from there. Near
+/// it, the count and the insert are one step under the tenant's lock
+/// (`TENANT_LOCK`). Taking that lock always held one tenant's submissions
+/// to one flush at a time: about 300 a second here.
 pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<Option<JobRecord>> {
+    let bind =
+        |q: sqlx::query::QueryAs<'static, Db, Row, <Db as sqlx::Database>::Arguments<'static>>,
+         job: &NewJob,
+         below: i64| {
+            q.bind(job.id.clone())
+                .bind(job.space_id.clone())
+                .bind(job.spec.method.as_str())
+                .bind(options_to_doc(&job.spec.options))
+                .bind(to_blob(&job.target))
+                .bind(now())
+                .bind(job.tenant.clone())
+                .bind(below)
+                .persistent(false)
+        };
+    let sql = insert_below();
+    if limit > super::transaction::RACING {
+        if let Some(row) = bind(
+            sqlx::query_as(sql),
+            &job,
+            limit - super::transaction::RACING,
+        )
+        .fetch_optional(pool)
+        .await?
+        {
+            return Ok(Some(row.try_into()?));
+        }
+    }
     let row: Option<Row> = super::transaction::write(pool, move |tx| {
         Box::pin(async move {
             if let Some(lock) = TENANT_LOCK {
-                sqlx::query(lock).bind(&job.tenant).execute(&mut *tx).await?;
+                sqlx::query(lock)
+                    .bind(&job.tenant)
+                    .execute(&mut *tx)
+                    .await?;
             }
-            sqlx::query_as(&format!(
-                "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant)
-                 SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7
-                 WHERE (SELECT COUNT(*) FROM jobs
-                        WHERE tenant = $7 AND status IN ('enqueued', 'processing')) < $8
-                 RETURNING {COLUMNS}"
-            ))
-            .bind(&job.id)
-            .bind(&job.space_id)
-            .bind(job.spec.method.as_str())
-            .bind(options_to_doc(&job.spec.options))
-            .bind(to_blob(&job.target))
-            .bind(now())
-            .bind(&job.tenant)
-            .bind(limit)
-            .persistent(false)
-            .fetch_optional(&mut *tx)
-            .await
+            bind(sqlx::query_as(sql), &job, limit)
+                .fetch_optional(&mut *tx)
+                .await
         })
     })
     .await?;

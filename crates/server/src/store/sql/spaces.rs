@@ -62,8 +62,8 @@ impl TryFrom<Row> for SpaceRecord {
 }
 
 /// Stores a space and its bases in one transaction, if its tenant keeps
-/// fewer than `limit` spaces (counted in the same step for every replica,
-/// see `TENANT_LOCK`); false when it keeps that many.
+/// fewer than `limit` spaces (exactly, across replicas: near the limit
+/// under `TENANT_LOCK`, as for jobs); false when it keeps that many.
 ///
 /// Statements that bind large blobs are not kept in the connection's
 /// statement cache (`persistent(false)`): sqlx clears a cached statement's
@@ -78,13 +78,20 @@ pub(super) async fn insert(
 ) -> StoreResult<bool> {
     super::transaction::write(&store.pool, move |tx| {
             Box::pin(async move {
-                if let Some(lock) = TENANT_LOCK {
-                    sqlx::query(lock).bind(&r.tenant).execute(&mut *tx).await?;
-                }
-                let kept: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM spaces WHERE tenant = $1")
+                let count = "SELECT COUNT(*) FROM spaces WHERE tenant = $1";
+                let mut kept: i64 = sqlx::query_scalar(count)
                     .bind(&r.tenant)
                     .fetch_one(&mut *tx)
                     .await?;
+                // Near the limit, count again under the tenant's lock (each
+                // statement sees what has committed when it starts).
+                if let Some(lock) = TENANT_LOCK.filter(|_| kept >= limit - super::transaction::RACING) {
+                    sqlx::query(lock).bind(&r.tenant).execute(&mut *tx).await?;
+                    kept = sqlx::query_scalar(count)
+                        .bind(&r.tenant)
+                        .fetch_one(&mut *tx)
+                        .await?;
+                }
                 if kept >= limit {
                     return Ok(false);
                 }

@@ -93,15 +93,20 @@ impl Store for Backend {
     }
 
     fn claim<'a>(&'a self, owner: &'a str, lease: f64) -> Call<'a, Option<ClaimedJob>> {
-        Box::pin(super::jobs::claim(&self.pool, owner, lease))
+        Box::pin(super::jobs::claim(&self.relaxed, owner, lease))
     }
 
     fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool> {
-        Box::pin(super::jobs::heartbeat(&self.pool, id, attempt, lease))
+        Box::pin(super::jobs::heartbeat(&self.relaxed, id, attempt, lease))
     }
 
     fn set_progress<'a>(&'a self, id: &'a str, attempt: i64, progress: &'a Value) -> Call<'a, ()> {
-        Box::pin(super::jobs::set_progress(&self.pool, id, attempt, progress))
+        Box::pin(super::jobs::set_progress(
+            &self.relaxed,
+            id,
+            attempt,
+            progress,
+        ))
     }
 
     fn retry<'a>(

@@ -23,6 +23,13 @@ use super::{Db, BEGIN};
 use crate::store::{StoreError, StoreResult};
 use futures_util::future::BoxFuture;
 
+/// Inserts that may race with one another at most: each replica's pool
+/// holds 16 connections, so this covers 64 replicas. A tenant further than
+/// this below a limit cannot reach it by racing inserts, so its inserts
+/// need not take the tenant's lock (which would hold them to one at a
+/// time).
+pub const RACING: i64 = 1024;
+
 /// The backend's connection.
 pub type Conn = <Db as sqlx::Database>::Connection;
 

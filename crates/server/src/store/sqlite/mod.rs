@@ -76,11 +76,21 @@ pub enum Durability {
 #[derive(Debug, Clone)]
 pub struct SqliteStore {
     pool: SqlitePool,
+    /// For the writes a crash may lose without harm: claims, heartbeats
+    /// and progress. A lost claim leaves its job enqueued, and the attempt
+    /// it began can write no result (writes are fenced by attempt); and
+    /// since the log is written in order, a durable commit after it (the
+    /// job's result) makes it durable too. So these do not wait for the
+    /// disk, which halves the flushes a job costs its worker.
+    /// (`synchronous = NORMAL`: in WAL mode only a power loss can lose
+    /// them.)
+    relaxed: SqlitePool,
     /// One process owns the file, so a signal goes straight to it.
     signals: Hub,
 }
 
 async fn close(store: &SqliteStore) {
+    store.relaxed.close().await;
     store.pool.close().await
 }
 
@@ -116,14 +126,20 @@ impl SqliteStore {
         let pool = SqlitePoolOptions::new()
             .max_connections(8)
             .acquire_timeout(Duration::from_secs(15))
-            .connect_with(opts)
+            .connect_with(opts.clone())
             .await?;
         sqlx::migrate!("../../migrations/sqlite")
             .run(&pool)
             .await
             .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?;
+        let relaxed = SqlitePoolOptions::new()
+            .max_connections(4)
+            .acquire_timeout(Duration::from_secs(15))
+            .connect_with(opts.synchronous(SqliteSynchronous::Normal))
+            .await?;
         Ok(SqliteStore {
             pool,
+            relaxed,
             signals: Hub::default(),
         })
     }

@@ -1,0 +1,357 @@
+//! The job queue end to end, over HTTP, on both backends in one run:
+//!
+//! - throughput: a burst of tiny least-squares jobs (n = 3, d = 20), from
+//!   the first submission until every job has succeeded, with SQLite (one
+//!   process) and PostgreSQL with one and with two replicas;
+//! - claim latency: the same jobs offered at a steady rate, and the time
+//!   from `enqueued_at` to `started_at` of each (p50, p99);
+//! - scaling: CPU-bound annealing jobs of a fixed number of morphs, one
+//!   worker per replica, one replica against two.
+//!
+//! The load generator, the replicas and PostgreSQL share the machine, so
+//! every figure is a lower bound for a deployment that does not.
+//!
+//! `cargo bench -p morphspace-server --bench queue` (PostgreSQL at
+//! `MORPHSPACE_TEST_POSTGRES`, default `postgres://postgres@127.0.0.1:5432/postgres`).
+
+use std::time::{Duration, Instant};
+
+use morphspace_server::{Config, Server};
+use serde_json::{json, Value};
+use sqlx::{Connection, Executor};
+
+const BURST: usize = 2000;
+const CLIENTS: usize = 64;
+const RATE: f64 = 200.0;
+const RATE_SECONDS: f64 = 5.0;
+const ANNEALING_JOBS: usize = 8;
+
+fn admin() -> String {
+    std::env::var("MORPHSPACE_TEST_POSTGRES")
+        .unwrap_or_else(|_| "postgres://postgres@127.0.0.1:5432/postgres".into())
+}
+
+/// A fresh database for one configuration: a SQLite file, or a PostgreSQL
+/// database (dropped by [`drop_database`]).
+async fn database(backend: &str, dir: &tempfile::TempDir, tag: &str) -> String {
+    if backend == "sqlite" {
+        return format!(
+            "sqlite://{}",
+            dir.path().join(format!("{tag}.db")).display()
+        );
+    }
+    let name = format!("morphspace_bench_{tag}_{}", std::process::id());
+    let mut c = sqlx::PgConnection::connect(&admin()).await.unwrap();
+    c.execute(format!("DROP DATABASE IF EXISTS {name} WITH (FORCE)").as_str())
+        .await
+        .unwrap();
+    c.execute(format!("CREATE DATABASE {name}").as_str())
+        .await
+        .unwrap();
+    format!("{}/{name}", admin().rsplit_once('/').unwrap().0)
+}
+
+async fn drop_database(url: &str) {
+    if let Some((_, name)) = url
+        .strip_prefix("postgres://")
+        .and_then(|u| u.rsplit_once('/'))
+    {
+        let mut c = sqlx::PgConnection::connect(&admin()).await.unwrap();
+        c.execute(format!("DROP DATABASE IF EXISTS {name} WITH (FORCE)").as_str())
+            .await
+            .unwrap();
+    }
+}
+
+async fn replicas(db: &str, count: usize, workers: usize) -> Vec<Server> {
+    let mut out = vec![];
+    for _ in 0..count {
+        let mut c = Config::for_database(db.to_string());
+        c.workers = Some(workers);
+        c.max_queue = 1_000_000;
+        out.push(morphspace_server::start(c).await.unwrap());
+    }
+    out
+}
+
+/// (enqueued_at, started_at, finished_at) of every job, in seconds.
+async fn times(db: &str) -> Vec<(f64, f64, f64)> {
+    let sql = "SELECT enqueued_at, started_at, finished_at FROM jobs WHERE status = 'succeeded'";
+    let rows: Vec<(String, String, String)> = if db.starts_with("sqlite") {
+        let mut c = sqlx::SqliteConnection::connect(db).await.unwrap();
+        sqlx::query_as(sql).fetch_all(&mut c).await.unwrap()
+    } else {
+        let mut c = sqlx::PgConnection::connect(db).await.unwrap();
+        sqlx::query_as(sql).fetch_all(&mut c).await.unwrap()
+    };
+    // `2026-12-16T10:24:44.772Z` (UTC, milliseconds): seconds since the
+    // start of the month, enough for differences within one run.
+    let t = |s: &str| {
+        let num = |r: std::ops::Range<usize>| s[r].parse::<f64>().unwrap();
+        let seconds = s[17..].trim_end_matches('Z').parse::<f64>().unwrap();
+        num(8..10) * 86400.0 + num(11..13) * 3600.0 + num(14..16) * 60.0 + seconds
+    };
+    rows.iter().map(|(e, s, f)| (t(e), t(s), t(f))).collect()
+}
+
+/// Succeeded jobs, counted over one connection per database kept for the
+/// run (a connection per poll would fork a PostgreSQL backend each time and
+/// take the CPU from the service being measured).
+async fn succeeded(db: &str) -> usize {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    #[derive(Clone)]
+    enum Pool {
+        Sqlite(sqlx::SqlitePool),
+        Postgres(sqlx::PgPool),
+    }
+    static POOLS: OnceLock<Mutex<HashMap<String, Pool>>> = OnceLock::new();
+    let pools = POOLS.get_or_init(Default::default);
+    let existing = pools.lock().unwrap().get(db).cloned();
+    let pool = match existing {
+        Some(p) => p,
+        None => {
+            let p = if db.starts_with("sqlite") {
+                Pool::Sqlite(sqlx::SqlitePool::connect(db).await.unwrap())
+            } else {
+                Pool::Postgres(sqlx::PgPool::connect(db).await.unwrap())
+            };
+            pools.lock().unwrap().insert(db.to_string(), p.clone());
+            p
+        }
+    };
+    let sql = "SELECT COUNT(*) FROM jobs WHERE status = 'succeeded'";
+    let n: i64 = match &pool {
+        Pool::Sqlite(p) => sqlx::query_scalar(sql).fetch_one(p).await.unwrap(),
+        Pool::Postgres(p) => sqlx::query_scalar(sql).fetch_one(p).await.unwrap(),
+    };
+    n as usize
+}
+
+async fn wait_for(db: &str, n: usize) {
+    let deadline = Instant::now() + Duration::from_secs(600);
+    while succeeded(db).await < n {
+        assert!(Instant::now() < deadline, "jobs did not finish");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+}
+
+fn tiny_space() -> (Value, Vec<Vec<f64>>) {
+    let bases: Vec<Vec<f64>> = (0..3)
+        .map(|k| {
+            (0..20)
+                .map(|i| ((i * 7 + k * 13) as f64 * 0.37).sin())
+                .collect()
+        })
+        .collect();
+    let body = json!({"kind": "vector", "bases": bases.iter().map(|b| json!({"values": b})).collect::<Vec<_>>()});
+    (body, bases)
+}
+
+async fn register(client: &reqwest::Client, url: &str, body: &Value) -> String {
+    let r = client
+        .post(format!("{url}/v1/spaces"))
+        .json(body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 201);
+    r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
+/// Jobs per second of a burst, submit to succeeded.
+async fn burst(urls: &[String], db: &str) -> f64 {
+    let client = reqwest::Client::new();
+    let (space, bases) = tiny_space();
+    let sid = register(&client, &urls[0], &space).await;
+    let next = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let t0 = Instant::now();
+    let tasks: Vec<_> = (0..CLIENTS)
+        .map(|_| {
+            let (client, urls, sid, bases, next) = (
+                client.clone(),
+                urls.to_vec(),
+                sid.clone(),
+                bases.clone(),
+                next.clone(),
+            );
+            tokio::spawn(async move {
+                loop {
+                    let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    if k >= BURST {
+                        return;
+                    }
+                    let target: Vec<f64> =
+                        bases[k % 3].iter().map(|v| v + 1e-3 * k as f64).collect();
+                    let r = client
+                        .post(format!("{}/v1/spaces/{sid}/analyses", urls[k % urls.len()]))
+                        .json(&json!({"object": {"values": target}}))
+                        .send()
+                        .await
+                        .unwrap();
+                    assert_eq!(r.status(), 202);
+                    r.bytes().await.unwrap();
+                }
+            })
+        })
+        .collect();
+    for t in tasks {
+        t.await.unwrap();
+    }
+    let submitted = t0.elapsed().as_secs_f64();
+    wait_for(db, BURST).await;
+    eprintln!(
+        "  burst: {BURST} submitted in {submitted:.2} s ({:.0}/s), all succeeded after {:.2} s",
+        BURST as f64 / submitted,
+        t0.elapsed().as_secs_f64()
+    );
+    BURST as f64 / t0.elapsed().as_secs_f64()
+}
+
+/// p50 and p99 claim latency (ms) at a steady offered rate.
+async fn steady(urls: &[String], db: &str) -> (f64, f64) {
+    let client = reqwest::Client::new();
+    let (space, bases) = tiny_space();
+    let sid = register(&client, &urls[0], &space).await;
+    let before = succeeded(db).await;
+    let n = (RATE * RATE_SECONDS) as usize;
+    let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / RATE));
+    let mut tasks = vec![];
+    for k in 0..n {
+        tick.tick().await;
+        let (client, url, sid) = (client.clone(), urls[k % urls.len()].clone(), sid.clone());
+        let target: Vec<f64> = bases[k % 3].iter().map(|v| v - 1e-3 * k as f64).collect();
+        tasks.push(tokio::spawn(async move {
+            let r = client
+                .post(format!("{url}/v1/spaces/{sid}/analyses"))
+                .json(&json!({"object": {"values": target}}))
+                .send()
+                .await
+                .unwrap();
+            assert_eq!(r.status(), 202);
+        }));
+    }
+    for t in tasks {
+        t.await.unwrap();
+    }
+    wait_for(db, before + n).await;
+    // Only this run's jobs: the database is fresh but for them.
+    let mut recent: Vec<f64> = times(db)
+        .await
+        .iter()
+        .map(|(e, s, _)| (s - e) * 1e3)
+        .collect();
+    recent.sort_by(f64::total_cmp);
+    let q = |p: f64| recent[((recent.len() as f64 - 1.0) * p).round() as usize];
+    (q(0.5), q(0.99))
+}
+
+/// Seconds for `ANNEALING_JOBS` annealing jobs of a fixed number of morphs.
+async fn annealing(urls: &[String], db: &str) -> f64 {
+    let client = reqwest::Client::new();
+    let n = 12;
+    let grid: Vec<[f64; 2]> = (0..n * n)
+        .map(|k| [(k % n) as f64 / 5.0, (k / n) as f64 / 10.0])
+        .collect();
+    let bent: Vec<[f64; 2]> = grid
+        .iter()
+        .map(|p| {
+            [
+                p[0] * (0.3 * p[0]).cos() - p[1] * (0.3 * p[0]).sin(),
+                p[0] * (0.3 * p[0]).sin() + p[1] * (0.3 * p[0]).cos(),
+            ]
+        })
+        .collect();
+    let sheared: Vec<[f64; 2]> = grid.iter().map(|p| [p[0] + 0.2 * p[1], p[1]]).collect();
+    let faces = morphspace_server::demo::grid_faces(n);
+    let bases: Vec<Value> = [grid, bent, sheared]
+        .iter()
+        .map(|b| json!({"vertices": b, "faces": faces}))
+        .collect();
+    let space = json!({"kind": "mesh", "morph": "arap", "bases": bases});
+    let sid = register(&client, &urls[0], &space).await;
+    let target: Value = client
+        .post(format!("{}/v1/spaces/{sid}/synthesize", urls[0]))
+        .json(&json!({"weights": [0.2, 0.5, 0.3]}))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let before = succeeded(db).await;
+    let t0 = Instant::now();
+    for k in 0..ANNEALING_JOBS {
+        let r = client
+            .post(format!("{}/v1/spaces/{sid}/analyses", urls[k % urls.len()]))
+            .json(&json!({"object": target["object"], "method": "annealing", "options": {"max_evaluations": 1500, "cooling": 0.99999, "refine": false, "seed": 1}}))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 202);
+    }
+    wait_for(db, before + ANNEALING_JOBS).await;
+    t0.elapsed().as_secs_f64()
+}
+
+async fn shutdown(servers: Vec<Server>) {
+    for s in servers {
+        s.shutdown().await;
+    }
+}
+
+#[tokio::main]
+async fn main() {
+    let dir = tempfile::tempdir().unwrap();
+    let pg_up = sqlx::PgConnection::connect(&admin()).await.is_ok();
+    let mut configs = vec![("sqlite", 1usize)];
+    if pg_up {
+        configs.extend([("postgres", 1), ("postgres", 2)]);
+    } else {
+        eprintln!("no PostgreSQL at {}: SQLite only", admin());
+    }
+    println!("queue: tiny least-squares jobs (n = 3, d = 20), 2 workers per replica");
+    println!(
+        "{:<22} {:>12} {:>14} {:>14}",
+        "backend", "burst jobs/s", "claim p50 ms", "claim p99 ms"
+    );
+    for (backend, count) in &configs {
+        let db = database(backend, &dir, &format!("q{count}")).await;
+        let servers = replicas(&db, *count, 2).await;
+        let urls: Vec<String> = servers.iter().map(|s| s.url()).collect();
+        let rate = burst(&urls, &db).await;
+        // A fresh database for the steady run, so the burst's latencies
+        // stay out of its quantiles.
+        shutdown(servers).await;
+        drop_database(&db).await;
+        let db = database(backend, &dir, &format!("l{count}")).await;
+        let servers = replicas(&db, *count, 2).await;
+        let urls: Vec<String> = servers.iter().map(|s| s.url()).collect();
+        let (p50, p99) = steady(&urls, &db).await;
+        shutdown(servers).await;
+        drop_database(&db).await;
+        let label = format!("{backend} x{count}");
+        println!("{label:<22} {rate:>12.0} {p50:>14.1} {p99:>14.1}   (steady {RATE:.0} jobs/s)");
+    }
+    println!("scaling: {ANNEALING_JOBS} annealing jobs of 1500 morphs (arap, 242 faces), 1 worker per replica");
+    let backend = if pg_up { "postgres" } else { "sqlite" };
+    let mut one = 0.0;
+    for count in [1usize, 2] {
+        let db = database(backend, &dir, &format!("a{count}")).await;
+        let servers = replicas(&db, count, 1).await;
+        let urls: Vec<String> = servers.iter().map(|s| s.url()).collect();
+        let secs = annealing(&urls, &db).await;
+        shutdown(servers).await;
+        drop_database(&db).await;
+        if count == 1 {
+            one = secs;
+        }
+        println!(
+            "{backend} x{count}: {secs:.2} s, speed-up {:.2}x",
+            one / secs
+        );
+    }
+}
