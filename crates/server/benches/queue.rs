@@ -203,10 +203,21 @@ async fn burst(urls: &[String], db: &str) -> f64 {
     }
     let submitted = t0.elapsed().as_secs_f64();
     wait_for(db, BURST).await;
+    let total = t0.elapsed().as_secs_f64();
+    // Where a job's time went: waiting for a claim, and from its claim to
+    // its committed result.
+    let spans = times(db).await;
+    let quantiles = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let q = |p: f64| v[((v.len() as f64 - 1.0) * p).round() as usize] * 1e3;
+        format!("p50 {:.1} / p99 {:.1} ms", q(0.5), q(0.99))
+    };
     eprintln!(
-        "  burst: {BURST} submitted in {submitted:.2} s ({:.0}/s), all succeeded after {:.2} s",
+        "  burst: {BURST} submitted in {submitted:.2} s ({:.0}/s), all succeeded after {total:.2} s; \
+         enqueued to claimed {}, claimed to result {}",
         BURST as f64 / submitted,
-        t0.elapsed().as_secs_f64()
+        quantiles(spans.iter().map(|(e, s, _)| s - e).collect()),
+        quantiles(spans.iter().map(|(_, s, f)| f - s).collect()),
     );
     BURST as f64 / t0.elapsed().as_secs_f64()
 }
@@ -312,6 +323,10 @@ async fn main() {
         configs.extend([("postgres", 1), ("postgres", 2)]);
     } else {
         eprintln!("no PostgreSQL at {}: SQLite only", admin());
+    }
+    // `MORPHSPACE_BENCH_ONLY=postgres:2` runs one configuration (to profile it).
+    if let Ok(only) = std::env::var("MORPHSPACE_BENCH_ONLY") {
+        configs.retain(|(b, n)| format!("{b}:{n}") == only);
     }
     println!("queue: tiny least-squares jobs (n = 3, d = 20), 2 workers per replica");
     println!(

@@ -23,7 +23,7 @@ use crate::error::{ApiError, ApiResult, ErrorCode};
 
 /// Work below this many scalar operations runs inline: a thread hand-off
 /// would cost more than the work.
-const INLINE_MAX: usize = 1 << 16;
+pub(crate) const INLINE_MAX: usize = 1 << 16;
 /// The memory semaphore counts in units of this many bytes, so that a
 /// budget of many GiB fits its `u32` permits.
 const BYTE_UNIT: usize = 1 << 16;

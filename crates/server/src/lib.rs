@@ -96,9 +96,10 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
     let signals = store.subscribe();
     let state = Arc::new(AppState::new(store, config.clone(), cursor_key, gate));
     let relay = tokio::spawn(relay::follow(state.clone(), signals));
-    let workers = (0..config.worker_count())
-        .map(|i| tokio::spawn(jobs::worker::run(state.clone(), i, stopped.clone())))
-        .collect();
+    let workers = vec![tokio::spawn(jobs::worker::run(
+        state.clone(),
+        stopped.clone(),
+    ))];
     if state.gate.keys.is_open() {
         tracing::warn!(
             "no API keys configured (--api-keys): the service runs open, one tenant for all"
@@ -190,15 +191,17 @@ impl Server {
                 let _ = w.await;
             }
         }
-        for i in 0..self.state.config.worker_count() {
-            let owner = jobs::worker::owner(&self.state, i);
-            match self.state.store.release(&owner).await {
-                // Another replica's workers may take them now.
-                Ok(n) if n > 0 => self.state.store.publish(store::Signal::Enqueued),
-                Ok(_) => {}
-                Err(e) => {
-                    tracing::warn!(error = %e, "could not hand jobs back to the queue; their leases will expire")
-                }
+        match self
+            .state
+            .store
+            .release(&jobs::worker::owner(&self.state))
+            .await
+        {
+            // Another replica's workers may take them now.
+            Ok(n) if n > 0 => self.state.store.publish(store::Signal::Enqueued),
+            Ok(_) => {}
+            Err(e) => {
+                tracing::warn!(error = %e, "could not hand jobs back to the queue; their leases will expire")
             }
         }
         self.relay.abort();

@@ -13,11 +13,11 @@ use crate::store::Signal;
 pub async fn follow(state: Arc<AppState>, mut signals: Receiver) {
     while let Some(signal) = signals.recv().await {
         match signal {
-            // One worker; it wakes the next if it finds a job (see
-            // `jobs::worker::run`).
+            // The one claimer (`jobs::worker::run`); a wake-up sent while
+            // it claims is kept for its next wait.
             Signal::Enqueued => state.running.wake.notify_one(),
             Signal::Resync => {
-                state.running.wake.notify_waiters();
+                state.running.wake.notify_one();
                 state.spaces.recheck().await;
             }
             Signal::Canceled(job) => state.running.signal_cancel(&job),

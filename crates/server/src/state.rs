@@ -134,6 +134,11 @@ impl Spaces {
         Ok(loaded)
     }
 
+    /// A space of `tenant` if it is cached now, without waiting.
+    pub fn cached(&self, id: &str, tenant: &str) -> Option<Arc<LoadedSpace>> {
+        self.cache.get(id).filter(|s| s.record.tenant == tenant)
+    }
+
     /// Caches a space just created (and committed).
     pub fn insert(&self, loaded: LoadedSpace) -> Arc<LoadedSpace> {
         let loaded = Arc::new(loaded);

@@ -13,7 +13,7 @@ use tokio::sync::Notify;
 /// The jobs running in this process, and the wake-up of idle workers.
 #[derive(Default)]
 pub struct Running {
-    /// Wakes an idle worker when a job is enqueued.
+    /// Wakes the claimer, idle for want of jobs, when a job is enqueued.
     pub wake: Notify,
     /// Cancel flags of running jobs, by job id.
     flags: Mutex<HashMap<String, Arc<AtomicBool>>>,

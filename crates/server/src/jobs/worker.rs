@@ -1,15 +1,18 @@
 //! Workers: claim a job, run the core off the async runtime, write the result.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use morphspace_core::{Control, CoreError, Progress};
+use morphspace_core::{Analysis, Control, CoreError, Progress};
 use serde_json::Value;
-use tokio::sync::watch;
+use tokio::sync::{watch, OwnedSemaphorePermit, Semaphore};
+use tokio::task::JoinSet;
 
 use super::view::{progress_json, result_json};
 use crate::cache::LoadedSpace;
+use crate::compute::INLINE_MAX;
 use crate::error::ApiError;
 use crate::problem::{core_problem, ErrorCode, Problem};
 use crate::state::AppState;
@@ -22,47 +25,220 @@ const PROGRESS_EVERY: Duration = Duration::from_millis(500);
 /// nothing, and signals are hints that can be lost.
 const IDLE_POLL: Duration = Duration::from_secs(1);
 
-/// The lease owner name of worker `index` of this process.
-pub fn owner(state: &AppState, index: usize) -> String {
-    format!("{}/{index}", state.instance)
+/// The lease owner name of this process's workers.
+pub fn owner(state: &AppState) -> String {
+    format!("{}/workers", state.instance)
 }
 
-/// One worker's loop, until `stop` turns true.
-pub async fn run(state: Arc<AppState>, index: usize, mut stop: watch::Receiver<bool>) {
-    let me = owner(&state, index);
+/// Jobs claimed ahead, per worker, while this process's jobs are short.
+const PREFETCH_PER_WORKER: usize = 8;
+/// Jobs whose typical computation takes less than this are short.
+const SHORT_JOB: Duration = Duration::from_millis(2);
+
+/// The typical computation time of this process's recent jobs: an
+/// exponentially weighted mean in microseconds, `u64::MAX` until one ran.
+/// A hint (updates may race), used only to size claims.
+struct Pace(AtomicU64);
+
+impl Pace {
+    fn record(&self, took: Duration) {
+        let us = took.as_micros().min(1 << 40) as u64;
+        let old = self.0.load(Ordering::Relaxed);
+        let new = if old == u64::MAX {
+            us
+        } else {
+            (old * 7 + us) / 8
+        };
+        self.0.store(new, Ordering::Relaxed);
+    }
+
+    fn short(&self) -> bool {
+        self.0.load(Ordering::Relaxed) < SHORT_JOB.as_micros() as u64
+    }
+}
+
+/// Claims jobs while workers are free and runs each on a task of its own,
+/// until `stop` turns true; then waits for the jobs still running.
+///
+/// The workers (`--workers`, the cores by default) are slots: a job holds
+/// one while it computes and hands it back before its result is written,
+/// so the next job's computation overlaps the last one's commit. One claim
+/// takes as many jobs as there are free slots, in one statement: the
+/// producer/executor split of River and Oban, where claims cost the
+/// database per batch, not per job.
+///
+/// While jobs are short (under `SHORT_JOB` of computation, typically),
+/// claiming one batch per free slot would cost more than the jobs: then a
+/// claim also takes `PREFETCH_PER_WORKER` jobs per worker ahead, held here
+/// until a slot frees. Those jobs are leased (`started_at` is their claim)
+/// and wait behind a few milliseconds of work. With long jobs nothing is
+/// taken ahead, so no replica hoards work that an idle one could start. A
+/// job that waited here for a third of its lease is renewed before it
+/// runs, and dropped if another replica took it over meanwhile; jobs taken
+/// ahead at shutdown go back to the queue with the rest (`release`).
+pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
+    let me = owner(&state);
+    let workers = state.config.worker_count();
+    let lease = state.config.lease_seconds;
+    let slots = Arc::new(Semaphore::new(workers));
+    let pace = Arc::new(Pace(AtomicU64::new(u64::MAX)));
+    let mut ahead: VecDeque<(ClaimedJob, Instant)> = VecDeque::new();
+    let mut jobs = JoinSet::new();
     loop {
+        while jobs.try_join_next().is_some() {}
         if *stop.borrow() {
-            return;
+            break;
         }
-        match state.store.claim(&me, state.config.lease_seconds).await {
-            Ok(Some(job)) => {
-                // There may be more: wake the next idle worker, so one
-                // wake-up for a burst of jobs (signals are coalesced) sets
-                // every idle worker going, one after another.
-                state.running.wake.notify_one();
-                state.store.publish(Signal::Changed(job.id.clone()));
-                let id = job.id.clone();
-                if let Err(e) = run_job(&state, job).await {
-                    tracing::warn!(worker = index, job = %id, error = %e, "could not record the job's outcome; it will be retried");
+        let first = tokio::select! {
+            p = slots.clone().acquire_owned() => p.expect("the slots are never closed"),
+            changed = stop.changed() => {
+                if changed.is_err() {
+                    break;
                 }
-                state.store.publish(Signal::Changed(id));
+                continue;
             }
-            Ok(None) => {
+        };
+        let mut free = vec![first];
+        while let Ok(p) = slots.clone().try_acquire_owned() {
+            free.push(p);
+        }
+        if ahead.is_empty() {
+            let extra = if pace.short() {
+                PREFETCH_PER_WORKER * workers
+            } else {
+                0
+            };
+            match state.store.claim(&me, lease, free.len() + extra).await {
+                Ok(claimed) => ahead.extend(claimed.into_iter().map(|j| (j, Instant::now()))),
+                Err(e) => {
+                    drop(free);
+                    tracing::warn!(error = %e, "could not claim a job");
+                    tokio::select! {
+                        _ = tokio::time::sleep(IDLE_POLL) => {}
+                        _ = stop.changed() => {}
+                    }
+                    continue;
+                }
+            }
+            if ahead.is_empty() {
+                drop(free);
                 tokio::select! {
                     _ = state.running.wake.notified() => {}
                     _ = tokio::time::sleep(IDLE_POLL) => {}
                     _ = stop.changed() => {}
                 }
+                continue;
             }
-            Err(e) => {
-                tracing::warn!(worker = index, error = %e, "could not claim a job");
-                tokio::time::sleep(IDLE_POLL).await;
+        }
+        // Jobs small enough run right here; the others take a free slot
+        // each. Slots left over go back as they drop.
+        let mut free = free.into_iter();
+        while let Some((job, claimed)) = ahead.pop_front() {
+            if claimed.elapsed().as_secs_f64() > lease / 3.0
+                && !matches!(
+                    state.store.heartbeat(&job.id, job.attempt, lease).await,
+                    Ok(true)
+                )
+            {
+                continue;
+            }
+            let Some(job) = run_inline(&state, job, &pace, &mut jobs) else {
+                continue;
+            };
+            match free.next() {
+                Some(slot) => {
+                    state.store.publish(Signal::Changed(job.id.clone()));
+                    jobs.spawn(run_and_log(state.clone(), job, slot, pace.clone()));
+                }
+                None => {
+                    ahead.push_front((job, claimed));
+                    break;
+                }
             }
         }
     }
+    while jobs.join_next().await.is_some() {}
 }
 
-async fn run_job(state: &Arc<AppState>, mut job: ClaimedJob) -> StoreResult<()> {
+/// Runs `job` on the claimer's own task when it is smaller than a hand-off
+/// to a worker thread: a direct linear method (no iterations, no morphs
+/// beyond the cached precomputation) on a cached space of at most
+/// `INLINE_MAX` scalar operations, the compute pool's rule for request-time
+/// work. Its outcome is written by a task of its own. Hands back a job
+/// that is not so small.
+fn run_inline(
+    state: &Arc<AppState>,
+    job: ClaimedJob,
+    pace: &Pace,
+    jobs: &mut JoinSet<()>,
+) -> Option<ClaimedJob> {
+    if job.spec.method.is_iterative() || state.config.fault_panic_jobs {
+        return Some(job);
+    }
+    let Some(loaded) = state.spaces.cached(&job.space_id, &job.tenant) else {
+        return Some(job);
+    };
+    let (n, d) = (loaded.space.base_count(), loaded.space.shape().len());
+    if n.saturating_mul(n).saturating_mul(d) > INLINE_MAX {
+        return Some(job);
+    }
+    let started = Instant::now();
+    let computed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        loaded.space.analyze(
+            &job.target,
+            job.spec.method,
+            &job.spec.options,
+            &Control::default(),
+        )
+    }))
+    .map_err(|_| "the analysis panicked".to_string());
+    let took = started.elapsed();
+    pace.record(took);
+    let state = state.clone();
+    jobs.spawn(async move {
+        let id = job.id.clone();
+        let ran = Ran {
+            computed,
+            last: Progress::default(),
+            lost: false,
+            took,
+        };
+        if let Err(e) = conclude(&state, &job, &loaded, ran).await {
+            tracing::warn!(job = %id, error = %e, "could not record the job's outcome; it will be retried");
+        }
+        state.store.publish(Signal::Changed(id));
+    });
+    None
+}
+
+/// What an attempt's computation ended with (`Err`: it panicked), its last
+/// progress, whether its lease was lost meanwhile, and how long it took.
+struct Ran {
+    computed: Result<Result<Analysis, CoreError>, String>,
+    last: Progress,
+    lost: bool,
+    took: Duration,
+}
+
+async fn run_and_log(
+    state: Arc<AppState>,
+    job: ClaimedJob,
+    slot: OwnedSemaphorePermit,
+    pace: Arc<Pace>,
+) {
+    let id = job.id.clone();
+    if let Err(e) = run_job(&state, job, slot, &pace).await {
+        tracing::warn!(job = %id, error = %e, "could not record the job's outcome; it will be retried");
+    }
+    state.store.publish(Signal::Changed(id));
+}
+
+async fn run_job(
+    state: &Arc<AppState>,
+    mut job: ClaimedJob,
+    slot: OwnedSemaphorePermit,
+    pace: &Pace,
+) -> StoreResult<()> {
     let loaded = match state.spaces.get(&job.space_id, &job.tenant).await {
         Ok(l) => l,
         Err(e) => {
@@ -132,10 +308,38 @@ async fn run_job(state: &Arc<AppState>, mut job: ClaimedJob) -> StoreResult<()> 
         }
     };
     state.running.ended(&job.id);
-    let progress = progress_json(&snapshot.lock().expect("progress lock"));
-    match outcome {
+    // The computation is over: the slot may take the next job while this
+    // one's outcome is written.
+    drop(slot);
+    let took = started.elapsed();
+    pace.record(took);
+    let last = snapshot.lock().expect("progress lock").clone();
+    let ran = Ran {
+        computed: outcome.map_err(|join| join.to_string()),
+        last,
+        lost,
+        took,
+    };
+    conclude(state, &job, &loaded, ran).await
+}
+
+/// Writes an attempt's outcome, fenced by its attempt.
+async fn conclude(
+    state: &AppState,
+    job: &ClaimedJob,
+    loaded: &LoadedSpace,
+    ran: Ran,
+) -> StoreResult<()> {
+    let Ran {
+        computed,
+        last,
+        lost,
+        took,
+    } = ran;
+    let method = job.spec.method;
+    let progress = progress_json(&last);
+    match computed {
         Ok(Ok(analysis)) => {
-            let last = snapshot.lock().expect("progress lock").clone();
             let progress = progress_json(&Progress {
                 phase: analysis.phases.last().map(|p| p.name).unwrap_or(""),
                 morph_evaluations: analysis.morph_evaluations,
@@ -146,11 +350,9 @@ async fn run_job(state: &Arc<AppState>, mut job: ClaimedJob) -> StoreResult<()> 
             });
             let result = result_json(&analysis);
             state.metrics.morphs("analysis", analysis.morph_evaluations);
-            state.metrics.job(
-                method.as_str(),
-                "succeeded",
-                started.elapsed().as_secs_f64(),
-            );
+            state
+                .metrics
+                .job(method.as_str(), "succeeded", took.as_secs_f64());
             let took = state
                 .store
                 .finish(
@@ -162,7 +364,7 @@ async fn run_job(state: &Arc<AppState>, mut job: ClaimedJob) -> StoreResult<()> 
             if !took {
                 tracing::info!(job = %job.id, attempt = job.attempt, "result refused: the job was canceled or another attempt owns it");
             }
-            persist_projection(state, &loaded).await;
+            persist_projection(state, loaded).await;
         }
         Ok(Err(CoreError::Canceled)) if lost => {}
         // The cancel route already marked the job canceled; keep the best
@@ -173,7 +375,7 @@ async fn run_job(state: &Arc<AppState>, mut job: ClaimedJob) -> StoreResult<()> 
                 .set_canceled_progress(&job.id, &progress)
                 .await?;
         }
-        Ok(Err(e)) => fail(state, &job, progress, core_problem(&e)).await?,
+        Ok(Err(e)) => fail(state, job, progress, core_problem(&e)).await?,
         // A panic may be transient (or a bug that always fires): retry with
         // exponential backoff, then fail; it never takes the server down.
         Err(join) => {
@@ -186,7 +388,7 @@ async fn run_job(state: &Arc<AppState>, mut job: ClaimedJob) -> StoreResult<()> 
                     .retry(&job.id, job.attempt, backoff, &internal)
                     .await?;
             } else {
-                fail(state, &job, progress, internal).await?;
+                fail(state, job, progress, internal).await?;
             }
         }
     }

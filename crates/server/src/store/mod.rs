@@ -114,10 +114,12 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     ) -> Call<'a, (Vec<JobRecord>, i64)>;
     /// Jobs of every tenant by status (for metrics).
     fn job_counts(&self) -> Call<'_, Vec<(JobStatus, i64)>>;
-    /// Leases the next job to `owner` for `lease` seconds: fair across
-    /// tenants (the oldest job of the tenant with the fewest running), first
-    /// in, first out within a tenant; an expired lease is taken over.
-    fn claim<'a>(&'a self, owner: &'a str, lease: f64) -> Call<'a, Option<ClaimedJob>>;
+    /// Leases up to `max` jobs to `owner` for `lease` seconds, in one
+    /// statement: fair across tenants (a tenant's k-th job ranks by the
+    /// jobs it has running plus k, so a batch takes the tenants in turn, the
+    /// one with the fewest running first), first in, first out within a
+    /// tenant; an expired lease is taken over. In queue order.
+    fn claim<'a>(&'a self, owner: &'a str, lease: f64, max: usize) -> Call<'a, Vec<ClaimedJob>>;
     /// Extends an attempt's lease; false when the attempt no longer owns its
     /// job (canceled, or reclaimed after its lease expired).
     fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool>;

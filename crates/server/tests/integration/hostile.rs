@@ -650,3 +650,72 @@ async fn shutdown_ends_within_its_grace_even_with_an_event_stream_open() {
     eprintln!("shutdown with an open event stream took {:?}", t.elapsed());
     assert!(stopped.is_ok(), "shutdown hung on the open stream");
 }
+
+/// One claim of several jobs takes the tenants in turn, counting the jobs
+/// each has running: a tenant's k-th waiting job ranks by its running jobs
+/// plus k, ties by age. Worked out by hand for three tenants.
+#[tokio::test]
+async fn a_batch_claim_takes_the_tenants_in_turn() {
+    let (dir, db) = temp_database();
+    let app = spawn_with(dir, db, |c| {
+        c.api_keys = Some("alpha,beta,gamma".into());
+        c.workers = Some(0);
+    })
+    .await;
+    let client = &app.client;
+    let mut ids = std::collections::HashMap::new();
+    for (key, jobs) in [("alpha", 6), ("beta", 2), ("gamma", 1)] {
+        let space: Value = client
+            .post(format!("{}/v1/spaces", app.url))
+            .bearer_auth(key)
+            .json(&json!({"kind": "vector", "bases": [vector(&[0.0, 0.0]), vector(&[1.0, 0.0])]}))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        for k in 0..jobs {
+            let job: Value = client
+                .post(format!(
+                    "{}/v1/spaces/{}/analyses",
+                    app.url,
+                    space["id"].as_str().unwrap()
+                ))
+                .bearer_auth(key)
+                .json(&json!({"object": vector(&[0.5, 0.0])}))
+                .send()
+                .await
+                .unwrap()
+                .json()
+                .await
+                .unwrap();
+            ids.insert(
+                job["id"].as_str().unwrap().to_string(),
+                format!("{key}{}", k + 1),
+            );
+        }
+    }
+    let store = &app.server.as_ref().unwrap().state.store;
+    let claim = |max: usize| {
+        let ids = ids.clone();
+        async move {
+            let mut got: Vec<String> = store
+                .claim("batch", 30.0, max)
+                .await
+                .unwrap()
+                .iter()
+                .map(|j| ids[&j.id].clone())
+                .collect();
+            got.sort();
+            got
+        }
+    };
+    // Nothing running: every tenant's first, then alpha's second (the oldest
+    // of rank 2).
+    assert_eq!(claim(4).await, ["alpha1", "alpha2", "beta1", "gamma1"]);
+    // Running 2, 1, 1: beta2 ranks 2, alpha3 3 and alpha4 4.
+    assert_eq!(claim(3).await, ["alpha3", "alpha4", "beta2"]);
+    assert_eq!(claim(10).await, ["alpha5", "alpha6"]);
+    assert!(claim(10).await.is_empty());
+}

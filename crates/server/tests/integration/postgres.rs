@@ -720,3 +720,77 @@ async fn a_space_deleted_on_one_replica_leaves_the_others_cache() {
     a.stop().await;
     b.stop().await;
 }
+
+/// `sslmode` in the URL is honoured: `require` encrypts every connection
+/// the service opens and `disable` (as no `sslmode` at all) none, as the
+/// server's own statistics show; `verify-full` against a certificate that
+/// no root vouches for (Debian's self-signed one) refuses to start, naming
+/// the cause.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sslmode_from_the_url_is_honoured() {
+    let Some((_scratch, db)) = fresh_database() else {
+        return;
+    };
+    if sql(&db, "SELECT current_setting('ssl')", &[]).await != ["on"] {
+        eprintln!("SKIPPED: this PostgreSQL has ssl = off");
+        return;
+    }
+    let name = db.rsplit_once('/').unwrap().1.to_string();
+    // (encrypted, plain) connections of the service, by application name.
+    let connections = |app: &'static str| {
+        let (db, name) = (db.clone(), name.clone());
+        async move {
+            let n = |ssl: &'static str| {
+                let (db, name) = (db.clone(), name.clone());
+                async move {
+                    sql(
+                        &db,
+                        &format!(
+                            "SELECT COUNT(*)::text FROM pg_stat_ssl s JOIN pg_stat_activity a ON a.pid = s.pid
+                             WHERE a.datname = $1 AND a.application_name = $2 AND {ssl}"
+                        ),
+                        &[&name, app],
+                    )
+                    .await[0]
+                        .parse::<usize>()
+                        .unwrap()
+                }
+            };
+            (n("s.ssl").await, n("NOT s.ssl").await)
+        }
+    };
+    for (query, app, encrypted) in [
+        ("?sslmode=require&application_name=tls", "tls", true),
+        ("?sslmode=disable&application_name=plain", "plain", false),
+        ("?application_name=default", "default", false),
+    ] {
+        let app_ = start(&format!("{db}{query}"), 1).await;
+        let space = app_
+            .create_space(vector_space(&random_bases(1, 3, 4)))
+            .await;
+        assert!(space["id"].is_string());
+        let (tls, plain) = connections(app).await;
+        if encrypted {
+            assert!(
+                tls >= 1 && plain == 0,
+                "{query}: {tls} encrypted, {plain} plain"
+            );
+        } else {
+            assert!(
+                tls == 0 && plain >= 1,
+                "{query}: {tls} encrypted, {plain} plain"
+            );
+        }
+        app_.stop().await;
+    }
+    let mut c = morphspace_server::Config::for_database(format!("{db}?sslmode=verify-full"));
+    c.workers = Some(0);
+    let e = match morphspace_server::start(c).await {
+        Ok(_) => panic!("verify-full accepted a self-signed certificate"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("cannot connect to PostgreSQL") && e.to_lowercase().contains("certificate"),
+        "{e}"
+    );
+}

@@ -128,15 +128,15 @@ async fn a_stale_workers_late_result_is_refused() {
         .await;
     let id = job["id"].as_str().unwrap();
     let store = &app.server.as_ref().unwrap().state.store;
-    let first = store.claim("worker-a", 0.05).await.unwrap().unwrap();
+    let first = store.claim("worker-a", 0.05, 1).await.unwrap().remove(0);
     assert_eq!((first.id.as_str(), first.attempt), (id, 1));
     assert!(
-        store.claim("worker-b", 0.05).await.unwrap().is_none(),
+        store.claim("worker-b", 0.05, 1).await.unwrap().is_empty(),
         "leased"
     );
     tokio::time::sleep(Duration::from_millis(100)).await; // worker-a stalls past its lease
     assert!(!store.heartbeat(id, 2, 10.0).await.unwrap());
-    let second = store.claim("worker-b", 10.0).await.unwrap().unwrap();
+    let second = store.claim("worker-b", 10.0, 1).await.unwrap().remove(0);
     assert_eq!(second.attempt, 2);
     assert!(
         !store.heartbeat(id, 1, 10.0).await.unwrap(),
@@ -294,4 +294,62 @@ async fn a_locked_database_answers_503_and_recovers() {
         .unwrap();
     assert_eq!(r.status(), 201);
     server.shutdown().await;
+}
+
+/// Claims racing on one queue never take a job twice: eight claimers (on
+/// PostgreSQL eight sessions, as replicas are) take batches and finish
+/// each job at once, and every job is claimed exactly once, on its first
+/// attempt, and ends with its one result.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn racing_batch_claims_take_each_job_once() {
+    let app = spawn_app(0).await;
+    let space = app
+        .create_space(json!({"kind": "vector", "bases": [{"values": [0, 0]}, {"values": [1, 0]}]}))
+        .await;
+    let mut submitted = std::collections::HashSet::new();
+    for k in 0..300 {
+        let job = app
+            .submit(
+                space["id"].as_str().unwrap(),
+                json!({"object": {"values": [k as f64 / 300.0, 0]}}),
+            )
+            .await;
+        submitted.insert(job["id"].as_str().unwrap().to_string());
+    }
+    let store = app.server.as_ref().unwrap().state.store.clone();
+    let claimers: Vec<_> = (0..8)
+        .map(|c| {
+            let store = store.clone();
+            tokio::spawn(async move {
+                let mut taken = vec![];
+                loop {
+                    let jobs = store
+                        .claim(&format!("c{c}"), 30.0, 1 + c % 4)
+                        .await
+                        .unwrap();
+                    if jobs.is_empty() {
+                        return taken;
+                    }
+                    for j in jobs {
+                        let outcome = Outcome::Succeeded {
+                            progress: json!({}),
+                            result: json!({"by": c}),
+                        };
+                        assert!(store.finish(&j.id, j.attempt, outcome).await.unwrap());
+                        taken.push((j.id, j.attempt));
+                    }
+                }
+            })
+        })
+        .collect();
+    let mut claims = vec![];
+    for c in claimers {
+        claims.extend(c.await.unwrap());
+    }
+    assert_eq!(claims.len(), 300, "each job claimed once");
+    assert!(claims.iter().all(|(_, attempt)| *attempt == 1));
+    let ids: std::collections::HashSet<String> = claims.into_iter().map(|(id, _)| id).collect();
+    assert_eq!(ids, submitted);
+    let counts = store.job_counts().await.unwrap();
+    assert_eq!(counts, vec![(JobStatus::Succeeded, 300)]);
 }

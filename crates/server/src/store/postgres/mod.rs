@@ -9,7 +9,7 @@
 use std::str::FromStr;
 use std::time::Duration;
 
-use sqlx::postgres::{PgConnectOptions, PgListener, PgPoolOptions};
+use sqlx::postgres::{PgConnectOptions, PgListener, PgPoolOptions, PgSslMode};
 use sqlx::{Connection, PgConnection, PgPool};
 use tokio::sync::mpsc;
 
@@ -46,23 +46,58 @@ const BEGIN: &str = "BEGIN";
 type Backend = PgStore;
 /// An empty bytea literal.
 const EMPTY_BLOB: &str = "''::bytea";
-/// Takes the next job as the SQLite backend does, skipping rows another
-/// replica holds locked (`FOR UPDATE SKIP LOCKED`), so replicas never wait
-/// on one another's claims and never take the same job.
-const CLAIM: &str = "WITH running AS (
+/// Takes the next jobs with the SQLite backend's ranking, without reading
+/// the whole queue: the tenants with waiting jobs come from a skip scan of
+/// the partial index `jobs_unfinished` (one probe per tenant), and each
+/// tenant's first jobs from the same index, so the cost grows with the
+/// tenants waiting, not the jobs. Expired leases are taken over first.
+/// Rows another replica holds locked are skipped (`FOR UPDATE SKIP
+/// LOCKED`), so replicas never wait on one another's claims and never take
+/// the same job. The locked rows (`j`) carry the eligibility test
+/// themselves: a row claimed and committed by another replica between
+/// this one's scan and its lock is rechecked on its new version, and only
+/// conditions on `j` are rechecked (without them the benchmark saw jobs
+/// claimed twice, one over its own result); a tenant offers 64 jobs more than the batch asks, so that
+/// a concurrent claim's locked rows do not leave this one empty-handed.
+/// The candidates are ranked and cut before they meet `jobs` again, so
+/// that join is a handful of primary-key probes (joined whole, the planner
+/// hashed every unfinished row: 1.9 ms a claim at 2000 waiting, against
+/// 0.3 ms).
+const CLAIM: &str = "WITH RECURSIVE tenants AS (
+         (SELECT tenant FROM jobs WHERE status = 'enqueued' ORDER BY tenant LIMIT 1)
+         UNION ALL
+         SELECT (SELECT j.tenant FROM jobs j WHERE j.status = 'enqueued' AND j.tenant > t.tenant
+                 ORDER BY j.tenant LIMIT 1)
+         FROM tenants t WHERE t.tenant IS NOT NULL),
+     running AS (
          SELECT tenant, COUNT(*) AS n FROM jobs
          WHERE status = 'processing' AND lease_expires >= $1 GROUP BY tenant),
+     waiting AS (
+         SELECT w.seq, w.tenant, w.k FROM tenants t CROSS JOIN LATERAL (
+             SELECT j.seq, j.tenant, ROW_NUMBER() OVER (ORDER BY j.seq) AS k FROM jobs j
+             WHERE j.status = 'enqueued' AND j.tenant = t.tenant
+               AND (j.not_before IS NULL OR j.not_before <= $1)
+             ORDER BY j.seq LIMIT $5 + 64) w
+         WHERE t.tenant IS NOT NULL
+         UNION ALL
+         SELECT seq, tenant, 0 FROM jobs
+         WHERE status = 'processing' AND (lease_expires IS NULL OR lease_expires < $1)),
+     ranked AS (
+         SELECT w.seq, COALESCE(r.n, 0) + w.k AS rank FROM waiting w
+         LEFT JOIN running r ON r.tenant = w.tenant
+         ORDER BY rank, w.seq
+         LIMIT $5 + 64),
      next AS (
-         SELECT j.seq FROM jobs j LEFT JOIN running r ON r.tenant = j.tenant
+         SELECT j.seq FROM ranked c JOIN jobs j ON j.seq = c.seq
          WHERE (j.status = 'enqueued' AND (j.not_before IS NULL OR j.not_before <= $1))
             OR (j.status = 'processing' AND (j.lease_expires IS NULL OR j.lease_expires < $1))
-         ORDER BY COALESCE(r.n, 0), j.seq
-         LIMIT 1
+         ORDER BY c.rank, c.seq
+         LIMIT $5
          FOR UPDATE OF j SKIP LOCKED)
      UPDATE jobs SET status = 'processing', started_at = $2, attempts = attempts + 1,
          lease_owner = $3, lease_expires = $4
-     WHERE seq = (SELECT seq FROM next)
-     RETURNING id, space_id, method, options, target, attempts, tenant";
+     WHERE seq IN (SELECT seq FROM next)
+     RETURNING id, space_id, method, options, target, attempts, tenant, seq";
 
 /// The PostgreSQL store.
 #[derive(Debug, Clone)]
@@ -182,8 +217,15 @@ impl PgStore {
     /// timeout.
     pub async fn open_with(url: &str, busy: Duration) -> StoreResult<PgStore> {
         let lock_timeout = format!("{}ms", busy.as_millis().max(1));
-        let opts =
+        let mut opts =
             PgConnectOptions::from_str(url)?.options([("lock_timeout", lock_timeout.as_str())]);
+        // TLS is off unless asked for (`?sslmode=require`, `verify-full`,
+        // or PGSSLMODE): libpq's `prefer` would try a handshake on every
+        // connection, which on the loopback or a private network costs CPU
+        // for nothing, and falls back silently where it mattered.
+        if !url.contains("sslmode=") && std::env::var_os("PGSSLMODE").is_none() {
+            opts = opts.ssl_mode(PgSslMode::Disable);
+        }
         // One connection first, on its own: a pool that cannot connect
         // says only that it timed out, not why.
         let server = format!(

@@ -212,58 +212,77 @@ struct Claimed {
     target: Vec<u8>,
     attempts: i64,
     tenant: String,
+    seq: i64,
 }
 
-/// Claims (each backend's `CLAIM`) are fair across tenants: the job taken is
-/// the oldest of the
-/// tenant with the fewest jobs running now, so one tenant's queue of long
-/// jobs delays another's next job by at most one job's length, not by the
-/// whole queue. Within a tenant the order stays first in, first out.
+/// Claims (each backend's `CLAIM`) are fair across tenants: a tenant's
+/// k-th waiting job ranks by the jobs it has running plus k, so one
+/// tenant's queue of long jobs delays another's next job by at most one
+/// job's length, not by the whole queue, and a batch takes the tenants in
+/// turn. Within a tenant the order stays first in, first out.
 ///
 /// A claimed job whose method, options or target do not read is a corrupt
 /// row: it is failed with an internal error at once (running it with
 /// defaults would answer a question nobody asked), and the claim looks on.
-pub(super) async fn claim(pool: &Pool, owner: &str, lease: f64) -> StoreResult<Option<ClaimedJob>> {
+pub(super) async fn claim(
+    pool: &Pool,
+    owner: &str,
+    lease: f64,
+    max: usize,
+) -> StoreResult<Vec<ClaimedJob>> {
+    if max == 0 {
+        return Ok(vec![]);
+    }
     loop {
         let t = unix_now();
-        let c: Option<Claimed> = sqlx::query_as(CLAIM)
+        let mut rows: Vec<Claimed> = sqlx::query_as(CLAIM)
             .bind(t)
             .bind(now())
             .bind(owner)
             .bind(t + lease)
-            .fetch_optional(pool)
+            .bind(max as i64)
+            .fetch_all(pool)
             .await?;
-        let Some(c) = c else { return Ok(None) };
-        let spec = method(&c.id, &c.method).and_then(|method| {
-            Ok(JobSpec {
-                method,
-                options: options_from_doc(&c.options)?,
-            })
-        });
-        match spec.and_then(|spec| Ok((spec, from_blob(&c.target)?))) {
-            Ok((spec, target)) => {
-                return Ok(Some(ClaimedJob {
+        if rows.is_empty() {
+            return Ok(vec![]);
+        }
+        // RETURNING keeps no order; every job of a batch starts at once,
+        // so first in, first out is all the order left to keep.
+        rows.sort_by_key(|c| c.seq);
+        let mut claimed = Vec::with_capacity(rows.len());
+        for c in rows {
+            let spec = method(&c.id, &c.method).and_then(|method| {
+                Ok(JobSpec {
+                    method,
+                    options: options_from_doc(&c.options)?,
+                })
+            });
+            match spec.and_then(|spec| Ok((spec, from_blob(&c.target)?))) {
+                Ok((spec, target)) => claimed.push(ClaimedJob {
                     id: c.id,
                     space_id: c.space_id,
                     tenant: c.tenant,
                     spec,
                     target,
                     attempt: c.attempts,
-                }))
+                }),
+                Err(e) => {
+                    tracing::error!(job = %c.id, error = %e, "a stored job does not read; failing it");
+                    let error = Problem::new(
+                        ErrorCode::Internal,
+                        "the stored job does not read back; submit it again",
+                        None,
+                    );
+                    let outcome = Outcome::Failed {
+                        progress: None,
+                        error,
+                    };
+                    finish(pool, &c.id, c.attempts, outcome).await?;
+                }
             }
-            Err(e) => {
-                tracing::error!(job = %c.id, error = %e, "a stored job does not read; failing it");
-                let error = Problem::new(
-                    ErrorCode::Internal,
-                    "the stored job does not read back; submit it again",
-                    None,
-                );
-                let outcome = Outcome::Failed {
-                    progress: None,
-                    error,
-                };
-                finish(pool, &c.id, c.attempts, outcome).await?;
-            }
+        }
+        if !claimed.is_empty() {
+            return Ok(claimed);
         }
     }
 }

@@ -92,8 +92,8 @@ impl Store for Backend {
         Box::pin(super::jobs::counts(&self.pool))
     }
 
-    fn claim<'a>(&'a self, owner: &'a str, lease: f64) -> Call<'a, Option<ClaimedJob>> {
-        Box::pin(super::jobs::claim(&self.relaxed, owner, lease))
+    fn claim<'a>(&'a self, owner: &'a str, lease: f64, max: usize) -> Call<'a, Vec<ClaimedJob>> {
+        Box::pin(super::jobs::claim(&self.relaxed, owner, lease, max))
     }
 
     fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool> {

@@ -47,16 +47,17 @@ const EMPTY_BLOB: &str = "X''";
 const CLAIM: &str = "WITH running AS (
          SELECT tenant, COUNT(*) AS n FROM jobs
          WHERE status = 'processing' AND lease_expires >= $1 GROUP BY tenant),
-     next AS (
-         SELECT tenant, MIN(seq) AS seq FROM jobs
+     waiting AS (
+         SELECT seq, tenant, ROW_NUMBER() OVER (PARTITION BY tenant ORDER BY seq) AS k FROM jobs
          WHERE (status = 'enqueued' AND (not_before IS NULL OR not_before <= $1))
-            OR (status = 'processing' AND (lease_expires IS NULL OR lease_expires < $1))
-         GROUP BY tenant)
+            OR (status = 'processing' AND (lease_expires IS NULL OR lease_expires < $1))),
+     next AS (
+         SELECT waiting.seq FROM waiting LEFT JOIN running ON running.tenant = waiting.tenant
+         ORDER BY COALESCE(running.n, 0) + waiting.k, waiting.seq LIMIT $5)
      UPDATE jobs SET status = 'processing', started_at = $2, attempts = attempts + 1,
          lease_owner = $3, lease_expires = $4
-     WHERE seq = (SELECT next.seq FROM next LEFT JOIN running ON running.tenant = next.tenant
-          ORDER BY COALESCE(running.n, 0), next.seq LIMIT 1)
-     RETURNING id, space_id, method, options, target, attempts, tenant";
+     WHERE seq IN (SELECT seq FROM next)
+     RETURNING id, space_id, method, options, target, attempts, tenant, seq";
 
 /// The log filter that keeps the driver's per-statement logs out of the
 /// service's default `info` level (slow-statement warnings stay).
