@@ -25,6 +25,7 @@ const CLIENTS: usize = 64;
 const RATE: f64 = 200.0;
 const RATE_SECONDS: f64 = 5.0;
 const ANNEALING_JOBS: usize = 8;
+const ANNEALING_MORPHS: usize = 8000;
 
 fn admin() -> String {
     std::env::var("MORPHSPACE_TEST_POSTGRES")
@@ -298,14 +299,26 @@ async fn annealing(urls: &[String], db: &str) -> f64 {
     for k in 0..ANNEALING_JOBS {
         let r = client
             .post(format!("{}/v1/spaces/{sid}/analyses", urls[k % urls.len()]))
-            .json(&json!({"object": target["object"], "method": "annealing", "options": {"max_evaluations": 1500, "cooling": 0.99999, "refine": false, "seed": 1}}))
+            .json(&json!({"object": target["object"], "method": "annealing", "options": {"max_evaluations": ANNEALING_MORPHS, "cooling": 0.99999, "refine": false, "seed": 1}}))
             .send()
             .await
             .unwrap();
         assert_eq!(r.status(), 202);
     }
     wait_for(db, before + ANNEALING_JOBS).await;
-    t0.elapsed().as_secs_f64()
+    let took = t0.elapsed().as_secs_f64();
+    let mut spans = times(db).await;
+    spans.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let first = spans.first().map_or(0.0, |s| s.0);
+    let runs: Vec<String> = spans
+        .iter()
+        .map(|(_, s, f)| format!("{:.2}-{:.2}", s - first, f - first))
+        .collect();
+    eprintln!(
+        "  annealing jobs ran (s from the first submission): {}",
+        runs.join(" ")
+    );
+    took
 }
 
 async fn shutdown(servers: Vec<Server>) {
@@ -351,7 +364,7 @@ async fn main() {
         let label = format!("{backend} x{count}");
         println!("{label:<22} {rate:>12.0} {p50:>14.1} {p99:>14.1}   (steady {RATE:.0} jobs/s)");
     }
-    println!("scaling: {ANNEALING_JOBS} annealing jobs of 1500 morphs (arap, 242 faces), 1 worker per replica");
+    println!("scaling: {ANNEALING_JOBS} annealing jobs of {ANNEALING_MORPHS} morphs (arap, 242 faces), 1 worker per replica");
     let backend = if pg_up { "postgres" } else { "sqlite" };
     let mut one = 0.0;
     for count in [1usize, 2] {

@@ -214,16 +214,22 @@ impl ArapFactor {
         let nf = self.faces.len();
         let mut theta = vec![0.0; nf];
         let mut sym = vec![[0.0f64; 3]; nf];
-        let chunk = nf.div_ceil(threads_for(nf)).max(1);
-        std::thread::scope(|scope| {
-            for (k, (th, sy)) in theta
-                .chunks_mut(chunk)
-                .zip(sym.chunks_mut(chunk))
-                .enumerate()
-            {
-                scope.spawn(move || self.rotations_2d(target, k * chunk, th, sy));
-            }
-        });
+        let threads = threads_for(nf);
+        // One chunk runs here: a thread would cost more than its faces.
+        if threads == 1 {
+            self.rotations_2d(target, 0, &mut theta, &mut sym);
+        } else {
+            let chunk = nf.div_ceil(threads).max(1);
+            std::thread::scope(|scope| {
+                for (k, (th, sy)) in theta
+                    .chunks_mut(chunk)
+                    .zip(sym.chunks_mut(chunk))
+                    .enumerate()
+                {
+                    scope.spawn(move || self.rotations_2d(target, k * chunk, th, sy));
+                }
+            });
+        }
         // Unwrap: each face within pi of its parent's angle.
         for &(f, parent) in &self.order {
             if parent != NONE {
@@ -342,46 +348,53 @@ impl ArapFactor {
         let nf = self.faces.len();
         let mut rot = vec![[0.0f64; 4]; nf];
         let mut sym = vec![[0.0f64; 6]; nf];
-        let chunk = nf.div_ceil(threads_for(nf)).max(1);
-        std::thread::scope(|scope| {
-            for (k, (ro, sy)) in rot.chunks_mut(chunk).zip(sym.chunks_mut(chunk)).enumerate() {
-                scope.spawn(move || {
-                    for (j, (ro, sy)) in ro.iter_mut().zip(sy.iter_mut()).enumerate() {
-                        let i = k * chunk + j;
-                        let f = &self.faces[i];
-                        let q = |k: usize| {
-                            let o = 3 * f[k] as usize;
-                            Vector3::new(target[o], target[o + 1], target[o + 2])
-                        };
-                        let (a, b) = (q(1) - q(0), q(2) - q(0));
-                        let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
-                        let inv = Matrix3::from_row_slice(&self.inv[9 * i..9 * i + 9]);
-                        let (r, s) = polar3(&(frame * inv));
-                        let quat = UnitQuaternion::from_rotation_matrix(
-                            &Rotation3::from_matrix_unchecked(r),
-                        );
-                        // w >= 0: the same rotation, reached the short way from I.
-                        let (w, v) = if quat.w < 0.0 {
-                            (-quat.w, -quat.imag())
-                        } else {
-                            (quat.w, quat.imag())
-                        };
-                        let vn = v.norm();
-                        let angle = 2.0 * vn.atan2(w);
-                        let axis = if vn > 0.0 { v / vn } else { Vector3::x() };
-                        *ro = [axis.x, axis.y, axis.z, angle];
-                        *sy = [
-                            s[(0, 0)],
-                            s[(0, 1)],
-                            s[(0, 2)],
-                            s[(1, 1)],
-                            s[(1, 2)],
-                            s[(2, 2)],
-                        ];
-                    }
-                });
+        let threads = threads_for(nf);
+        let chunk = nf.div_ceil(threads).max(1);
+        let work = |k: usize, ro: &mut [[f64; 4]], sy: &mut [[f64; 6]]| {
+            for (j, (ro, sy)) in ro.iter_mut().zip(sy.iter_mut()).enumerate() {
+                let i = k * chunk + j;
+                let f = &self.faces[i];
+                let q = |k: usize| {
+                    let o = 3 * f[k] as usize;
+                    Vector3::new(target[o], target[o + 1], target[o + 2])
+                };
+                let (a, b) = (q(1) - q(0), q(2) - q(0));
+                let frame = Matrix3::from_columns(&[a, b, sumner_normal(&a, &b)]);
+                let inv = Matrix3::from_row_slice(&self.inv[9 * i..9 * i + 9]);
+                let (r, s) = polar3(&(frame * inv));
+                let quat =
+                    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+                // w >= 0: the same rotation, reached the short way from I.
+                let (w, v) = if quat.w < 0.0 {
+                    (-quat.w, -quat.imag())
+                } else {
+                    (quat.w, quat.imag())
+                };
+                let vn = v.norm();
+                let angle = 2.0 * vn.atan2(w);
+                let axis = if vn > 0.0 { v / vn } else { Vector3::x() };
+                *ro = [axis.x, axis.y, axis.z, angle];
+                *sy = [
+                    s[(0, 0)],
+                    s[(0, 1)],
+                    s[(0, 2)],
+                    s[(1, 1)],
+                    s[(1, 2)],
+                    s[(2, 2)],
+                ];
             }
-        });
+        };
+        // One chunk runs here: a thread would cost more than its faces.
+        if threads == 1 {
+            work(0, &mut rot, &mut sym);
+        } else {
+            std::thread::scope(|scope| {
+                for (k, (ro, sy)) in rot.chunks_mut(chunk).zip(sym.chunks_mut(chunk)).enumerate() {
+                    let work = &work;
+                    scope.spawn(move || work(k, ro, sy));
+                }
+            });
+        }
         Decomposition {
             target: target.to_vec(),
             rot,
@@ -424,11 +437,23 @@ impl ArapFactor {
 /// Threads for the per-face work of one morph: the face loops are
 /// independent, so large meshes split them over the cores (small ones would
 /// only pay for the threads).
+///
+/// The cores are asked once per process: `available_parallelism` reads the
+/// cgroup files on Linux, and asked on every morph it took more time in
+/// the kernel than the morph's own arithmetic on small meshes, and made
+/// two morphing threads slow each other down (1.3x instead of 2x on two
+/// cores in the queue benchmark).
 fn threads_for(faces: usize) -> usize {
     const FACES_PER_THREAD: usize = 8192;
-    let cores = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1);
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    if faces < 2 * FACES_PER_THREAD {
+        return 1;
+    }
+    let cores = *CORES.get_or_init(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
     (faces / FACES_PER_THREAD).clamp(1, cores.min(4))
 }
 

@@ -99,6 +99,13 @@ fn insert_below() -> &'static str {
     })
 }
 
+/// Targets up to this many values are inserted by a statement kept in the
+/// connection's cache, parsed and planned once: planning every insert was
+/// the largest part of PostgreSQL's work per job in the queue benchmark.
+/// Larger ones are not, as for bases: a cached statement keeps its last
+/// bindings, so every pooled connection would keep its last large target.
+const CACHED_TARGET: usize = 4096;
+
 /// Enqueues `job` if its tenant has fewer than `limit` jobs unfinished,
 /// exactly, across replicas.
 ///
@@ -120,7 +127,7 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                 .bind(now())
                 .bind(job.tenant.clone())
                 .bind(below)
-                .persistent(false)
+                .persistent(job.target.len() <= CACHED_TARGET)
         };
     let sql = insert_below();
     if limit > super::transaction::RACING {
