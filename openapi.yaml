@@ -322,6 +322,36 @@ paths:
           content:
             application/problem+json:
               schema: { $ref: '#/components/schemas/Problem' }
+  /v1/spaces/{id}/analyze:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: analyzeNow
+      summary: Analyse an object at once, without a job, for the methods whose cost is bounded before they start.
+      description: >-
+        The body of submitAnalysis, answered 200 with the result that a job would hold. It serves `least_squares`
+        and `projection` on linear spaces, and `auto` where it resolves to one of them; an iterative method
+        (`cyclic`, `annealing`, or `auto` on a non-linear space) is a 422 `use_jobs` naming `method`: submit it to
+        /v1/spaces/{id}/analyses. No row is written; every request limit applies.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnalysisRequest' }
+      responses:
+        '200':
+          description: The analysis.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/AnalysisResult' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
   /v1/jobs:
     get:
       operationId: listJobs
@@ -466,8 +496,8 @@ components:
         detail: { type: string }
         code:
           type: string
-          description: "Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503."
-          enum: [bad_request, malformed_json, unauthorized, space_quota_exceeded, not_found, route_not_found, method_not_allowed, canceled, space_deleted, job_finished, request_in_progress, payload_too_large, too_many_values, too_much_memory, unsupported_media_type, invalid_body, invalid_field, idempotency_key_reused, method_not_applicable, morph_failed, non_finite_result, rate_limited, queue_full, internal, storage_unavailable, request_timeout, compute_busy]
+          description: "Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503."
+          enum: [bad_request, malformed_json, unauthorized, space_quota_exceeded, not_found, route_not_found, method_not_allowed, canceled, space_deleted, job_finished, request_in_progress, payload_too_large, too_many_values, too_much_memory, unsupported_media_type, invalid_body, invalid_field, idempotency_key_reused, method_not_applicable, morph_failed, non_finite_result, use_jobs, rate_limited, queue_full, internal, storage_unavailable, request_timeout, compute_busy]
         field: { type: string, description: 'The offending input, such as bases[3].values.' }
     Kind:
       type: string

@@ -1,5 +1,6 @@
-//! Requests per second for synthesis on a small space (n = 8, d = 64) beside
-//! the trivial `/healthz` of the same server, in the same run. The load
+//! Requests per second for synthesis and synchronous analysis on a small
+//! space (n = 8, d = 64) beside the trivial `/healthz` of the same server, in
+//! the same run. The load
 //! generator (keep-alive clients) shares the machine with the server, the
 //! same for both endpoints, so the ratio is what the figures are for.
 //!
@@ -82,6 +83,30 @@ fn main() {
         println!("GET /healthz                        {trivial:>10.0} req/s");
         println!("POST /v1/spaces/{{id}}/synthesize     {synth:>10.0} req/s");
         println!("ratio synthesize / trivial          {:>10.2}", synth / trivial);
+        // Synchronous analysis of a digit-sized object (d = 64) beside a
+        // synthesis on the same space: loaded, and one keep-alive client
+        // in sequence (the latency a REST client sees).
+        let object = json!({ "object": { "values": (0..64).map(|k| (k as f64 * 0.11).cos()).collect::<Vec<_>>() } });
+        let analyze = load(format!("{url}/v1/spaces/{id}/analyze"), Some(object.clone())).await;
+        println!("POST /v1/spaces/{{id}}/analyze        {analyze:>10.0} req/s");
+        println!("time ratio analyze / synthesize     {:>10.2}", synth / analyze);
+        let one = |path: &'static str, body: serde_json::Value| {
+            let (client, url) = (client.clone(), format!("{url}/v1/spaces/{id}/{path}"));
+            async move {
+                let n = 2000;
+                let t0 = Instant::now();
+                for _ in 0..n {
+                    let r = client.post(&url).json(&body).send().await.unwrap();
+                    assert!(r.status().is_success(), "{}", r.status());
+                    r.bytes().await.unwrap();
+                }
+                t0.elapsed().as_secs_f64() / n as f64 * 1e6
+            }
+        };
+        let weights = json!({ "weights": [0.3, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1] });
+        let s1 = one("synthesize", weights).await;
+        let a1 = one("analyze", object).await;
+        println!("one client: synthesize {s1:.0} us, analyze {a1:.0} us, ratio {:.2}", a1 / s1);
         // Animation: 60 frames per request along a Catmull-Rom curve, as
         // objects per second beside one object per synthesis request.
         let keys = json!({ "keyframes": [

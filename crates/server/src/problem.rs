@@ -66,6 +66,7 @@ codes! {
     MethodNotApplicable = ("method_not_applicable", 422, "Unprocessable Entity"),
     MorphFailed = ("morph_failed", 422, "Unprocessable Entity"),
     NonFiniteResult = ("non_finite_result", 422, "Unprocessable Entity"),
+    UseJobs = ("use_jobs", 422, "Unprocessable Entity"),
     RateLimited = ("rate_limited", 429, "Too Many Requests"),
     QueueFull = ("queue_full", 429, "Too Many Requests"),
     Internal = ("internal", 500, "Internal Server Error"),

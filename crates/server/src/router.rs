@@ -94,6 +94,11 @@ pub fn router_and_routes(state: Arc<AppState>) -> (Router, Vec<Route>) {
             &["post"],
             post(routes::analyses::submit).route_layer(idempotent()),
         )
+        .at(
+            "/v1/spaces/{id}/analyze",
+            &["post"],
+            post(routes::analyses::analyze),
+        )
         .at("/v1/morph", &["post"], post(routes::morph::morph))
         .at("/v1/jobs", &["get"], get(routes::jobs::list))
         .at("/v1/jobs/{id}", &["get"], get(routes::jobs::get))

@@ -244,3 +244,100 @@ async fn cancel_stops_a_running_job_within_a_second_and_keeps_its_best() {
     assert_eq!(floats(&j["progress"]["best_weights"]).len(), 3);
     assert!(j["progress"]["best_distance"].as_f64().unwrap() > 0.0);
 }
+
+/// `/analyze` answers at once what a job would hold, and writes no row:
+/// least squares recovers known weights (extrapolated too), and the seed's
+/// projection gives the same on the l2 space (the seed's equivalence for
+/// linear spaces); off the space, `auto` (least squares on l2, projection on
+/// l1) equals, bit for bit, the job's result for the same object. Iterative
+/// methods, asked or resolved from `auto` on a non-linear space, are a 422
+/// `use_jobs` naming `method`; a bad object is a 422 naming its field.
+#[tokio::test]
+async fn analyze_answers_at_once_for_bounded_methods_and_sends_the_rest_to_jobs() {
+    let app = spawn_app(1).await;
+    let analyze = |id: String, body: Value| {
+        let app = &app;
+        async move {
+            app.post(
+                "/v1/spaces/{id}/analyze",
+                &format!("/v1/spaces/{id}/analyze"),
+                &body,
+            )
+            .await
+        }
+    };
+    let bases = crate::common::random_bases(7, 4, 12);
+    let w = [0.1, 0.4, -0.2, 0.7];
+    let on: Vec<f64> = (0..12)
+        .map(|i| (0..4).map(|k| w[k] * bases[k][i]).sum())
+        .collect();
+    let off: Vec<f64> = on
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 0.01 * (i as f64).sin())
+        .collect();
+    let space = |distance: &str| {
+        json!({"kind": "vector", "morph": "linear", "distance": distance,
+            "bases": bases.iter().map(|b| json!({"values": b})).collect::<Vec<_>>()})
+    };
+    let l2 = app.create_space(space("l2")).await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    // The projection's line minimisations treat the morph and the distance
+    // as black boxes: exact to their tolerance, not to rounding.
+    for (method, tol) in [("least_squares", 1e-9), ("projection", 1e-6)] {
+        let (s, r) = analyze(
+            l2.clone(),
+            json!({"object": {"values": on}, "method": method}),
+        )
+        .await;
+        assert_eq!((s.as_u16(), &r["method"]), (200, &json!(method)), "{r}");
+        let got = floats(&r["weights"]);
+        for (g, want) in got.iter().zip(w) {
+            assert!((g - want).abs() < tol, "{method}: {got:?} against {w:?}");
+        }
+        assert!(r["distance"].as_f64().unwrap() < tol, "{r}");
+    }
+    let l1 = app.create_space(space("l1")).await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    for id in [&l2, &l1] {
+        let (s, p) = analyze(
+            id.clone(),
+            json!({"object": {"values": on}, "method": "annealing"}),
+        )
+        .await;
+        assert_eq!(
+            (s.as_u16(), &p["code"], &p["field"]),
+            (422, &json!("use_jobs"), &json!("method")),
+            "{p}"
+        );
+        let (s, p) = analyze(id.clone(), json!({"object": {"values": [1.0, 2.0]}})).await;
+        assert_eq!(
+            (s.as_u16(), &p["field"]),
+            (422, &json!("object.values")),
+            "{p}"
+        );
+    }
+    let (_, jobs) = app.get("/v1/jobs", "/v1/jobs").await;
+    assert_eq!(jobs["total"], 0, "no job and no row");
+    for (id, method) in [(&l2, "least_squares"), (&l1, "projection")] {
+        let (s, now) = analyze(id.clone(), json!({"object": {"values": off}})).await;
+        assert_eq!((s.as_u16(), &now["method"]), (200, &json!(method)), "{now}");
+        let job = app.submit(id, json!({"object": {"values": off}})).await;
+        let done = app.wait_job(job["id"].as_str().unwrap()).await;
+        assert_eq!(done["result"], now);
+        assert!(now["distance"].as_f64().unwrap() > 1e-4);
+    }
+    // `auto` on a non-linear space resolves to an iterative method.
+    let (mesh, bases) = arap_space(&app, 4).await;
+    let faces = crate::common::bent_strip(4, (2.0, 3.0), 3.0, 0.4, 0.3).1;
+    let (s, p) = analyze(
+        mesh,
+        json!({"object": {"vertices": bases[1], "faces": faces}}),
+    )
+    .await;
+    assert_eq!((s.as_u16(), &p["code"]), (422, &json!("use_jobs")), "{p}");
+}
