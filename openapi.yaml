@@ -176,10 +176,13 @@ paths:
         '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
         '200':
-          description: The synthesised object.
+          description: The synthesised object, or the objects of a batch of points.
           content:
             application/json:
-              schema: { $ref: '#/components/schemas/Synthesis' }
+              schema:
+                oneOf:
+                  - $ref: '#/components/schemas/Synthesis'
+                  - $ref: '#/components/schemas/SynthesisBatch'
             image/png:
               schema: { type: string, format: binary }
             model/obj:
@@ -691,10 +694,26 @@ components:
     SynthesizeRequest:
       type: object
       additionalProperties: false
-      description: Exactly one of weights (n, summing to 1) or coordinates (n - 1, B0 as zero). In request bodies an optional field given as null means the field is absent.
+      description: Exactly one of weights (n, summing to 1) or coordinates (n - 1, B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON only; errors name points[i].weights). In request bodies an optional field given as null means the field is absent.
       properties:
         weights: { nullable: true, type: array, items: { type: number } }
         coordinates: { nullable: true, type: array, items: { type: number } }
+        points:
+          nullable: true
+          type: array
+          items: { $ref: '#/components/schemas/SynthesisPoint' }
+    SynthesisPoint:
+      type: object
+      additionalProperties: false
+      description: Exactly one of weights or coordinates.
+      properties:
+        weights: { nullable: true, type: array, items: { type: number } }
+        coordinates: { nullable: true, type: array, items: { type: number } }
+    SynthesisBatch:
+      type: object
+      required: [objects]
+      properties:
+        objects: { type: array, items: { $ref: '#/components/schemas/Synthesis' }, description: 'One per point, in order.' }
     Synthesis:
       type: object
       required: [object, weights, coordinates, morph_calls]

@@ -1,10 +1,11 @@
-//! `POST /v1/spaces/{id}/synthesize`: the object at given weights (eq. 5.31).
+//! `POST /v1/spaces/{id}/synthesize`: the object at given weights (eq. 5.31),
+//! or the objects at many points in one request.
 
 use std::collections::HashMap;
 
 use axum::extract::{Path, Query, State};
 use axum::response::{IntoResponse, Response};
-use morphspace_core::{Kind, Shape};
+use morphspace_core::{CoreError, Kind, Shape};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -16,12 +17,114 @@ use crate::extract::ApiJson;
 use crate::router::AppS;
 use crate::routes::{space_in_format, Encoded};
 
-/// Body: exactly one of `weights` (n) or `coordinates` (n - 1).
+/// Body: exactly one of `weights` (n) or `coordinates` (n - 1), or
+/// `points`, a list of such.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SynthesizeBody {
     weights: Option<Vec<f64>>,
     coordinates: Option<Vec<f64>>,
+    points: Option<Vec<Point>>,
+}
+
+/// One point of a batch: exactly one of `weights` or `coordinates`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Point {
+    weights: Option<Vec<f64>>,
+    coordinates: Option<Vec<f64>>,
+}
+
+/// Most points in one batch synthesis. Memory is bounded apart from this
+/// by the compute pool's budget, which refuses a batch whose objects would
+/// not fit (413).
+pub const MAX_POINTS: usize = 4096;
+
+/// The weights of a point given by `weights` or by `coordinates`, checked;
+/// fields named under `at` (`points[i]`) in a batch.
+fn point_weights(
+    space: &morphspace_core::space::Space,
+    weights: Option<Vec<f64>>,
+    coordinates: Option<Vec<f64>>,
+    at: Option<&str>,
+) -> ApiResult<Vec<f64>> {
+    let field = |name: &str| match at {
+        Some(at) => format!("{at}.{name}"),
+        None => name.to_string(),
+    };
+    let placed = |e: CoreError| match at {
+        Some(at) => ApiError::from(e.within(at)),
+        None => ApiError::from(e),
+    };
+    match (weights, coordinates) {
+        (Some(w), None) => {
+            bounded(&w, &field("weights"))?;
+            space.check_weights(&w).map_err(placed)?;
+            Ok(w)
+        }
+        (None, Some(c)) => {
+            bounded(&c, &field("coordinates"))?;
+            space.weights_from_coordinates(&c).map_err(placed)
+        }
+        _ => Err(ApiError::invalid(
+            field("weights"),
+            "give exactly one of `weights` or `coordinates`",
+        )),
+    }
+}
+
+/// The objects at `points`, in order, as JSON: one computation in the pool
+/// for the whole batch, each object encoded as it is made.
+async fn synthesize_points(
+    state: &crate::state::AppState,
+    space: std::sync::Arc<morphspace_core::space::Space>,
+    points: Vec<Point>,
+) -> ApiResult<Response> {
+    if points.is_empty() || points.len() > MAX_POINTS {
+        return Err(ApiError::invalid(
+            "points",
+            format!("give 1 to {MAX_POINTS} points"),
+        ));
+    }
+    let mut weights = Vec::with_capacity(points.len());
+    for (i, p) in points.into_iter().enumerate() {
+        weights.push(point_weights(
+            &space,
+            p.weights,
+            p.coordinates,
+            Some(&format!("points[{i}]")),
+        )?);
+    }
+    let m = weights.len();
+    let cost = m * space.base_count() * space.shape().len();
+    let bytes = m * space.shape().len() * 40;
+    let (morph_calls, body) = state
+        .compute
+        .run(Cost::new(cost, bytes), move |control| -> ApiResult<_> {
+            let shape = space.shape();
+            let mut objects = Vec::with_capacity(weights.len());
+            let mut calls = 0;
+            for (i, w) in weights.iter().enumerate() {
+                if control.is_canceled() {
+                    return Err(CoreError::Canceled.into());
+                }
+                let synth = space.synthesize(w)?;
+                finite_result(&synth.values, &format!("points[{i}]"))?;
+                calls += synth.morph_calls;
+                objects.push(json!({
+                    "object": encode(shape, &synth.values),
+                    "coordinates": w[1..],
+                    "weights": w,
+                    "morph_calls": synth.morph_calls,
+                }));
+            }
+            Ok((calls, Encoded::json(&json!({ "objects": objects }))?))
+        })
+        .await??;
+    if morph_calls > 0 {
+        state.metrics.morphs("synthesis", morph_calls);
+    }
+    Ok(body.into_response())
 }
 
 /// Handler; `?format=png|obj|svg` answers that media type for image, mesh
@@ -45,24 +148,23 @@ pub async fn synthesize(
         ],
     )
     .await?;
-    let body_had_coordinates = body.coordinates.is_some();
-    let weights = match (body.weights, body.coordinates) {
-        (Some(w), None) => {
-            bounded(&w, "weights")?;
-            space.check_weights(&w)?;
-            w
-        }
-        (None, Some(c)) => {
-            bounded(&c, "coordinates")?;
-            space.weights_from_coordinates(&c)?
-        }
-        _ => {
+    if let Some(points) = body.points {
+        if body.weights.is_some() || body.coordinates.is_some() {
             return Err(ApiError::invalid(
-                "weights",
-                "give exactly one of `weights` or `coordinates`",
-            ))
+                "points",
+                "give `points` or one point's `weights` or `coordinates`, not both",
+            ));
         }
-    };
+        if format != "json" {
+            return Err(ApiError::invalid(
+                "format",
+                "a batch of points is answered as JSON only",
+            ));
+        }
+        return synthesize_points(&state, space, points).await;
+    }
+    let body_had_coordinates = body.coordinates.is_some();
+    let weights = point_weights(&space, body.weights, body.coordinates, None)?;
     let from_coordinates = body_had_coordinates;
     let cost = space.base_count() * space.shape().len();
     let format = format.to_owned();

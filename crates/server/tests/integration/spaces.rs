@@ -483,3 +483,92 @@ async fn registration_work_is_bounded() {
     );
     assert!(p["detail"].as_str().unwrap().contains("morph evaluations"));
 }
+
+/// A batch of points answers one object per point, in order, each the same
+/// as its own single synthesis (bit for bit, on a linear and on an `arap`
+/// space); a bad point is a 422 naming `points[i]`; a batch is JSON only
+/// and mixing it with a single point's fields is a 422.
+#[tokio::test]
+async fn a_batch_of_points_answers_each_object_in_order() {
+    let app = spawn_app(0).await;
+    let (strip, faces) = bent_strip(5, (1.0, 4.0), 4.0, 0.3, 0.2);
+    let mesh = app
+        .create_space(json!({"kind": "mesh", "morph": "arap",
+            "bases": strip.iter().map(|b| json!({"vertices": b, "faces": faces})).collect::<Vec<_>>()}))
+        .await;
+    let vector = app
+        .create_space(vector_space(&random_bases(3, strip.len(), 6)))
+        .await;
+    let n = strip.len();
+    let points: Vec<Value> = (0..7)
+        .map(|k| {
+            let t = k as f64 / 3.0 - 0.5;
+            if k % 2 == 0 {
+                let mut w = vec![(1.0 - t) / (n - 1) as f64; n];
+                w[0] = t;
+                json!({"weights": w})
+            } else {
+                json!({"coordinates": vec![t / n as f64; n - 1]})
+            }
+        })
+        .collect();
+    for space in [&mesh, &vector] {
+        let id = space["id"].as_str().unwrap();
+        let path = format!("/v1/spaces/{id}/synthesize");
+        let (s, batch) = app
+            .post(
+                "/v1/spaces/{id}/synthesize",
+                &path,
+                &json!({"points": points}),
+            )
+            .await;
+        assert_eq!(s, StatusCode::OK, "{batch}");
+        let objects = batch["objects"].as_array().unwrap();
+        assert_eq!(objects.len(), points.len());
+        for (p, o) in points.iter().zip(objects) {
+            let (_, one) = app.post("/v1/spaces/{id}/synthesize", &path, p).await;
+            assert_eq!(o, &one);
+        }
+        let mut bad = points.clone();
+        bad[3] = json!({"weights": [0.5, 0.5]});
+        let (s, p) = app
+            .post("/v1/spaces/{id}/synthesize", &path, &json!({"points": bad}))
+            .await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{p}");
+        assert!(p["field"].as_str().unwrap().starts_with("points[3]"), "{p}");
+        let (s, p) = app
+            .post(
+                "/v1/spaces/{id}/synthesize",
+                &path,
+                &json!({"points": points, "weights": points[0]["weights"]}),
+            )
+            .await;
+        assert_eq!(
+            (s, &p["field"]),
+            (StatusCode::UNPROCESSABLE_ENTITY, &json!("points")),
+            "{p}"
+        );
+        let (s, p) = app
+            .post("/v1/spaces/{id}/synthesize", &path, &json!({"points": []}))
+            .await;
+        assert_eq!(
+            (s, &p["field"]),
+            (StatusCode::UNPROCESSABLE_ENTITY, &json!("points")),
+            "{p}"
+        );
+    }
+    let id = mesh["id"].as_str().unwrap();
+    let path = format!("/v1/spaces/{id}/synthesize?format=obj");
+    let (s, p) = app
+        .post(
+            "/v1/spaces/{id}/synthesize",
+            &path,
+            &json!({"points": points}),
+        )
+        .await;
+    assert_eq!(
+        (s, &p["field"]),
+        (StatusCode::UNPROCESSABLE_ENTITY, &json!("format")),
+        "{p}"
+    );
+}
