@@ -54,7 +54,8 @@ pub struct Server {
     pub routes: Vec<router::Route>,
     stop: watch::Sender<bool>,
     http: JoinHandle<()>,
-    workers: Vec<JoinHandle<()>>,
+    /// The claimer, which runs the jobs (`jobs::worker::run`).
+    claimer: JoinHandle<()>,
     expiry: JoinHandle<()>,
     relay: JoinHandle<()>,
     metrics: Option<JoinHandle<()>>,
@@ -96,10 +97,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
     let signals = store.subscribe();
     let state = Arc::new(AppState::new(store, config.clone(), cursor_key, gate));
     let relay = tokio::spawn(relay::follow(state.clone(), signals));
-    let workers = vec![tokio::spawn(jobs::worker::run(
-        state.clone(),
-        stopped.clone(),
-    ))];
+    let claimer = tokio::spawn(jobs::worker::run(state.clone(), stopped.clone()));
     if state.gate.keys.is_open() {
         tracing::warn!(
             "no API keys configured (--api-keys): the service runs open, one tenant for all"
@@ -146,7 +144,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         routes,
         stop,
         http,
-        workers,
+        claimer,
         expiry,
         relay,
         metrics,
@@ -185,11 +183,13 @@ impl Server {
         self.expiry.abort();
         let grace = std::time::Duration::from_secs_f64(self.state.config.shutdown_grace);
         let deadline = tokio::time::Instant::now() + grace;
-        for mut w in self.workers {
-            if tokio::time::timeout_at(deadline, &mut w).await.is_err() {
-                w.abort();
-                let _ = w.await;
-            }
+        let mut claimer = self.claimer;
+        if tokio::time::timeout_at(deadline, &mut claimer)
+            .await
+            .is_err()
+        {
+            claimer.abort();
+            let _ = claimer.await;
         }
         match self
             .state

@@ -196,19 +196,25 @@ fn run_inline(
     pace.record(took);
     let state = state.clone();
     jobs.spawn(async move {
-        let id = job.id.clone();
         let ran = Ran {
             computed,
             last: Progress::default(),
             lost: false,
             took,
         };
-        if let Err(e) = conclude(&state, &job, &loaded, ran).await {
-            tracing::warn!(job = %id, error = %e, "could not record the job's outcome; it will be retried");
-        }
-        state.store.publish(Signal::Changed(id));
+        let written = conclude(&state, &job, &loaded, ran).await;
+        recorded(&state, job.id, written);
     });
     None
+}
+
+/// Logs an outcome that could not be written (the lease lapses and the job
+/// runs again) and tells every replica the job changed.
+fn recorded(state: &AppState, id: String, written: StoreResult<()>) {
+    if let Err(e) = written {
+        tracing::warn!(job = %id, error = %e, "could not record the job's outcome; it will be retried");
+    }
+    state.store.publish(Signal::Changed(id));
 }
 
 /// What an attempt's computation ended with (`Err`: it panicked), its last
@@ -227,10 +233,8 @@ async fn run_and_log(
     pace: Arc<Pace>,
 ) {
     let id = job.id.clone();
-    if let Err(e) = run_job(&state, job, slot, &pace).await {
-        tracing::warn!(job = %id, error = %e, "could not record the job's outcome; it will be retried");
-    }
-    state.store.publish(Signal::Changed(id));
+    let written = run_job(&state, job, slot, &pace).await;
+    recorded(&state, id, written);
 }
 
 async fn run_job(

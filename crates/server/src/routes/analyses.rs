@@ -163,7 +163,7 @@ pub async fn submit(
     let job = NewJob {
         id: job_id.clone(),
         space_id: id,
-        tenant: tenant.0.clone(),
+        tenant: tenant.0,
         spec: JobSpec { method, options },
         target: object.into_values(),
     };

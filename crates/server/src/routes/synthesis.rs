@@ -73,6 +73,21 @@ fn point_weights(
     }
 }
 
+/// One synthesis as JSON: the object, its weights and coordinates, and the
+/// morphs it took.
+fn synthesis_json(
+    shape: &Shape,
+    weights: &[f64],
+    synth: &morphspace_core::synthesis::Synthesized,
+) -> serde_json::Value {
+    json!({
+        "object": encode(shape, &synth.values),
+        "coordinates": weights[1..],
+        "weights": weights,
+        "morph_calls": synth.morph_calls,
+    })
+}
+
 /// The objects at `points`, in order, as JSON: one computation in the pool
 /// for the whole batch, each object encoded as it is made.
 async fn synthesize_points(
@@ -111,12 +126,7 @@ async fn synthesize_points(
                 let synth = space.synthesize(w)?;
                 finite_result(&synth.values, &format!("points[{i}]"))?;
                 calls += synth.morph_calls;
-                objects.push(json!({
-                    "object": encode(shape, &synth.values),
-                    "coordinates": w[1..],
-                    "weights": w,
-                    "morph_calls": synth.morph_calls,
-                }));
+                objects.push(synthesis_json(shape, w, &synth));
             }
             Ok((calls, Encoded::json(&json!({ "objects": objects }))?))
         })
@@ -163,9 +173,8 @@ pub async fn synthesize(
         }
         return synthesize_points(&state, space, points).await;
     }
-    let body_had_coordinates = body.coordinates.is_some();
+    let from_coordinates = body.coordinates.is_some();
     let weights = point_weights(&space, body.weights, body.coordinates, None)?;
-    let from_coordinates = body_had_coordinates;
     let cost = space.base_count() * space.shape().len();
     let format = format.to_owned();
     // The object as f64, a scratch copy, and its JSON text (up to 24 bytes
@@ -200,12 +209,7 @@ pub async fn synthesize(
                     content_type: "image/svg+xml",
                     bytes: svg::polygon(&synth.values).into_bytes(),
                 },
-                _ => Encoded::json(&json!({
-                    "object": encode(shape, &synth.values),
-                    "coordinates": weights[1..],
-                    "weights": weights,
-                    "morph_calls": synth.morph_calls,
-                }))?,
+                _ => Encoded::json(&synthesis_json(shape, &weights, &synth))?,
             };
             Ok((synth.morph_calls, body))
         })

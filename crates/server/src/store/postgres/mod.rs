@@ -57,8 +57,9 @@ const EMPTY_BLOB: &str = "''::bytea";
 /// themselves: a row claimed and committed by another replica between
 /// this one's scan and its lock is rechecked on its new version, and only
 /// conditions on `j` are rechecked (without them the benchmark saw jobs
-/// claimed twice, one over its own result); a tenant offers 64 jobs more than the batch asks, so that
-/// a concurrent claim's locked rows do not leave this one empty-handed.
+/// claimed twice, one over its own result). A tenant offers 64 jobs more
+/// than the batch asks, so that a concurrent claim's locked rows do not
+/// leave this one empty-handed.
 /// The candidates are ranked and cut before they meet `jobs` again, so
 /// that join is a handful of primary-key probes (joined whole, the planner
 /// hashed every unfinished row: 1.9 ms a claim at 2000 waiting, against
