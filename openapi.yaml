@@ -343,10 +343,13 @@ paths:
             schema: { $ref: '#/components/schemas/AnalysisRequest' }
       responses:
         '200':
-          description: The analysis.
+          description: The analysis, or a batch's entries in input order.
           content:
             application/json:
-              schema: { $ref: '#/components/schemas/AnalysisResult' }
+              schema:
+                oneOf:
+                  - $ref: '#/components/schemas/AnalysisResult'
+                  - $ref: '#/components/schemas/AnalysisBatch'
         '400': { $ref: '#/components/responses/Problem' }
         '401': { $ref: '#/components/responses/Problem' }
         '404': { $ref: '#/components/responses/Problem' }
@@ -819,9 +822,22 @@ components:
     AnalysisRequest:
       type: object
       additionalProperties: false
-      required: [object]
+      description: >-
+        Exactly one of `object`, or `objects`: a batch of 1 to --max-batch (default 10000) objects, whose values
+        together are bounded by --max-space-values. In a batch, an object that is not an object of the space's kind
+        fails the request (422 naming objects[i]); one that is but does not fit the space (another size, other faces)
+        fails its own entry (a Problem naming objects[i]), not the batch, and so does one whose analysis fails. In request bodies an optional
+        field given as null means the field is absent.
       properties:
-        object: { $ref: '#/components/schemas/Object' }
+        object:
+          nullable: true
+          allOf:
+            - $ref: '#/components/schemas/Object'
+        objects:
+          nullable: true
+          type: array
+          minItems: 1
+          items: { $ref: '#/components/schemas/Object' }
         method:
           type: string
           nullable: true
@@ -866,6 +882,8 @@ components:
         best_weights: { type: array, nullable: true, items: { type: number } }
         step: { type: integer, minimum: 0, description: 'Cycle, sweep, annealing step or axis.' }
         temperature: { type: number, nullable: true, description: 'Annealing''s kT.' }
+        done: { type: integer, minimum: 0, description: 'A batch job''s entries written (phase batch; evaluations count this attempt''s).' }
+        total: { type: integer, minimum: 1, description: 'A batch job''s objects.' }
     Phase:
       type: object
       required: [name, evaluations, distance, steps]
@@ -888,13 +906,23 @@ components:
         stopped: { type: string, enum: [converged, max_cycles, max_evaluations, max_seconds] }
         budget_exhausted: { type: boolean, description: 'Stopped on max_evaluations or max_seconds, not on convergence.' }
         method: { type: string }
+    AnalysisEntry:
+      description: One object's entry in a batch, in input order; the result of its own analysis (bit for bit what a job over that object alone gives), or the problem that failed it.
+      oneOf:
+        - $ref: '#/components/schemas/AnalysisResult'
+        - $ref: '#/components/schemas/Problem'
+    AnalysisBatch:
+      type: object
+      required: [results]
+      properties:
+        results: { type: array, items: { $ref: '#/components/schemas/AnalysisEntry' } }
     JobError:
       allOf:
         - $ref: '#/components/schemas/Problem'
       nullable: true
     Job:
       type: object
-      required: [id, type, space_id, status, method, progress, result, error, attempts, enqueued_at, started_at, finished_at]
+      required: [id, type, space_id, status, method, progress, result, results, error, attempts, enqueued_at, started_at, finished_at]
       properties:
         id: { type: string }
         type: { type: string, enum: [analysis] }
@@ -903,6 +931,15 @@ components:
         method: { type: string, description: 'The method that runs (auto resolved at submission).' }
         progress: { $ref: '#/components/schemas/Progress' }
         result: { $ref: '#/components/schemas/AnalysisResult' }
+        results:
+          type: array
+          nullable: true
+          description: >-
+            A batch job's entries written so far, in input order (null for a job over one object, whose answer is
+            `result`). They are written in chunks of about a second of computation each, so a crash loses at most
+            the chunk in flight, and a resumed attempt continues after the last chunk written. A canceled or failed
+            batch keeps the entries written before it ended.
+          items: { $ref: '#/components/schemas/AnalysisEntry' }
         error: { $ref: '#/components/schemas/JobError' }
         attempts: { type: integer, minimum: 0 }
         enqueued_at: { type: string, format: date-time }

@@ -103,6 +103,11 @@ pub struct Config {
     /// from its header, before its pixels are decoded. Beyond: 413.
     #[arg(long, env = "MORPHSPACE_MAX_OBJECT_VALUES", default_value_t = 1 << 25)]
     pub max_object_values: usize,
+    /// Objects one batch analysis may hold (`objects`, on `/analyze` and
+    /// `/analyses`); beyond, 422. A batch's values together are bounded by
+    /// `--max-space-values` too.
+    #[arg(long, env = "MORPHSPACE_MAX_BATCH", default_value_t = 10_000)]
+    pub max_batch: usize,
     /// Values all bases of one space may hold together. Beyond: 413.
     #[arg(long, env = "MORPHSPACE_MAX_SPACE_VALUES", default_value_t = 1 << 27)]
     pub max_space_values: usize,
@@ -182,6 +187,7 @@ impl Config {
             max_spaces: 10_000,
             max_object_values: 1 << 25,
             max_space_values: 1 << 27,
+            max_batch: 10_000,
             cache_bytes: 4 << 30,
             compute_threads: None,
             compute_queue: 64,

@@ -1,6 +1,7 @@
 //! The analysis job runner: workers (the entry point, `worker::run`) and
 //! the job view. Nothing here speaks HTTP.
 
+pub mod batch;
 pub mod view;
 pub mod worker;
 

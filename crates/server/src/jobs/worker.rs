@@ -8,15 +8,17 @@ use std::time::{Duration, Instant};
 use morphspace_core::{Analysis, Control, CoreError, Progress};
 use serde_json::Value;
 use tokio::sync::{watch, OwnedSemaphorePermit, Semaphore};
-use tokio::task::JoinSet;
+use tokio::task::{JoinError, JoinHandle, JoinSet};
+use tokio::time::{Interval, MissedTickBehavior};
 
+use super::batch::{self, Tally};
 use super::view::{progress_json, result_json};
 use crate::cache::LoadedSpace;
 use crate::compute::INLINE_MAX;
 use crate::error::ApiError;
 use crate::problem::{core_problem, ErrorCode, Problem};
 use crate::state::AppState;
-use crate::store::{ClaimedJob, Outcome, Signal, StoreResult};
+use crate::store::{Chunk, ClaimedJob, Outcome, Signal, StoreResult};
 
 /// How often a running job's progress is written (at most).
 const PROGRESS_EVERY: Duration = Duration::from_millis(500);
@@ -172,7 +174,7 @@ fn run_inline(
     pace: &Pace,
     jobs: &mut JoinSet<()>,
 ) -> Option<ClaimedJob> {
-    if job.spec.method.is_iterative() || state.config.fault_panic_jobs {
+    if job.spec.method.is_iterative() || job.batch.is_some() || state.config.fault_panic_jobs {
         return Some(job);
     }
     let Some(loaded) = state.spaces.cached(&job.space_id, &job.tenant) else {
@@ -237,14 +239,10 @@ async fn run_and_log(
     recorded(&state, id, written);
 }
 
-async fn run_job(
-    state: &Arc<AppState>,
-    mut job: ClaimedJob,
-    slot: OwnedSemaphorePermit,
-    pace: &Pace,
-) -> StoreResult<()> {
-    let loaded = match state.spaces.get(&job.space_id, &job.tenant).await {
-        Ok(l) => l,
+/// The job's space, or `None` when it is gone (the job is failed then).
+async fn space_of(state: &AppState, job: &ClaimedJob) -> StoreResult<Option<Arc<LoadedSpace>>> {
+    match state.spaces.get(&job.space_id, &job.tenant).await {
+        Ok(l) => Ok(Some(l)),
         Err(e) => {
             let error = match e {
                 ApiError::Client { .. } => Problem::new(
@@ -259,9 +257,70 @@ async fn run_job(
                 error,
             };
             state.store.finish(&job.id, job.attempt, outcome).await?;
-            return Ok(());
+            Ok(None)
         }
+    }
+}
+
+/// The interval of an attempt's lease renewals.
+fn lease_beat(state: &AppState) -> Interval {
+    let every = Duration::from_secs_f64((state.config.lease_seconds / 3.0).max(0.05));
+    let mut beat = tokio::time::interval_at(tokio::time::Instant::now() + every, every);
+    beat.set_missed_tick_behavior(MissedTickBehavior::Delay);
+    beat
+}
+
+/// Waits for a computation while renewing its attempt's lease on `beat`
+/// and, given a `snapshot`, writing its progress every `PROGRESS_EVERY`. A
+/// lost lease (canceled, or reclaimed by another worker after this one
+/// stalled) stops the computation through `cancel`: its result would be
+/// refused anyway. Returns the outcome and whether the lease was lost.
+async fn supervise<T>(
+    state: &AppState,
+    job: &ClaimedJob,
+    cancel: &AtomicBool,
+    mut handle: JoinHandle<T>,
+    beat: &mut Interval,
+    snapshot: Option<&Mutex<Progress>>,
+) -> (Result<T, JoinError>, bool) {
+    let mut ticker = tokio::time::interval(PROGRESS_EVERY);
+    ticker.tick().await;
+    let mut last_written = Progress::default();
+    let mut lost = false;
+    loop {
+        tokio::select! {
+            r = &mut handle => return (r, lost),
+            _ = ticker.tick(), if snapshot.is_some() => {
+                let p = snapshot.expect("guarded").lock().expect("progress lock").clone();
+                if p != last_written {
+                    if state.store.set_progress(&job.id, job.attempt, &progress_json(&p)).await.is_ok() {
+                        state.store.publish(Signal::Changed(job.id.clone()));
+                    }
+                    last_written = p;
+                }
+            }
+            _ = beat.tick() => {
+                if let Ok(false) = state.store.heartbeat(&job.id, job.attempt, state.config.lease_seconds).await {
+                    lost = true;
+                    cancel.store(true, Ordering::Relaxed);
+                }
+            }
+        }
+    }
+}
+
+async fn run_job(
+    state: &Arc<AppState>,
+    mut job: ClaimedJob,
+    slot: OwnedSemaphorePermit,
+    pace: &Pace,
+) -> StoreResult<()> {
+    let Some(loaded) = space_of(state, &job).await? else {
+        return Ok(());
     };
+    if job.batch.is_some() {
+        return run_batch(state, job, loaded, slot, pace).await;
+    }
     let cancel = Arc::new(AtomicBool::new(false));
     state.running.started(&job.id, cancel.clone());
     let snapshot = Arc::new(Mutex::new(Progress::default()));
@@ -273,44 +332,15 @@ async fn run_job(
     let target = std::mem::take(&mut job.target);
     let (method, options) = (job.spec.method, job.spec.options.clone());
     let panic = state.config.fault_panic_jobs;
-    let started = std::time::Instant::now();
-    let mut handle = tokio::task::spawn_blocking(move || {
+    let started = Instant::now();
+    let handle = tokio::task::spawn_blocking(move || {
         if panic {
             panic!("injected fault");
         }
         space.analyze(&target, method, &options, &control)
     });
-    let mut ticker = tokio::time::interval(PROGRESS_EVERY);
-    ticker.tick().await;
-    let beat_every =
-        std::time::Duration::from_secs_f64((state.config.lease_seconds / 3.0).max(0.05));
-    let mut beat = tokio::time::interval(beat_every);
-    beat.tick().await;
-    let mut last_written = Progress::default();
-    let mut lost = false;
-    let outcome = loop {
-        tokio::select! {
-            r = &mut handle => break r,
-            _ = ticker.tick() => {
-                let p = snapshot.lock().expect("progress lock").clone();
-                if p != last_written {
-                    if state.store.set_progress(&job.id, job.attempt, &progress_json(&p)).await.is_ok() {
-                        state.store.publish(Signal::Changed(job.id.clone()));
-                    }
-                    last_written = p;
-                }
-            }
-            _ = beat.tick() => {
-                // A lost lease (canceled, or reclaimed by another worker after
-                // this one stalled) stops the computation: its result would be
-                // refused anyway.
-                if let Ok(false) = state.store.heartbeat(&job.id, job.attempt, state.config.lease_seconds).await {
-                    lost = true;
-                    cancel.store(true, Ordering::Relaxed);
-                }
-            }
-        }
-    };
+    let mut beat = lease_beat(state);
+    let (outcome, lost) = supervise(state, &job, &cancel, handle, &mut beat, Some(&snapshot)).await;
     state.running.ended(&job.id);
     // The computation is over: the slot may take the next job while this
     // one's outcome is written.
@@ -325,6 +355,149 @@ async fn run_job(
         took,
     };
     conclude(state, &job, &loaded, ran).await
+}
+
+/// A batch job's chunks aim at this much computation each: a crash loses
+/// at most about this much work.
+const CHUNK_TIME: Duration = Duration::from_secs(1);
+/// Entries of the first chunk, which measures the time an entry takes.
+const FIRST_CHUNK: usize = 8;
+/// Most entries in one chunk.
+const CHUNK_MAX: usize = 1024;
+
+/// The length of the next chunk, from the time an entry took so far.
+fn chunk_len(per_entry: Option<Duration>) -> usize {
+    match per_entry {
+        None => FIRST_CHUNK,
+        Some(t) => {
+            let n = CHUNK_TIME.as_secs_f64() / t.as_secs_f64().max(1e-9);
+            (n as usize).clamp(1, CHUNK_MAX)
+        }
+    }
+}
+
+/// How a batch attempt ended.
+enum BatchEnd {
+    Done,
+    Lost,
+    Canceled,
+    Panicked(String),
+}
+
+/// Runs a batch job chunk by chunk: each run of consecutive entries not
+/// yet written is computed off the runtime and written with the job's
+/// progress in one transaction, fenced by the attempt. An attempt that
+/// resumes a job (after a crash, a lost lease or a panic) reads which
+/// chunks are written and computes only the rest.
+async fn run_batch(
+    state: &Arc<AppState>,
+    mut job: ClaimedJob,
+    loaded: Arc<LoadedSpace>,
+    slot: OwnedSemaphorePermit,
+    pace: &Pace,
+) -> StoreResult<()> {
+    let batch = job.batch.take().expect("a batch job");
+    let total = batch.total;
+    let mut written = vec![false; total];
+    for (start, count) in state.store.chunk_spans(&job.id).await? {
+        for w in written.iter_mut().skip(start).take(count) {
+            *w = true;
+        }
+    }
+    let mut done = written.iter().filter(|w| **w).count();
+    let values = Arc::new(std::mem::take(&mut job.target));
+    let invalid = Arc::new(batch.invalid);
+    let cancel = Arc::new(AtomicBool::new(false));
+    state.running.started(&job.id, cancel.clone());
+    let panic = state.config.fault_panic_jobs;
+    let started = Instant::now();
+    let mut beat = lease_beat(state);
+    let mut tally = Tally::default();
+    let mut per_entry = None;
+    let mut i = 0;
+    let end = loop {
+        while i < total && written[i] {
+            i += 1;
+        }
+        if i == total {
+            break BatchEnd::Done;
+        }
+        let len = chunk_len(per_entry);
+        let stop = (i..total)
+            .take(len)
+            .take_while(|&k| !written[k])
+            .last()
+            .map_or(i + 1, |k| k + 1);
+        let (space, values, invalid) = (loaded.space.clone(), values.clone(), invalid.clone());
+        let (method, options) = (job.spec.method, job.spec.options.clone());
+        let control = Control::with_flag(cancel.clone());
+        let t = Instant::now();
+        let handle = tokio::task::spawn_blocking(move || {
+            if panic {
+                panic!("injected fault");
+            }
+            batch::entries(
+                &space,
+                &values,
+                &invalid,
+                i..stop,
+                method,
+                &options,
+                &control,
+            )
+        });
+        let (computed, lost) = supervise(state, &job, &cancel, handle, &mut beat, None).await;
+        match computed {
+            Err(join) => break BatchEnd::Panicked(join.to_string()),
+            Ok(Err(_)) if lost => break BatchEnd::Lost,
+            Ok(Err(_)) => break BatchEnd::Canceled,
+            Ok(Ok((entries, took))) => {
+                per_entry = Some(t.elapsed() / (stop - i) as u32);
+                tally.add(took);
+                done += entries.len();
+                let chunk = Chunk { start: i, entries };
+                let progress = batch::progress_json(done, total, tally);
+                if !state
+                    .store
+                    .write_chunk(&job.id, job.attempt, &chunk, &progress)
+                    .await?
+                {
+                    break BatchEnd::Lost;
+                }
+                state.store.publish(Signal::Changed(job.id.clone()));
+                i = stop;
+            }
+        }
+    };
+    state.running.ended(&job.id);
+    drop(slot);
+    let took = started.elapsed();
+    pace.record(took);
+    let progress = batch::progress_json(done, total, tally);
+    let method = job.spec.method;
+    match end {
+        BatchEnd::Done => {
+            state.metrics.morphs("analysis", tally.morph);
+            state
+                .metrics
+                .job(method.as_str(), "succeeded", took.as_secs_f64());
+            let outcome = Outcome::Succeeded {
+                progress,
+                result: Value::Null,
+            };
+            state.store.finish(&job.id, job.attempt, outcome).await?;
+            persist_projection(state, &loaded).await;
+        }
+        BatchEnd::Lost => {}
+        BatchEnd::Canceled => {
+            state
+                .store
+                .set_canceled_progress(&job.id, &progress)
+                .await?
+        }
+        BatchEnd::Panicked(error) => panicked(state, &job, progress, &error).await?,
+    }
+    Ok(())
 }
 
 /// Writes an attempt's outcome, fenced by its attempt.
@@ -382,21 +555,31 @@ async fn conclude(
         Ok(Err(e)) => fail(state, job, progress, core_problem(&e)).await?,
         // A panic may be transient (or a bug that always fires): retry with
         // exponential backoff, then fail; it never takes the server down.
-        Err(join) => {
-            tracing::error!(job = %job.id, attempt = job.attempt, error = %join, "analysis panicked");
-            let internal = ApiError::Internal(String::new()).problem();
-            if job.attempt < state.config.max_attempts {
-                let backoff = 2f64.powi(job.attempt as i32 - 1).min(60.0);
-                state
-                    .store
-                    .retry(&job.id, job.attempt, backoff, &internal)
-                    .await?;
-            } else {
-                fail(state, job, progress, internal).await?;
-            }
-        }
+        Err(join) => panicked(state, job, progress, &join).await?,
     }
     Ok(())
+}
+
+/// Retries an attempt that panicked, with exponential backoff, or fails
+/// its job once it had its attempts.
+async fn panicked(
+    state: &AppState,
+    job: &ClaimedJob,
+    progress: Value,
+    error: &str,
+) -> StoreResult<()> {
+    tracing::error!(job = %job.id, attempt = job.attempt, error = %error, "analysis panicked");
+    let internal = ApiError::Internal(String::new()).problem();
+    if job.attempt < state.config.max_attempts {
+        let backoff = 2f64.powi(job.attempt as i32 - 1).min(60.0);
+        state
+            .store
+            .retry(&job.id, job.attempt, backoff, &internal)
+            .await
+            .map(|_| ())
+    } else {
+        fail(state, job, progress, internal).await
+    }
 }
 
 /// Ends the attempt `failed` with `error` (fenced by its attempt).

@@ -10,38 +10,82 @@ use std::sync::Arc;
 
 use morphspace_core::analysis::Options;
 use morphspace_core::object::Object;
-use morphspace_core::Method;
+use morphspace_core::{CoreError, Method, Space};
 use serde::Deserialize;
-use serde_json::Value;
+use serde_json::{json, Value};
 
 use crate::auth::Tenant;
 use crate::cache::LoadedSpace;
-use crate::codec::json::decode;
+use crate::codec::json::{decode, within};
 use crate::codec::wire::ObjectJson;
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::extract::ApiJson;
+use crate::jobs::batch;
 use crate::jobs::view::{job_json, result_json};
 use crate::router::AppS;
 use crate::state::AppState;
-use crate::store::{JobSpec, NewJob, Signal};
+use crate::store::{Batch, JobSpec, NewJob, Signal};
 
-/// Body of the submission.
+/// Working memory of one entry of a batch's answer (its JSON value), an
+/// estimate for the compute pool's memory bound.
+const RESULT_BYTES: usize = 1024;
+
+/// Body of the submission: one `object`, or a batch of `objects`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SubmitAnalysis {
-    object: ObjectJson,
+    object: Option<ObjectJson>,
+    objects: Option<Vec<ObjectJson>>,
     method: Option<String>,
     options: Option<Value>,
 }
 
-/// A submission checked against its space: the object decoded, `auto`
+/// What a submission analyses.
+enum Targets {
+    One(Object),
+    /// Every object's values one after another (zeros for those refused,
+    /// which `batch` lists with their problems).
+    Many {
+        values: Vec<f64>,
+        batch: Batch,
+    },
+}
+
+/// A submission checked against its space: the objects decoded, `auto`
 /// resolved, the options parsed and capped.
 struct Checked {
     loaded: Arc<LoadedSpace>,
-    object: Object,
+    targets: Targets,
     method: Method,
     options: Options,
+}
+
+/// Decodes a batch. An object that is not an object of the space's kind
+/// (what the request's schema can say) fails the request, naming it, as a
+/// malformed field does; one that is, but does not fit the space (another
+/// size, other faces), is refused alone, its problem kept for its entry.
+fn decode_batch(space: &Space, objects: Vec<ObjectJson>, max: usize) -> ApiResult<Targets> {
+    let (kind, size) = (space.shape().kind(), space.shape().len());
+    let mut values = Vec::with_capacity(objects.len() * size);
+    let mut batch = Batch {
+        total: objects.len(),
+        invalid: vec![],
+    };
+    for (i, o) in objects.into_iter().enumerate() {
+        let field = format!("objects[{i}]");
+        let object = decode(kind, o, &field, max)?;
+        match space.check_object(&object) {
+            Ok(()) => values.extend_from_slice(object.values()),
+            Err(e) => {
+                batch
+                    .invalid
+                    .push((i, ApiError::from(e.within(&field)).problem()));
+                values.resize(values.len() + size, 0.0);
+            }
+        }
+    }
+    Ok(Targets::Many { values, batch })
 }
 
 /// Validates the object against the space, resolves `auto` and reads the
@@ -56,16 +100,52 @@ async fn check(
     let space = &loaded.space;
     let max = state.config.max_object_values;
     let size = space.shape().len();
-    let (kind, s, target) = (space.shape().kind(), space.clone(), body.object);
-    let object = state
-        .compute
-        .run(Cost::new(size * 8, size * 16), move |_| -> ApiResult<_> {
-            let object = decode(kind, target, "object", max)?;
-            s.check_object(&object)
-                .map_err(|e| ApiError::from(e.within("object")))?;
-            Ok(object)
-        })
-        .await??;
+    let (kind, s) = (space.shape().kind(), space.clone());
+    let targets = match (body.object, body.objects) {
+        (Some(target), None) => {
+            let object = state
+                .compute
+                .run(Cost::new(size * 8, size * 16), move |_| -> ApiResult<_> {
+                    let object = decode(kind, target, "object", max)?;
+                    s.check_object(&object)
+                        .map_err(|e| ApiError::from(e.within("object")))?;
+                    Ok(object)
+                })
+                .await??;
+            Targets::One(object)
+        }
+        (None, Some(objects)) => {
+            let most = state.config.max_batch;
+            if objects.is_empty() || objects.len() > most {
+                return Err(ApiError::invalid(
+                    "objects",
+                    format!("give 1 to {most} objects (--max-batch)"),
+                ));
+            }
+            // Every object of the space has `size` values: the batch's
+            // values are bounded like a space's bases, before any decoding.
+            let count = objects.len().saturating_mul(size);
+            within(count, state.config.max_space_values, "objects")?;
+            state
+                .compute
+                .run(Cost::new(count * 8, count * 16), move |_| {
+                    decode_batch(&s, objects, max)
+                })
+                .await??
+        }
+        (Some(_), Some(_)) => {
+            return Err(ApiError::invalid(
+                "objects",
+                "give `object` or `objects` (a batch), not both",
+            ))
+        }
+        (None, None) => {
+            return Err(ApiError::invalid(
+                "object",
+                "give the `object` to analyse, or `objects` for a batch",
+            ))
+        }
+    };
     let name = body.method.as_deref().unwrap_or("auto");
     let method = Method::parse(name).ok_or_else(|| {
         ApiError::invalid(
@@ -94,7 +174,7 @@ async fn check(
     }
     Ok(Checked {
         loaded,
-        object,
+        targets,
         method,
         options,
     })
@@ -117,7 +197,7 @@ pub async fn analyze(
 ) -> ApiResult<Response> {
     let Checked {
         loaded,
-        object,
+        targets,
         method,
         options,
     } = check(&state, &tenant, &id, body).await?;
@@ -133,16 +213,39 @@ pub async fn analyze(
     }
     let space = loaded.space.clone();
     let (n, d) = (space.base_count(), space.shape().len());
-    // One pass over the bases, plus the n x n solve (and M's n morphs the
-    // first time `projection` runs on the space).
-    let cost = Cost::new(n * n * d + n * n * n, (n + 2) * d * 8);
-    let analysis = state
+    // One pass over the bases per object, plus the n x n solve (and M's n
+    // morphs the first time `projection` runs on the space).
+    let objects = match &targets {
+        Targets::One(_) => 1,
+        Targets::Many { batch, .. } => batch.total,
+    };
+    let cost = Cost::new(
+        objects * (n * d + n * n) + n * n * d,
+        (n + 2) * d * 8 + objects * RESULT_BYTES,
+    );
+    let body = state
         .compute
-        .run(cost, move |control| {
-            space.analyze(object.values(), method, &options, control)
+        .run(cost, move |control| -> Result<Value, CoreError> {
+            Ok(match targets {
+                Targets::One(object) => {
+                    result_json(&space.analyze(object.values(), method, &options, control)?)
+                }
+                Targets::Many { values, batch } => {
+                    let (results, _) = batch::entries(
+                        &space,
+                        &values,
+                        &batch.invalid,
+                        0..batch.total,
+                        method,
+                        &options,
+                        control,
+                    )?;
+                    json!({ "results": results })
+                }
+            })
         })
         .await??;
-    Ok(Json(result_json(&analysis)).into_response())
+    Ok(Json(body).into_response())
 }
 
 /// Handler: validates the object against the space, resolves `auto`, stores
@@ -154,18 +257,23 @@ pub async fn submit(
     ApiJson(body): ApiJson<SubmitAnalysis>,
 ) -> ApiResult<Response> {
     let Checked {
-        object,
+        targets,
         method,
         options,
         ..
     } = check(&state, &tenant, &id, body).await?;
     let job_id = uuid::Uuid::new_v4().to_string();
+    let (target, batch) = match targets {
+        Targets::One(object) => (object.into_values(), None),
+        Targets::Many { values, batch } => (values, Some(batch)),
+    };
     let job = NewJob {
         id: job_id.clone(),
         space_id: id,
         tenant: tenant.0,
         spec: JobSpec { method, options },
-        target: object.into_values(),
+        target,
+        batch,
     };
     let full = || {
         ApiError::new(

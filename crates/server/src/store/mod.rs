@@ -141,6 +141,19 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     /// Ends a processing attempt. Only the job's current attempt, still
     /// processing, can end it; returns whether this write took effect.
     fn finish<'a>(&'a self, id: &'a str, attempt: i64, outcome: Outcome) -> Call<'a, bool>;
+    /// The runs of a batch job's entries already written, as (start, count).
+    fn chunk_spans<'a>(&'a self, id: &'a str) -> Call<'a, Vec<(usize, usize)>>;
+    /// Writes a chunk of a batch job's results and its progress in one
+    /// transaction, fenced like [`Store::finish`]; returns whether it took
+    /// effect. A chunk written again (by an attempt that resumed) replaces
+    /// the one before.
+    fn write_chunk<'a>(
+        &'a self,
+        id: &'a str,
+        attempt: i64,
+        chunk: &'a Chunk,
+        progress: &'a Value,
+    ) -> Call<'a, bool>;
     /// Cancels an enqueued or processing job of `tenant`: the job after the
     /// change and whether it changed (false: it had already finished).
     fn cancel<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<(JobRecord, bool)>>;

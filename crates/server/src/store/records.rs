@@ -93,8 +93,29 @@ pub struct NewJob {
     pub space_id: String,
     pub tenant: String,
     pub spec: JobSpec,
-    /// The object to analyse, as the space's flat values.
+    /// The object to analyse, as the space's flat values; for a batch,
+    /// every object's values one after another.
     pub target: Vec<f64>,
+    /// `Some` for a batch over many objects.
+    pub batch: Option<Batch>,
+}
+
+/// What a batch job holds beside its targets: how many objects it has, and
+/// those refused at submission with their problems (their values in the
+/// target are zeros, so every object keeps its offset). A refused object
+/// fails its own entry, not the batch.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Batch {
+    pub total: usize,
+    pub invalid: Vec<(usize, Problem)>,
+}
+
+/// A run of consecutive results of a batch job, from entry `start`: each an
+/// analysis result or the problem+json of the object that failed.
+#[derive(Debug, Clone)]
+pub struct Chunk {
+    pub start: usize,
+    pub entries: Vec<Value>,
 }
 
 /// What the service keeps about a job, without its target.
@@ -112,6 +133,10 @@ pub struct JobRecord {
     pub result: Option<Value>,
     /// Why it failed or was canceled (or why its last attempt ended).
     pub error: Option<Problem>,
+    /// A batch job's object count.
+    pub batch_total: Option<i64>,
+    /// A batch job's results written so far, in input order.
+    pub results: Option<Vec<Value>>,
     pub attempts: i64,
     pub enqueued_at: String,
     pub started_at: Option<String>,
@@ -126,6 +151,8 @@ pub struct ClaimedJob {
     pub tenant: String,
     pub spec: JobSpec,
     pub target: Vec<f64>,
+    /// `Some` for a batch job.
+    pub batch: Option<Batch>,
     /// The attempt number, which fences this attempt's writes.
     pub attempt: i64,
 }

@@ -537,13 +537,13 @@ async fn small_leaks_are_closed_cursors_metrics_bearer_and_key_guessing() {
 
 /// An `arap` polygon space of `n` wavy 16-point polygons under l1: about
 /// n^2 x 34 morph evaluations to register.
-fn heavy_arap_space(n: usize) -> Value {
+fn heavy_arap_space(n: usize, points: usize) -> Value {
     let bases: Vec<Value> = (0..n)
         .map(|k| {
-            let pts: Vec<[f64; 2]> = (0..16)
+            let pts: Vec<[f64; 2]> = (0..points)
                 .map(|i| {
-                    let a = i as f64 * std::f64::consts::TAU / 16.0;
-                    let r = 1.0 + 0.01 * k as f64 * (3.0 * a).sin();
+                    let a = i as f64 * std::f64::consts::TAU / points as f64;
+                    let r = 1.0 + k as f64 / n as f64 * (3.0 * a).sin();
                     [r * a.cos(), r * a.sin()]
                 })
                 .collect();
@@ -558,7 +558,11 @@ async fn abandoned_registrations_stop_and_health_stays_fast_under_load() {
     let (dir, db) = temp_database();
     let app = spawn_with(dir, db, |c| c.workers = Some(0)).await;
     let state = app.server.as_ref().unwrap().state.clone();
-    let body = heavy_arap_space(100);
+    // 110 bases of 64 points: each registration takes about 3.3 s here,
+    // twice the clients' 1.5 s, within the 10 s registration bound (whose
+    // estimate is 8.4 s). 100 bases of 16 points no longer outlasted the
+    // clients once arap got faster (0.78 s).
+    let body = heavy_arap_space(110, 64);
     // Four heavy registrations at once (two run, two wait for the pool),
     // while /healthz is asked every 20 ms.
     let tasks: Vec<_> = (0..4)
@@ -594,7 +598,8 @@ async fn abandoned_registrations_stop_and_health_stays_fast_under_load() {
     assert!(p99 < Duration::from_millis(50), "{latencies:?}");
     // The clients give up at 1.5 s: their computations stop within 1 s.
     for t in tasks {
-        assert!(t.await.unwrap().is_err(), "cut off by the client");
+        let got = t.await.unwrap();
+        assert!(got.is_err(), "cut off by the client: {got:?}");
     }
     let cut = Instant::now();
     while state.compute.running() > 0 {

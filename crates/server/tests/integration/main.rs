@@ -4,6 +4,7 @@
 
 mod animate;
 mod architecture;
+mod batch;
 mod common;
 mod contract;
 mod cutoff;

@@ -11,13 +11,14 @@ use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
 use crate::store::format::{from_blob, options_from_doc, options_to_doc, to_blob};
 use crate::store::{
-    ClaimedJob, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome, StoreError, StoreResult,
+    Batch, Chunk, ClaimedJob, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome,
+    StoreError, StoreResult,
 };
 
 /// The backend's pool (this file is compiled once per backend).
 type Pool = sqlx::Pool<Db>;
 
-const COLUMNS: &str = "seq, id, space_id, status, method, progress, result, error, attempts, enqueued_at, started_at, finished_at, tenant";
+const COLUMNS: &str = "seq, id, space_id, status, method, progress, result, error, attempts, enqueued_at, started_at, finished_at, tenant, batch_total";
 
 #[derive(sqlx::FromRow)]
 struct Row {
@@ -34,6 +35,7 @@ struct Row {
     started_at: Option<String>,
     finished_at: Option<String>,
     tenant: String,
+    batch_total: Option<i64>,
 }
 
 fn corrupt(id: &str, what: &str) -> StoreError {
@@ -65,6 +67,9 @@ impl TryFrom<Row> for JobRecord {
             progress: document(&r.id, "progress", r.progress)?,
             result: document(&r.id, "result", r.result)?,
             error: document(&r.id, "error", r.error)?,
+            batch_total: r.batch_total,
+            // A batch's chunks are read beside the row (see `records`).
+            results: r.batch_total.map(|_| vec![]),
             seq: r.seq,
             space_id: r.space_id,
             tenant: r.tenant,
@@ -77,8 +82,45 @@ impl TryFrom<Row> for JobRecord {
     }
 }
 
-fn records(rows: Vec<Row>) -> StoreResult<Vec<JobRecord>> {
-    rows.into_iter().map(JobRecord::try_from).collect()
+/// The records of `rows`, with the results batch jobs have written so far.
+async fn records(pool: &Pool, rows: Vec<Row>) -> StoreResult<Vec<JobRecord>> {
+    let mut jobs: Vec<JobRecord> = rows
+        .into_iter()
+        .map(JobRecord::try_from)
+        .collect::<StoreResult<_>>()?;
+    let batches: Vec<&str> = jobs
+        .iter()
+        .filter(|j| j.batch_total.is_some())
+        .map(|j| j.id.as_str())
+        .collect();
+    if batches.is_empty() {
+        return Ok(jobs);
+    }
+    let mut q = QueryBuilder::<Db>::new("SELECT job_id, entries FROM job_chunks WHERE job_id IN (");
+    let mut ids = q.separated(", ");
+    for id in batches {
+        ids.push_bind(id.to_string());
+    }
+    q.push(") ORDER BY job_id, start");
+    let chunks: Vec<(String, String)> = q.build_query_as().fetch_all(pool).await?;
+    let mut by_job: std::collections::HashMap<String, Vec<Value>> = Default::default();
+    for (id, entries) in chunks {
+        let entries: Vec<Value> =
+            serde_json::from_str(&entries).map_err(|_| corrupt(&id, "chunk of results"))?;
+        by_job.entry(id).or_default().extend(entries);
+    }
+    for job in jobs.iter_mut().filter(|j| j.batch_total.is_some()) {
+        job.results = Some(by_job.remove(&job.id).unwrap_or_default());
+    }
+    Ok(jobs)
+}
+
+/// The record of `row`, if any, with its results so far.
+async fn record(pool: &Pool, row: Option<Row>) -> StoreResult<Option<JobRecord>> {
+    Ok(match row {
+        Some(row) => records(pool, vec![row]).await?.pop(),
+        None => None,
+    })
 }
 
 fn problem_doc(p: &Problem) -> String {
@@ -90,8 +132,8 @@ fn insert_below() -> &'static str {
     static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     SQL.get_or_init(|| {
         format!(
-            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant)
-         SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid)
+         SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7, $9, $10
          WHERE (SELECT COUNT(*) FROM jobs
                 WHERE tenant = $7 AND status IN ('enqueued', 'processing')) < $8
          RETURNING {COLUMNS}"
@@ -127,6 +169,12 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                 .bind(now())
                 .bind(job.tenant.clone())
                 .bind(below)
+                .bind(job.batch.as_ref().map(|b| b.total as i64))
+                .bind(
+                    job.batch
+                        .as_ref()
+                        .map(|b| serde_json::to_string(&b.invalid).expect("problems serialise")),
+                )
                 .persistent(job.target.len() <= CACHED_TARGET)
         };
     let sql = insert_below();
@@ -167,7 +215,7 @@ pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Opti
     .bind(tenant)
     .fetch_optional(pool)
     .await?;
-    row.map(JobRecord::try_from).transpose()
+    record(pool, row).await
 }
 
 pub(super) async fn page(
@@ -193,7 +241,7 @@ pub(super) async fn page(
     let mut c = QueryBuilder::new("SELECT COUNT(*) FROM jobs WHERE 1 = 1");
     filtered(&mut c, filter);
     let total: i64 = c.build_query_scalar().fetch_one(pool).await?;
-    Ok((records(rows)?, total))
+    Ok((records(pool, rows).await?, total))
 }
 
 pub(super) async fn counts(pool: &Pool) -> StoreResult<Vec<(JobStatus, i64)>> {
@@ -220,6 +268,8 @@ struct Claimed {
     attempts: i64,
     tenant: String,
     seq: i64,
+    batch_total: Option<i64>,
+    batch_invalid: Option<String>,
 }
 
 /// Claims (each backend's `CLAIM`) are fair across tenants: a tenant's
@@ -264,13 +314,27 @@ pub(super) async fn claim(
                     options: options_from_doc(&c.options)?,
                 })
             });
-            match spec.and_then(|spec| Ok((spec, from_blob(&c.target)?))) {
-                Ok((spec, target)) => claimed.push(ClaimedJob {
+            let batch = match (c.batch_total, c.batch_invalid.as_deref()) {
+                (Some(total), invalid) => invalid
+                    .map(serde_json::from_str)
+                    .transpose()
+                    .map_err(|_| corrupt(&c.id, "batch"))
+                    .map(|invalid| {
+                        Some(Batch {
+                            total: total as usize,
+                            invalid: invalid.unwrap_or_default(),
+                        })
+                    }),
+                (None, _) => Ok(None),
+            };
+            match spec.and_then(|spec| Ok((spec, from_blob(&c.target)?, batch?))) {
+                Ok((spec, target, batch)) => claimed.push(ClaimedJob {
                     id: c.id,
                     space_id: c.space_id,
                     tenant: c.tenant,
                     spec,
                     target,
+                    batch,
                     attempt: c.attempts,
                 }),
                 Err(e) => {
@@ -431,8 +495,63 @@ pub(super) async fn cancel(
     .bind(tenant)
     .fetch_optional(pool)
     .await?;
-    match changed {
-        Some(row) => Ok(Some((row.try_into()?, true))),
+    match record(pool, changed).await? {
+        Some(job) => Ok(Some((job, true))),
         None => Ok(get(pool, id, tenant).await?.map(|r| (r, false))),
     }
+}
+
+pub(super) async fn chunk_spans(pool: &Pool, id: &str) -> StoreResult<Vec<(usize, usize)>> {
+    let rows: Vec<(i64, i64)> =
+        sqlx::query_as("SELECT start, count FROM job_chunks WHERE job_id = $1 ORDER BY start")
+            .bind(id)
+            .fetch_all(pool)
+            .await?;
+    Ok(rows
+        .into_iter()
+        .map(|(s, n)| (s as usize, n as usize))
+        .collect())
+}
+
+/// The progress and the chunk commit together, and only while the attempt
+/// owns its job: a chunk of a stale attempt would otherwise land beside
+/// the current attempt's.
+pub(super) async fn write_chunk(
+    pool: &Pool,
+    id: &str,
+    attempt: i64,
+    chunk: &Chunk,
+    progress: &Value,
+) -> StoreResult<bool> {
+    let (id, progress) = (id.to_string(), progress.to_string());
+    let (start, count) = (chunk.start as i64, chunk.entries.len() as i64);
+    let entries = Value::Array(chunk.entries.clone()).to_string();
+    super::transaction::write(pool, move |tx| {
+        Box::pin(async move {
+            let owned = sqlx::query(
+                "UPDATE jobs SET progress = $1 WHERE id = $2 AND attempts = $3 AND status = 'processing'",
+            )
+            .bind(progress)
+            .bind(&id)
+            .bind(attempt)
+            .execute(&mut *tx)
+            .await?
+            .rows_affected()
+                == 1;
+            if owned {
+                sqlx::query(
+                    "INSERT INTO job_chunks (job_id, start, count, entries) VALUES ($1, $2, $3, $4)
+                     ON CONFLICT (job_id, start) DO UPDATE SET count = excluded.count, entries = excluded.entries",
+                )
+                .bind(&id)
+                .bind(start)
+                .bind(count)
+                .bind(entries)
+                .execute(&mut *tx)
+                .await?;
+            }
+            Ok(owned)
+        })
+    })
+    .await
 }

@@ -11,8 +11,8 @@ use serde_json::Value;
 use super::Backend;
 use crate::problem::Problem;
 use crate::store::{
-    signals, Call, ClaimedJob, JobFilter, JobRecord, JobStatus, KeptResponse, NewJob, Outcome,
-    Precomputed, Signal, SpaceRecord, Store, StoreError, StoredResponse, StoredSpace,
+    signals, Call, Chunk, ClaimedJob, JobFilter, JobRecord, JobStatus, KeptResponse, NewJob,
+    Outcome, Precomputed, Signal, SpaceRecord, Store, StoreError, StoredResponse, StoredSpace,
 };
 
 impl Store for Backend {
@@ -129,6 +129,22 @@ impl Store for Backend {
 
     fn finish<'a>(&'a self, id: &'a str, attempt: i64, outcome: Outcome) -> Call<'a, bool> {
         Box::pin(super::jobs::finish(&self.pool, id, attempt, outcome))
+    }
+
+    fn chunk_spans<'a>(&'a self, id: &'a str) -> Call<'a, Vec<(usize, usize)>> {
+        Box::pin(super::jobs::chunk_spans(&self.pool, id))
+    }
+
+    fn write_chunk<'a>(
+        &'a self,
+        id: &'a str,
+        attempt: i64,
+        chunk: &'a Chunk,
+        progress: &'a Value,
+    ) -> Call<'a, bool> {
+        Box::pin(super::jobs::write_chunk(
+            &self.pool, id, attempt, chunk, progress,
+        ))
     }
 
     fn cancel<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<(JobRecord, bool)>> {

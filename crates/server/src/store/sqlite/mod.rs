@@ -57,7 +57,7 @@ const CLAIM: &str = "WITH running AS (
      UPDATE jobs SET status = 'processing', started_at = $2, attempts = attempts + 1,
          lease_owner = $3, lease_expires = $4
      WHERE seq IN (SELECT seq FROM next)
-     RETURNING id, space_id, method, options, target, attempts, tenant, seq";
+     RETURNING id, space_id, method, options, target, attempts, tenant, seq, batch_total, batch_invalid";
 
 /// The log filter that keeps the driver's per-statement logs out of the
 /// service's default `info` level (slow-statement warnings stay).
