@@ -443,6 +443,102 @@ paths:
               schema: { $ref: '#/components/schemas/Job' }
         '404': { $ref: '#/components/responses/Problem' }
         '409': { $ref: '#/components/responses/Problem' }
+  /v1/webhooks:
+    get:
+      operationId: listWebhooks
+      summary: The tenant's webhook endpoints, oldest first (at most 100).
+      responses:
+        '401': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+        '200':
+          description: The endpoints, without their secrets.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/WebhookList' }
+    post:
+      operationId: createWebhook
+      summary: Register an endpoint for signed job events; its secret is shown here only.
+      description: >-
+        Events (WebhookEvent, a thin event: fetch the job for its result) are POSTed per the Standard Webhooks
+        specification: headers `webhook-id` (the same on every retry of one delivery: deduplicate by it),
+        `webhook-timestamp` (Unix seconds) and `webhook-signature` (`v1,` and the base64 HMAC-SHA256, keyed by the
+        base64 after `whsec_`, over `id.timestamp.body`). The event is written in the transaction that ends the
+        job (a transactional outbox), so it survives crashes and restarts; it is delivered at least once. A
+        non-2xx answer or none within 10 s is retried with exponential backoff from 1 s (doubling, at most 1 h,
+        jitter +-50%) for --webhook-retry-seconds (default a day); up to 3 redirects are followed. An endpoint
+        whose attempts fail --webhook-disable-after times in a row (default 100) is disabled and says why. By
+        default deliveries go only to public addresses: loopback, private, shared, link-local (cloud metadata),
+        multicast and reserved ranges are refused in the URL and after DNS resolution, also on redirects;
+        --webhook-allow-private lifts that for tests and private deployments.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/WebhookRequest' }
+      responses:
+        '201':
+          description: Registered.
+          headers:
+            Location:
+              schema: { type: string }
+              description: /v1/webhooks/{id}
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/WebhookCreated' }
+          links:
+            GetWebhook: { operationId: getWebhook, parameters: { id: '$response.body#/id' } }
+            WebhookDeliveries: { operationId: listDeliveries, parameters: { id: '$response.body#/id' } }
+            DeleteWebhook: { operationId: deleteWebhook, parameters: { id: '$response.body#/id' } }
+        '400': { $ref: '#/components/responses/Problem' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '403': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+  /v1/webhooks/{id}:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: getWebhook
+      summary: One endpoint, without its secret.
+      responses:
+        '200':
+          description: The endpoint.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Webhook' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+    delete:
+      operationId: deleteWebhook
+      summary: Delete an endpoint and its delivery log; its pending deliveries are dropped.
+      responses:
+        '204': { description: Deleted. }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+  /v1/webhooks/{id}/deliveries:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: listDeliveries
+      summary: An endpoint's delivery log, newest first (the last 100).
+      responses:
+        '200':
+          description: The deliveries.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/DeliveryList' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
 components:
   securitySchemes:
     bearer:
@@ -502,8 +598,8 @@ components:
         detail: { type: string }
         code:
           type: string
-          description: "Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503."
-          enum: [bad_request, malformed_json, unauthorized, space_quota_exceeded, not_found, route_not_found, method_not_allowed, canceled, space_deleted, job_finished, request_in_progress, payload_too_large, too_many_values, too_much_memory, unsupported_media_type, invalid_body, invalid_field, idempotency_key_reused, method_not_applicable, morph_failed, non_finite_result, use_jobs, rate_limited, queue_full, internal, storage_unavailable, request_timeout, compute_busy]
+          description: "Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, webhook_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503."
+          enum: [bad_request, malformed_json, unauthorized, space_quota_exceeded, webhook_quota_exceeded, not_found, route_not_found, method_not_allowed, canceled, space_deleted, job_finished, request_in_progress, payload_too_large, too_many_values, too_much_memory, unsupported_media_type, invalid_body, invalid_field, idempotency_key_reused, method_not_applicable, morph_failed, non_finite_result, use_jobs, rate_limited, queue_full, internal, storage_unavailable, request_timeout, compute_busy]
         field: { type: string, description: 'The offending input, such as bases[3].values.' }
     Kind:
       type: string
@@ -848,6 +944,7 @@ components:
           nullable: true
           allOf:
             - $ref: '#/components/schemas/AnalysisOptions'
+        webhook: { $ref: '#/components/schemas/OneOffWebhook' }
     AnalysisOptions:
       type: object
       additionalProperties: false
@@ -906,6 +1003,100 @@ components:
         stopped: { type: string, enum: [converged, max_cycles, max_evaluations, max_seconds] }
         budget_exhausted: { type: boolean, description: 'Stopped on max_evaluations or max_seconds, not on convergence.' }
         method: { type: string }
+    WebhookRequest:
+      type: object
+      additionalProperties: false
+      required: [url]
+      properties:
+        url: { type: string, maxLength: 2048, description: 'An absolute http or https URL, without credentials.' }
+        events:
+          nullable: true
+          type: array
+          minItems: 1
+          items: { $ref: '#/components/schemas/WebhookEventType' }
+          description: 'Default: all three.'
+    WebhookEventType:
+      type: string
+      enum: [job.succeeded, job.failed, job.canceled]
+    Webhook:
+      type: object
+      required: [id, url, events, enabled, disabled_at, disabled_reason, consecutive_failures, created_at]
+      properties:
+        id: { type: string }
+        url: { type: string }
+        events: { type: array, items: { $ref: '#/components/schemas/WebhookEventType' } }
+        enabled: { type: boolean, description: 'False once disabled for failing; delete and register it again.' }
+        disabled_at: { type: string, format: date-time, nullable: true }
+        disabled_reason: { type: string, nullable: true }
+        consecutive_failures: { type: integer, minimum: 0, description: 'Failed attempts in a row over all its deliveries.' }
+        created_at: { type: string, format: date-time }
+    WebhookCreated:
+      type: object
+      description: A Webhook, and its signing secret, shown only here.
+      required: [id, url, events, enabled, disabled_at, disabled_reason, consecutive_failures, created_at, secret]
+      properties:
+        id: { type: string }
+        url: { type: string }
+        events: { type: array, items: { $ref: '#/components/schemas/WebhookEventType' } }
+        enabled: { type: boolean }
+        disabled_at: { type: string, format: date-time, nullable: true }
+        disabled_reason: { type: string, nullable: true }
+        consecutive_failures: { type: integer, minimum: 0 }
+        created_at: { type: string, format: date-time }
+        secret: { type: string, pattern: '^whsec_', description: 'The signing secret: whsec_ and the base64 of the HMAC key.' }
+    WebhookList:
+      type: object
+      required: [results, total]
+      properties:
+        results: { type: array, items: { $ref: '#/components/schemas/Webhook' } }
+        total: { type: integer, minimum: 0 }
+    Delivery:
+      type: object
+      required: [id, event, job_id, status, attempts, last_status_code, last_error, next_attempt_at, created_at, delivered_at]
+      properties:
+        id: { type: string, description: 'The webhook-id header, the same on every attempt.' }
+        event: { $ref: '#/components/schemas/WebhookEventType' }
+        job_id: { type: string }
+        status: { type: string, enum: [pending, delivered, failed] }
+        attempts: { type: integer, minimum: 0 }
+        last_status_code: { type: integer, nullable: true }
+        last_error: { type: string, nullable: true }
+        next_attempt_at: { type: string, format: date-time, nullable: true }
+        created_at: { type: string, format: date-time }
+        delivered_at: { type: string, format: date-time, nullable: true }
+    DeliveryList:
+      type: object
+      required: [results, limit]
+      properties:
+        results: { type: array, items: { $ref: '#/components/schemas/Delivery' } }
+        limit: { type: integer }
+    WebhookEvent:
+      type: object
+      description: >-
+        The body POSTed to an endpoint (OpenAPI 3.0 has no webhooks section; this is its documented schema),
+        signed as createWebhook describes.
+      required: [type, timestamp, data]
+      properties:
+        type: { $ref: '#/components/schemas/WebhookEventType' }
+        timestamp: { type: string, format: date-time, description: 'When the job ended.' }
+        data:
+          type: object
+          required: [id, space_id, status, method, finished_at]
+          properties:
+            id: { type: string, description: 'The job; GET /v1/jobs/{id} for its result.' }
+            space_id: { type: string }
+            status: { $ref: '#/components/schemas/JobStatus' }
+            method: { type: string }
+            finished_at: { type: string, format: date-time }
+    OneOffWebhook:
+      type: object
+      nullable: true
+      additionalProperties: false
+      required: [url]
+      description: 'A submission''s own endpoint, told of the job''s end (any of the three events), signed with `secret` (whsec_ and base64; one is made and answered in the 202 when absent). Only for jobs.'
+      properties:
+        url: { type: string, maxLength: 2048 }
+        secret: { type: string, nullable: true, pattern: '^whsec_' }
     AnalysisEntry:
       description: One object's entry in a batch, in input order; the result of its own analysis (bit for bit what a job over that object alone gives), or the problem that failed it.
       oneOf:
@@ -941,6 +1132,13 @@ components:
             batch keeps the entries written before it ended.
           items: { $ref: '#/components/schemas/AnalysisEntry' }
         error: { $ref: '#/components/schemas/JobError' }
+        webhook:
+          type: object
+          required: [url, secret]
+          description: 'In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown here only.'
+          properties:
+            url: { type: string }
+            secret: { type: string }
         attempts: { type: integer, minimum: 0 }
         enqueued_at: { type: string, format: date-time }
         started_at: { type: string, format: date-time, nullable: true }

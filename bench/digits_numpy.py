@@ -3,8 +3,10 @@
 The space: one 8x8 grey digit of each class (n = 10 bases, linear morph, l2).
 The targets: 1000 further digits. Every figure is client wall time in this
 process, the median of --repeat runs, JSON encoding and decoding included
-for the service (a client pays them). Checks that the service's coordinates
-equal numpy's before it prints a figure.
+for the service (a client pays them): with Python's json module, and with
+orjson where it is installed (pip install orjson), as a client that cares
+about speed would use. Checks that the service's coordinates equal numpy's
+before it prints a figure.
 
     python3 bench/digits_numpy.py --url http://127.0.0.1:8080
 """
@@ -21,19 +23,21 @@ from sklearn.datasets import load_digits
 
 
 class Client:
-    """One keep-alive HTTP/1.1 connection, as a careful client holds it."""
+    """One keep-alive HTTP/1.1 connection, as a careful client holds it,
+    with a JSON codec (a module with dumps and loads)."""
 
-    def __init__(self, url):
+    def __init__(self, url, codec=json):
         u = urllib.parse.urlparse(url)
         self.conn = http.client.HTTPConnection(u.hostname, u.port)
+        self.codec = codec
 
     def call(self, method, path, body=None):
-        data = None if body is None else json.dumps(body)
+        data = None if body is None else self.codec.dumps(body)
         headers = {"content-type": "application/json"} if data else {}
         self.conn.request(method, path, body=data, headers=headers)
         r = self.conn.getresponse()
         text = r.read()
-        return r.status, json.loads(text) if text else None
+        return r.status, self.codec.loads(text) if text else None
 
 
 def median_ms(f, repeat):
@@ -77,6 +81,13 @@ def main():
     want = one()
 
     objects = [image(t) for t in targets]
+    codecs = [("json", json)]
+    try:
+        import orjson
+
+        codecs.append(("orjson", orjson))
+    except ImportError:
+        pass
 
     def sync_batch():
         s, v = c.call("POST", f"/v1/spaces/{sid}/analyze", {"objects": objects})
@@ -100,24 +111,33 @@ def main():
             out.append(v["coordinates"])
         return np.array(out)
 
-    rows = []
-    for name, f in [
+    cases = [
         ("numpy lstsq, one call per object", loop),
         ("numpy lstsq, one call, all objects", one),
         ("numpy normal equations, cached Gram", gram),
-        ("service /analyze objects (1 request)", sync_batch),
-        ("service /analyses objects (1 job, polled)", job_batch),
-        ("service /analyze, one request per object", one_by_one),
-    ]:
+    ]
+    for codec_name, codec in codecs:
+        def with_codec(f, codec=codec):
+            def run():
+                c.codec = codec
+                return f()
+            return run
+        cases += [
+            (f"service /analyze objects (1 request), {codec_name}", with_codec(sync_batch)),
+            (f"service /analyses objects (1 job, polled), {codec_name}", with_codec(job_batch)),
+            (f"service /analyze, a request per object, {codec_name}", with_codec(one_by_one)),
+        ]
+    rows = []
+    for name, f in cases:
         ms, got = median_ms(f, args.repeat)
         err = float(np.abs(got - want).max())
         assert err < 1e-9, (name, err)
         rows.append((name, ms, err))
     base = rows[0][1]
     print(f"{len(targets)} digits, n = 10 bases of 64 values; median of {args.repeat} runs")
-    print(f"{'':45} {'ms':>9} {'vs numpy loop':>14} {'max |dx|':>9}")
+    print(f"{'':54} {'ms':>9} {'vs numpy loop':>14} {'max |dx|':>9}")
     for name, ms, err in rows:
-        print(f"{name:45} {ms:9.2f} {base / ms:13.2f}x {err:9.1e}")
+        print(f"{name:54} {ms:9.2f} {base / ms:13.2f}x {err:9.1e}")
 
 
 if __name__ == "__main__":

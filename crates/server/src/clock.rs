@@ -13,7 +13,18 @@ pub fn unix_now() -> f64 {
 
 /// RFC 3339 UTC timestamp with milliseconds.
 pub fn now() -> String {
-    let t = time::OffsetDateTime::now_utc();
+    iso_of(time::OffsetDateTime::now_utc())
+}
+
+/// Seconds since the Unix epoch as an RFC 3339 UTC timestamp with
+/// milliseconds.
+pub fn iso(unix: f64) -> String {
+    let t = time::OffsetDateTime::from_unix_timestamp_nanos((unix * 1e9) as i128)
+        .unwrap_or(time::OffsetDateTime::UNIX_EPOCH);
+    iso_of(t)
+}
+
+fn iso_of(t: time::OffsetDateTime) -> String {
     let t = t
         .replace_nanosecond(t.millisecond() as u32 * 1_000_000)
         .unwrap_or(t);

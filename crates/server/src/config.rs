@@ -156,6 +156,23 @@ pub struct Config {
     /// Register the example spaces (polygons, images, a mesh family) if absent.
     #[arg(long, env = "MORPHSPACE_DEMO")]
     pub demo: bool,
+    /// Deliver webhooks to loopback, private, link-local and other
+    /// non-public addresses too (tests, private deployments). Off, they are
+    /// refused in the URL and after DNS resolution, also on redirects.
+    #[arg(long, env = "MORPHSPACE_WEBHOOK_ALLOW_PRIVATE")]
+    pub webhook_allow_private: bool,
+    /// Failed delivery attempts in a row after which an endpoint is
+    /// disabled (it says so, and its pending deliveries fail).
+    #[arg(long, env = "MORPHSPACE_WEBHOOK_DISABLE_AFTER", default_value_t = 100)]
+    pub webhook_disable_after: i64,
+    /// How long a delivery is retried after its event, in seconds, before
+    /// it fails for good.
+    #[arg(
+        long,
+        env = "MORPHSPACE_WEBHOOK_RETRY_SECONDS",
+        default_value_t = 86_400.0
+    )]
+    pub webhook_retry_seconds: f64,
     /// Fault injection for tests: every analysis panics.
     #[arg(skip)]
     #[doc(hidden)]
@@ -198,6 +215,9 @@ impl Config {
             max_connections: None,
             metrics_bind: None,
             idempotency_retention: 86_400.0,
+            webhook_allow_private: false,
+            webhook_disable_after: 100,
+            webhook_retry_seconds: 86_400.0,
             demo: false,
             api_keys: None,
             log_format: LogFormat::Text,

@@ -32,6 +32,7 @@ pub mod routes;
 pub mod serve;
 pub mod state;
 pub mod store;
+pub mod webhooks;
 
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -56,6 +57,8 @@ pub struct Server {
     http: JoinHandle<()>,
     /// The claimer, which runs the jobs (`jobs::worker::run`).
     claimer: JoinHandle<()>,
+    /// The webhook delivery loop (`webhooks::run`).
+    deliveries: JoinHandle<()>,
     expiry: JoinHandle<()>,
     relay: JoinHandle<()>,
     metrics: Option<JoinHandle<()>>,
@@ -98,6 +101,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
     let state = Arc::new(AppState::new(store, config.clone(), cursor_key, gate));
     let relay = tokio::spawn(relay::follow(state.clone(), signals));
     let claimer = tokio::spawn(jobs::worker::run(state.clone(), stopped.clone()));
+    let deliveries = tokio::spawn(webhooks::run(state.clone(), stopped.clone()));
     if state.gate.keys.is_open() {
         tracing::warn!(
             "no API keys configured (--api-keys): the service runs open, one tenant for all"
@@ -145,6 +149,7 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
         stop,
         http,
         claimer,
+        deliveries,
         expiry,
         relay,
         metrics,
@@ -180,7 +185,15 @@ impl Server {
         if let Some(m) = self.metrics {
             let _ = m.await;
         }
+        // Aborted tasks are awaited, so that the connections they hold go
+        // back to the pool before it closes: a task still unwinding holds
+        // its SQLite handle past `close`.
         self.expiry.abort();
+        let _ = self.expiry.await;
+        // Attempts in flight are dropped; their leases expire and any
+        // replica attempts them again.
+        self.deliveries.abort();
+        let _ = self.deliveries.await;
         let grace = std::time::Duration::from_secs_f64(self.state.config.shutdown_grace);
         let deadline = tokio::time::Instant::now() + grace;
         let mut claimer = self.claimer;
@@ -205,6 +218,7 @@ impl Server {
             }
         }
         self.relay.abort();
+        let _ = self.relay.await;
         self.state.store.close().await;
     }
 

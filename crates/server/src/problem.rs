@@ -49,6 +49,7 @@ codes! {
     MalformedJson = ("malformed_json", 400, "Bad Request"),
     Unauthorized = ("unauthorized", 401, "Unauthorized"),
     SpaceQuotaExceeded = ("space_quota_exceeded", 403, "Forbidden"),
+    WebhookQuotaExceeded = ("webhook_quota_exceeded", 403, "Forbidden"),
     NotFound = ("not_found", 404, "Not Found"),
     RouteNotFound = ("route_not_found", 404, "Not Found"),
     MethodNotAllowed = ("method_not_allowed", 405, "Method Not Allowed"),

@@ -107,7 +107,22 @@ pub fn router_and_routes(state: Arc<AppState>) -> (Router, Vec<Route>) {
             &["post"],
             post(routes::jobs::cancel),
         )
-        .at("/v1/jobs/{id}/events", &["get"], get(routes::jobs::events));
+        .at("/v1/jobs/{id}/events", &["get"], get(routes::jobs::events))
+        .at(
+            "/v1/webhooks",
+            &["get", "post"],
+            post(routes::webhooks::create).get(routes::webhooks::list),
+        )
+        .at(
+            "/v1/webhooks/{id}",
+            &["get", "delete"],
+            get(routes::webhooks::get).delete(routes::webhooks::delete),
+        )
+        .at(
+            "/v1/webhooks/{id}/deliveries",
+            &["get"],
+            get(routes::webhooks::deliveries),
+        );
     let mut table = v1.table;
     let v1 = v1
         .router

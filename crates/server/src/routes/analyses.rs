@@ -39,6 +39,36 @@ pub struct SubmitAnalysis {
     objects: Option<Vec<ObjectJson>>,
     method: Option<String>,
     options: Option<Value>,
+    /// A one-off endpoint for this job's end (jobs only).
+    webhook: Option<OneOffWebhook>,
+}
+
+/// A submission's own webhook endpoint.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OneOffWebhook {
+    url: String,
+    secret: Option<String>,
+}
+
+impl OneOffWebhook {
+    /// The checked endpoint, with its secret (made when absent).
+    fn checked(self, state: &AppState) -> ApiResult<(String, String)> {
+        let url = crate::routes::webhooks::checked_url(state, &self.url, "webhook.url")?;
+        let secret = match self.secret {
+            Some(s) => {
+                if !s.starts_with("whsec_") || standardwebhooks::Webhook::new(&s).is_err() {
+                    return Err(ApiError::invalid(
+                        "webhook.secret",
+                        "expected `whsec_` and the base64 of a key",
+                    ));
+                }
+                s
+            }
+            None => crate::webhooks::new_secret(),
+        };
+        Ok((url, secret))
+    }
 }
 
 /// What a submission analyses.
@@ -195,6 +225,12 @@ pub async fn analyze(
     Path(id): Path<String>,
     ApiJson(body): ApiJson<SubmitAnalysis>,
 ) -> ApiResult<Response> {
+    if body.webhook.is_some() {
+        return Err(ApiError::invalid(
+            "webhook",
+            "an answer given at once has nothing to call back: a webhook is for jobs, POST /v1/spaces/{id}/analyses",
+        ));
+    }
     let Checked {
         loaded,
         targets,
@@ -254,8 +290,9 @@ pub async fn submit(
     State(state): AppS,
     tenant: Tenant,
     Path(id): Path<String>,
-    ApiJson(body): ApiJson<SubmitAnalysis>,
+    ApiJson(mut body): ApiJson<SubmitAnalysis>,
 ) -> ApiResult<Response> {
+    let webhook = body.webhook.take().map(|w| w.checked(&state)).transpose()?;
     let Checked {
         targets,
         method,
@@ -274,6 +311,9 @@ pub async fn submit(
         spec: JobSpec { method, options },
         target,
         batch,
+        webhook: webhook
+            .as_ref()
+            .map(|(url, secret)| json!({"url": url, "secret": secret}).to_string()),
     };
     let full = || {
         ApiError::new(
@@ -291,10 +331,15 @@ pub async fn submit(
         .await?
         .ok_or_else(full)?;
     state.store.publish(Signal::Enqueued);
+    let mut view = job_json(&row);
+    // The one-off endpoint's secret, shown here only.
+    if let Some((url, secret)) = webhook {
+        view["webhook"] = json!({"url": url, "secret": secret});
+    }
     Ok((
         StatusCode::ACCEPTED,
         [(header::LOCATION, format!("/v1/jobs/{job_id}"))],
-        Json(job_json(&row)),
+        Json(view),
     )
         .into_response())
 }

@@ -8,6 +8,7 @@ pub mod morph;
 pub mod spaces;
 pub mod synthesis;
 pub mod ui;
+pub mod webhooks;
 
 use std::collections::HashMap;
 

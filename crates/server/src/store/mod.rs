@@ -158,6 +158,39 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     /// change and whether it changed (false: it had already finished).
     fn cancel<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<(JobRecord, bool)>>;
 
+    // Webhooks.
+
+    /// Stores an endpoint if its tenant keeps fewer than `limit`: false
+    /// when it keeps that many.
+    fn insert_webhook(&self, webhook: WebhookRecord, limit: i64) -> Call<'_, bool>;
+    /// One endpoint of `tenant`.
+    fn webhook<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<WebhookRecord>>;
+    /// A tenant's endpoints, oldest first.
+    fn webhooks<'a>(&'a self, tenant: &'a str) -> Call<'a, Vec<WebhookRecord>>;
+    /// Deletes an endpoint and its deliveries; false if `tenant` has none
+    /// such.
+    fn delete_webhook<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, bool>;
+    /// An endpoint's last `limit` deliveries, newest first.
+    fn deliveries<'a>(
+        &'a self,
+        webhook_id: &'a str,
+        tenant: &'a str,
+        limit: i64,
+    ) -> Call<'a, Vec<DeliveryRecord>>;
+    /// Leases up to `max` due deliveries until `until` (seconds since the
+    /// epoch), for one attempt each; an expired lease is taken over (a
+    /// replica that died mid-attempt), so delivery is at least once.
+    fn claim_deliveries(&self, until: f64, max: usize) -> Call<'_, Vec<DueDelivery>>;
+    /// Records an attempt's end, and its endpoint's run of failures: at
+    /// `disable_after` failed attempts in a row the endpoint is disabled,
+    /// saying why, and its pending deliveries fail.
+    fn settle_delivery<'a>(
+        &'a self,
+        delivery: &'a DueDelivery,
+        settled: Settled,
+        disable_after: i64,
+    ) -> Call<'a, ()>;
+
     // Idempotency keys.
 
     /// Takes `key` for a request now handled: true when it was free, or held

@@ -98,6 +98,9 @@ pub struct NewJob {
     pub target: Vec<f64>,
     /// `Some` for a batch over many objects.
     pub batch: Option<Batch>,
+    /// A one-off endpoint told of the job's end, as the outbox trigger
+    /// reads it: `{"url": ..., "secret": ...}`.
+    pub webhook: Option<String>,
 }
 
 /// What a batch job holds beside its targets: how many objects it has, and
@@ -193,4 +196,70 @@ pub struct StoredResponse {
     pub location: Option<String>,
     pub content_type: Option<String>,
     pub body: Vec<u8>,
+}
+
+/// A tenant's webhook endpoint.
+#[derive(Debug, Clone)]
+pub struct WebhookRecord {
+    pub id: String,
+    pub tenant: String,
+    pub url: String,
+    /// The events it subscribes to (`job.succeeded`, ...).
+    pub events: Vec<String>,
+    /// `whsec_` and the base64 of the signing key.
+    pub secret: String,
+    /// Failed attempts in a row, over all its deliveries.
+    pub failures: i64,
+    pub disabled_at: Option<String>,
+    pub disabled_reason: Option<String>,
+    pub created_at: String,
+}
+
+/// A delivery of the outbox, as its log shows it.
+#[derive(Debug, Clone)]
+pub struct DeliveryRecord {
+    /// The `webhook-id`, the same for every attempt.
+    pub id: String,
+    pub event: String,
+    pub job_id: String,
+    /// `pending`, `delivered` or `failed`.
+    pub status: String,
+    pub attempts: i64,
+    /// The next attempt (seconds since the epoch), while pending.
+    pub next_at: Option<f64>,
+    pub last_code: Option<i64>,
+    pub last_error: Option<String>,
+    pub created_at: String,
+    pub delivered_at: Option<String>,
+}
+
+/// A delivery leased to this replica to attempt.
+#[derive(Debug, Clone)]
+pub struct DueDelivery {
+    pub id: String,
+    /// The endpoint (`None` for a job's one-off `webhook`).
+    pub webhook_id: Option<String>,
+    pub url: String,
+    pub secret: String,
+    pub payload: String,
+    /// Attempts before this one.
+    pub attempts: i64,
+    /// When the event was written (seconds since the epoch).
+    pub created_unix: f64,
+}
+
+/// How an attempt at a delivery ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Settled {
+    /// A 2xx answer.
+    Delivered { code: i64 },
+    /// Another answer, or none: try again at `at` (seconds since the
+    /// epoch).
+    Retry {
+        code: Option<i64>,
+        error: String,
+        at: f64,
+    },
+    /// Another answer, or none, and no time left to retry.
+    Failed { code: Option<i64>, error: String },
 }

@@ -23,3 +23,4 @@ mod spaces;
 mod storage_faults;
 mod tenants;
 mod web;
+mod webhooks;

@@ -132,8 +132,8 @@ fn insert_below() -> &'static str {
     static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     SQL.get_or_init(|| {
         format!(
-            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid)
-         SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7, $9, $10
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook)
+         SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7, $9, $10, $11
          WHERE (SELECT COUNT(*) FROM jobs
                 WHERE tenant = $7 AND status IN ('enqueued', 'processing')) < $8
          RETURNING {COLUMNS}"
@@ -175,6 +175,7 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                         .as_ref()
                         .map(|b| serde_json::to_string(&b.invalid).expect("problems serialise")),
                 )
+                .bind(job.webhook.clone())
                 .persistent(job.target.len() <= CACHED_TARGET)
         };
     let sql = insert_below();

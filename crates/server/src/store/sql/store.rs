@@ -11,8 +11,9 @@ use serde_json::Value;
 use super::Backend;
 use crate::problem::Problem;
 use crate::store::{
-    signals, Call, Chunk, ClaimedJob, JobFilter, JobRecord, JobStatus, KeptResponse, NewJob,
-    Outcome, Precomputed, Signal, SpaceRecord, Store, StoreError, StoredResponse, StoredSpace,
+    signals, Call, Chunk, ClaimedJob, DeliveryRecord, DueDelivery, JobFilter, JobRecord, JobStatus,
+    KeptResponse, NewJob, Outcome, Precomputed, Settled, Signal, SpaceRecord, Store, StoreError,
+    StoredResponse, StoredSpace, WebhookRecord,
 };
 
 impl Store for Backend {
@@ -149,6 +150,51 @@ impl Store for Backend {
 
     fn cancel<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<(JobRecord, bool)>> {
         Box::pin(super::jobs::cancel(&self.pool, id, tenant))
+    }
+
+    fn insert_webhook(&self, webhook: WebhookRecord, limit: i64) -> Call<'_, bool> {
+        Box::pin(super::webhooks::insert(&self.pool, webhook, limit))
+    }
+
+    fn webhook<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<WebhookRecord>> {
+        Box::pin(super::webhooks::get(&self.pool, id, tenant))
+    }
+
+    fn webhooks<'a>(&'a self, tenant: &'a str) -> Call<'a, Vec<WebhookRecord>> {
+        Box::pin(super::webhooks::list(&self.pool, tenant))
+    }
+
+    fn delete_webhook<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, bool> {
+        Box::pin(super::webhooks::delete(&self.pool, id, tenant))
+    }
+
+    fn deliveries<'a>(
+        &'a self,
+        webhook_id: &'a str,
+        tenant: &'a str,
+        limit: i64,
+    ) -> Call<'a, Vec<DeliveryRecord>> {
+        Box::pin(super::webhooks::deliveries(
+            &self.pool, webhook_id, tenant, limit,
+        ))
+    }
+
+    fn claim_deliveries(&self, until: f64, max: usize) -> Call<'_, Vec<DueDelivery>> {
+        Box::pin(super::webhooks::claim(&self.pool, until, max))
+    }
+
+    fn settle_delivery<'a>(
+        &'a self,
+        delivery: &'a DueDelivery,
+        settled: Settled,
+        disable_after: i64,
+    ) -> Call<'a, ()> {
+        Box::pin(super::webhooks::settle(
+            &self.pool,
+            delivery,
+            settled,
+            disable_after,
+        ))
     }
 
     fn idempotency_claim<'a>(

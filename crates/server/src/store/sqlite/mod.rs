@@ -31,6 +31,9 @@ mod store;
 #[path = "../sql/transaction.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod transaction;
+#[path = "../sql/webhooks.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod webhooks;
 
 type Db = sqlx::Sqlite;
 /// Serialises a tenant's counted inserts: nothing to do, since SQLite
@@ -58,6 +61,13 @@ const CLAIM: &str = "WITH running AS (
          lease_owner = $3, lease_expires = $4
      WHERE seq IN (SELECT seq FROM next)
      RETURNING id, space_id, method, options, target, attempts, tenant, seq, batch_total, batch_invalid";
+
+/// Leases due webhook deliveries (see `store/sql/webhooks.rs`).
+const DELIVERY_CLAIM: &str = "UPDATE deliveries SET lease_expires = $2
+     WHERE seq IN (SELECT seq FROM deliveries
+                   WHERE status = 'pending' AND next_at <= $1 AND (lease_expires IS NULL OR lease_expires < $1)
+                   ORDER BY next_at LIMIT $3)
+     RETURNING id, webhook_id, url, secret, payload, attempts, created_unix";
 
 /// The log filter that keeps the driver's per-statement logs out of the
 /// service's default `info` level (slow-statement warnings stay).

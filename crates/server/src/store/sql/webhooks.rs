@@ -1,0 +1,274 @@
+//! The webhooks aggregate: a tenant's endpoints, and the outbox of
+//! deliveries. The outbox rows are written by the `jobs_outbox` trigger in
+//! the transaction that ends a job (see the migrations); this file leases
+//! them to the delivery loop and records how each attempt ended.
+
+use super::{Db, DELIVERY_CLAIM, TENANT_LOCK};
+
+use crate::clock::{now, unix_now};
+use crate::store::{DeliveryRecord, DueDelivery, Settled, StoreError, StoreResult, WebhookRecord};
+
+/// The backend's pool (this file is compiled once per backend).
+type Pool = sqlx::Pool<Db>;
+
+const COLUMNS: &str =
+    "id, tenant, url, events, secret, failures, disabled_at, disabled_reason, created_at";
+
+#[derive(sqlx::FromRow)]
+struct Row {
+    id: String,
+    tenant: String,
+    url: String,
+    events: String,
+    secret: String,
+    failures: i64,
+    disabled_at: Option<String>,
+    disabled_reason: Option<String>,
+    created_at: String,
+}
+
+impl TryFrom<Row> for WebhookRecord {
+    type Error = StoreError;
+
+    fn try_from(r: Row) -> StoreResult<WebhookRecord> {
+        Ok(WebhookRecord {
+            events: serde_json::from_str(&r.events)
+                .map_err(|_| StoreError::Corrupt(format!("webhook {}: bad events", r.id)))?,
+            id: r.id,
+            tenant: r.tenant,
+            url: r.url,
+            secret: r.secret,
+            failures: r.failures,
+            disabled_at: r.disabled_at,
+            disabled_reason: r.disabled_reason,
+            created_at: r.created_at,
+        })
+    }
+}
+
+/// Counting and inserting are one step under the tenant's lock, as for
+/// spaces, so racing registrations cannot pass the limit.
+pub(super) async fn insert(pool: &Pool, w: WebhookRecord, limit: i64) -> StoreResult<bool> {
+    super::transaction::write(pool, move |tx| {
+        Box::pin(async move {
+            if let Some(lock) = TENANT_LOCK {
+                sqlx::query(lock).bind(&w.tenant).execute(&mut *tx).await?;
+            }
+            let n = sqlx::query(
+                "INSERT INTO webhooks (id, tenant, url, events, secret, created_at)
+                 SELECT $1, $2, $3, $4, $5, $6
+                 WHERE (SELECT COUNT(*) FROM webhooks WHERE tenant = $2) < $7",
+            )
+            .bind(&w.id)
+            .bind(&w.tenant)
+            .bind(&w.url)
+            .bind(serde_json::to_string(&w.events).expect("strings serialise"))
+            .bind(&w.secret)
+            .bind(&w.created_at)
+            .bind(limit)
+            .execute(&mut *tx)
+            .await?
+            .rows_affected();
+            Ok(n == 1)
+        })
+    })
+    .await
+}
+
+pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<WebhookRecord>> {
+    let row: Option<Row> = sqlx::query_as(&format!(
+        "SELECT {COLUMNS} FROM webhooks WHERE id = $1 AND tenant = $2"
+    ))
+    .bind(id)
+    .bind(tenant)
+    .fetch_optional(pool)
+    .await?;
+    row.map(WebhookRecord::try_from).transpose()
+}
+
+pub(super) async fn list(pool: &Pool, tenant: &str) -> StoreResult<Vec<WebhookRecord>> {
+    let rows: Vec<Row> = sqlx::query_as(&format!(
+        "SELECT {COLUMNS} FROM webhooks WHERE tenant = $1 ORDER BY seq"
+    ))
+    .bind(tenant)
+    .fetch_all(pool)
+    .await?;
+    rows.into_iter().map(WebhookRecord::try_from).collect()
+}
+
+pub(super) async fn delete(pool: &Pool, id: &str, tenant: &str) -> StoreResult<bool> {
+    let n = sqlx::query("DELETE FROM webhooks WHERE id = $1 AND tenant = $2")
+        .bind(id)
+        .bind(tenant)
+        .execute(pool)
+        .await?
+        .rows_affected();
+    Ok(n == 1)
+}
+
+#[derive(sqlx::FromRow)]
+struct Logged {
+    id: String,
+    event: String,
+    job_id: String,
+    status: String,
+    attempts: i64,
+    next_at: f64,
+    last_code: Option<i64>,
+    last_error: Option<String>,
+    created_at: String,
+    delivered_at: Option<String>,
+}
+
+pub(super) async fn deliveries(
+    pool: &Pool,
+    webhook_id: &str,
+    tenant: &str,
+    limit: i64,
+) -> StoreResult<Vec<DeliveryRecord>> {
+    let rows: Vec<Logged> = sqlx::query_as(
+        "SELECT id, event, job_id, status, attempts, next_at, last_code, last_error, created_at, delivered_at
+         FROM deliveries WHERE webhook_id = $1 AND tenant = $2 ORDER BY seq DESC LIMIT $3",
+    )
+    .bind(webhook_id)
+    .bind(tenant)
+    .bind(limit)
+    .fetch_all(pool)
+    .await?;
+    Ok(rows
+        .into_iter()
+        .map(|r| DeliveryRecord {
+            next_at: (r.status == "pending").then_some(r.next_at),
+            id: r.id,
+            event: r.event,
+            job_id: r.job_id,
+            status: r.status,
+            attempts: r.attempts,
+            last_code: r.last_code,
+            last_error: r.last_error,
+            created_at: r.created_at,
+            delivered_at: r.delivered_at,
+        })
+        .collect())
+}
+
+#[derive(sqlx::FromRow)]
+struct Due {
+    id: String,
+    webhook_id: Option<String>,
+    url: String,
+    secret: String,
+    payload: String,
+    attempts: i64,
+    created_unix: f64,
+}
+
+/// A read first: the lease is a write, and an idle service would
+/// otherwise take the write lock at every poll.
+pub(super) async fn claim(pool: &Pool, until: f64, max: usize) -> StoreResult<Vec<DueDelivery>> {
+    let t = unix_now();
+    let due: Option<i64> = sqlx::query_scalar(
+        "SELECT seq FROM deliveries WHERE status = 'pending' AND next_at <= $1
+           AND (lease_expires IS NULL OR lease_expires < $1) LIMIT 1",
+    )
+    .bind(t)
+    .fetch_optional(pool)
+    .await?;
+    if due.is_none() {
+        return Ok(vec![]);
+    }
+    let rows: Vec<Due> = sqlx::query_as(DELIVERY_CLAIM)
+        .bind(t)
+        .bind(until)
+        .bind(max as i64)
+        .fetch_all(pool)
+        .await?;
+    Ok(rows
+        .into_iter()
+        .map(|d| DueDelivery {
+            id: d.id,
+            webhook_id: d.webhook_id,
+            url: d.url,
+            secret: d.secret,
+            payload: d.payload,
+            attempts: d.attempts,
+            created_unix: d.created_unix,
+        })
+        .collect())
+}
+
+/// The attempt and its endpoint's run of failures in one transaction.
+pub(super) async fn settle(
+    pool: &Pool,
+    d: &DueDelivery,
+    settled: Settled,
+    disable_after: i64,
+) -> StoreResult<()> {
+    let (id, webhook) = (d.id.clone(), d.webhook_id.clone());
+    super::transaction::write(pool, move |tx| {
+        Box::pin(async move {
+            let (status, code, error, next_at, delivered_at) = match &settled {
+                Settled::Delivered { code } => ("delivered", Some(*code), None, None, Some(now())),
+                Settled::Retry { code, error, at } => {
+                    ("pending", *code, Some(error.clone()), Some(*at), None)
+                }
+                Settled::Failed { code, error } => ("failed", *code, Some(error.clone()), None, None),
+            };
+            let n = sqlx::query(
+                "UPDATE deliveries SET status = $1, attempts = attempts + 1, last_code = $2, last_error = $3,
+                     next_at = COALESCE($4, next_at), delivered_at = $5, lease_expires = NULL
+                 WHERE id = $6 AND status = 'pending'",
+            )
+            .bind(status)
+            .bind(code)
+            .bind(error.clone())
+            .bind(next_at)
+            .bind(delivered_at)
+            .bind(&id)
+            .execute(&mut *tx)
+            .await?
+            .rows_affected();
+            let Some(webhook) = webhook.filter(|_| n == 1) else {
+                return Ok(());
+            };
+            if matches!(settled, Settled::Delivered { .. }) {
+                sqlx::query("UPDATE webhooks SET failures = 0 WHERE id = $1")
+                    .bind(&webhook)
+                    .execute(&mut *tx)
+                    .await?;
+                return Ok(());
+            }
+            let failures: Option<i64> = sqlx::query_scalar(
+                "UPDATE webhooks SET failures = failures + 1 WHERE id = $1 AND disabled_at IS NULL RETURNING failures",
+            )
+            .bind(&webhook)
+            .fetch_optional(&mut *tx)
+            .await?;
+            if failures.is_some_and(|f| f >= disable_after) {
+                let last = match code {
+                    Some(c) => format!("HTTP {c}"),
+                    None => error.unwrap_or_default(),
+                };
+                let reason = format!(
+                    "disabled after {disable_after} failed attempts in a row (the last: {last}); delete it and register it again once it answers"
+                );
+                sqlx::query("UPDATE webhooks SET disabled_at = $1, disabled_reason = $2 WHERE id = $3")
+                    .bind(now())
+                    .bind(&reason)
+                    .bind(&webhook)
+                    .execute(&mut *tx)
+                    .await?;
+                sqlx::query(
+                    "UPDATE deliveries SET status = 'failed', last_error = $1, lease_expires = NULL
+                     WHERE webhook_id = $2 AND status = 'pending'",
+                )
+                .bind(format!("not delivered: the endpoint was {reason}"))
+                .bind(&webhook)
+                .execute(&mut *tx)
+                .await?;
+            }
+            Ok(())
+        })
+    })
+    .await
+}
