@@ -161,6 +161,14 @@ async fn job_events_arrive_signed_and_a_failed_attempt_is_retried_with_the_same_
     let (h1, b1, t1) = inbox.get(0);
     let (h2, b2, t2) = inbox.get(1);
     let event = verified(&secret, &h1, &b1);
+    // The body is the spec's documented WebhookEvent.
+    app.spec
+        .validate(
+            &json!({"$ref": "#/components/schemas/WebhookEvent"}),
+            &event,
+            "$",
+        )
+        .unwrap_or_else(|e| panic!("{e}: {event}"));
     assert_eq!(verified(&secret, &h2, &b2), event);
     assert_eq!(h1["webhook-id"], h2["webhook-id"], "one id across retries");
     assert_eq!(
