@@ -1,0 +1,129 @@
+"""A least-squares job on a big image space beside numpy (issue 14, part 1).
+
+The space: n = 16 grey 1024 x 1024 images (d = 2^20 values, 128 MB of
+bases as f64), linear morph, l2. The target: a mix of the bases plus
+noise. Measured in one run:
+
+- the job's own processing time, `finished_at - started_at` (claim to
+  commit), the median over --repeat jobs;
+- the client's wall time from submission to seeing the job succeed;
+- numpy: normal equations with the Gram matrix cached, one pass D^T r over
+  the same data in f64 (what a careful numpy user does per target).
+
+The job's coordinates are checked against numpy's to 1e-9.
+
+    python3 bench/image_lstsq.py --url http://127.0.0.1:8080
+"""
+
+import argparse
+import base64
+import datetime
+import http.client
+import io
+import json
+import statistics
+import time
+import urllib.parse
+import zlib
+import struct
+
+import numpy as np
+
+
+def png_grey16(img):
+    """A 16-bit grey PNG of `img` in [0, 1] (stdlib only)."""
+    h, w = img.shape
+    raw = (np.clip(img, 0, 1) * 65535).round().astype(">u2")
+    rows = b"".join(b"\x00" + raw[r].tobytes() for r in range(h))
+    def chunk(kind, data):
+        c = struct.pack(">I", len(data)) + kind + data
+        return c + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    ihdr = struct.pack(">IIBBBBB", w, h, 16, 0, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(rows, 1)) + chunk(b"IEND", b"")
+
+
+def iso(s):
+    return datetime.datetime.fromisoformat(s.replace("Z", "+00:00")).timestamp()
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--url", required=True)
+    ap.add_argument("--n", type=int, default=16)
+    ap.add_argument("--side", type=int, default=1024)
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    u = urllib.parse.urlparse(args.url)
+    conn = http.client.HTTPConnection(u.hostname, u.port, timeout=600)
+
+    def call(method, path, body=None):
+        data = None if body is None else json.dumps(body)
+        conn.request(method, path, body=data, headers={"content-type": "application/json"} if data else {})
+        r = conn.getresponse()
+        return r.status, json.loads(r.read() or b"null")
+
+    rng = np.random.default_rng(7)
+    side = args.side
+    yy, xx = np.mgrid[0:side, 0:side] / side
+    bases = []
+    for k in range(args.n):
+        fx, fy = 1 + k % 4, 1 + k // 4
+        bases.append(0.5 + 0.4 * np.sin(2 * np.pi * (fx * xx + 0.3 * k)) * np.cos(2 * np.pi * fy * yy))
+    # What the service holds: the PNG's 16-bit levels as f64.
+    q = lambda img: (np.clip(img, 0, 1) * 65535).round() / 65535
+    bases = [q(b) for b in bases]
+    w = rng.dirichlet(np.ones(args.n))
+    target = q(sum(wi * b for wi, b in zip(w, bases)) + 0.01 * rng.standard_normal((side, side)))
+    png = lambda img: {"png": base64.b64encode(png_grey16(img)).decode()}
+    t = time.perf_counter()
+    s, space = call("POST", "/v1/spaces", {"kind": "image", "morph": "linear", "distance": "l2",
+                                           "bases": [png(b) for b in bases]})
+    assert s == 201, space
+    print(f"registered {args.n} x {side}x{side} in {time.perf_counter() - t:.1f} s")
+    sid = space["id"]
+
+    d = np.stack([b.ravel() for b in bases])  # n x d
+    a = (d[1:] - d[0]).T  # d x (n-1)
+    g_inv = np.linalg.inv(a.T @ a)  # cached, as the service caches its factor
+    c = target.ravel()
+
+    def numpy_gram():
+        return g_inv @ (a.T @ (c - d[0]))
+
+    def numpy_pass():
+        return d @ c  # the bare pass over the bases, D^T c
+
+    times = {}
+    for name, f in [("numpy cached Gram (D^T r, solve)", numpy_gram), ("numpy bare pass D c", numpy_pass)]:
+        ts = []
+        for _ in range(args.repeat):
+            t = time.perf_counter()
+            out = f()
+            ts.append((time.perf_counter() - t) * 1e3)
+        times[name] = statistics.median(ts)
+        if name.startswith("numpy cached"):
+            want = out
+    body = {"object": png(target), "method": "least_squares"}
+    processing, wall = [], []
+    for _ in range(args.repeat):
+        t = time.perf_counter()
+        s, job = call("POST", f"/v1/spaces/{sid}/analyses", body)
+        assert s == 202, job
+        while job["status"] in ("enqueued", "processing"):
+            time.sleep(0.002)
+            s, job = call("GET", f"/v1/jobs/{job['id']}")
+        wall.append((time.perf_counter() - t) * 1e3)
+        assert job["status"] == "succeeded", job
+        err = float(np.abs(np.array(job["result"]["coordinates"]) - want).max())
+        assert err < 1e-9, err
+        processing.append((iso(job["finished_at"]) - iso(job["started_at"])) * 1e3)
+    times["job processing (finished_at - started_at)"] = statistics.median(processing)
+    times["job, client wall (submit to succeeded)"] = statistics.median(wall)
+    base = times["numpy cached Gram (D^T r, solve)"]
+    print(f"n = {args.n}, d = {side * side}; medians of {args.repeat}")
+    for name, ms in times.items():
+        print(f"{name:45} {ms:9.1f} ms {ms / base:7.2f}x numpy's cached Gram")
+
+
+if __name__ == "__main__":
+    main()
