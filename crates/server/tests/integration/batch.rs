@@ -324,3 +324,64 @@ async fn a_killed_batch_job_resumes_after_its_last_written_chunk() {
     );
     assert!(morphs(&results[..written]) > 0);
 }
+
+/// Canceling a batch job stops it within its chunk and keeps the entries
+/// written before, with the progress that counts them.
+#[tokio::test]
+async fn a_canceled_batch_keeps_the_entries_it_wrote() {
+    let app = spawn_app(1).await;
+    let space = app.create_space(crate::reliability::mesh_space()).await;
+    let sid = space["id"].as_str().unwrap().to_string();
+    let (_, target) = app
+        .post(
+            "/v1/spaces/{id}/synthesize",
+            &format!("/v1/spaces/{sid}/synthesize"),
+            &json!({"weights": [0.2, 0.5, 0.3]}),
+        )
+        .await;
+    let objects = vec![target["object"].clone(); 40];
+    let job = app
+        .submit(
+            &sid,
+            json!({"objects": objects, "method": "annealing",
+                "options": {"max_seconds": 0.1, "refine": false}}),
+        )
+        .await;
+    let id = job["id"].as_str().unwrap().to_string();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    loop {
+        let (_, j) = app.get("/v1/jobs/{id}", &format!("/v1/jobs/{id}")).await;
+        if j["progress"]["done"].as_u64().unwrap_or(0) >= 8 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "no chunk written: {j}");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let (s, canceled) = app
+        .post(
+            "/v1/jobs/{id}/cancel",
+            &format!("/v1/jobs/{id}/cancel"),
+            &json!({}),
+        )
+        .await;
+    assert_eq!((s.as_u16(), &canceled["status"]), (202, &json!("canceled")));
+    // The worker stops within the entry it computes (a tenth of a second).
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let (_, j) = app.get("/v1/jobs/{id}", &format!("/v1/jobs/{id}")).await;
+    let results = j["results"].as_array().unwrap();
+    assert_eq!(j["status"], "canceled");
+    assert!((8..40).contains(&results.len()), "{}", results.len());
+    assert_eq!(
+        j["progress"]["done"],
+        json!(results.len()),
+        "{}",
+        j["progress"]
+    );
+    for r in results {
+        assert_eq!(r["weights"].as_array().map(Vec::len), Some(3), "{r}");
+    }
+    // And nothing is written after the cancel.
+    tokio::time::sleep(Duration::from_millis(1200)).await;
+    let (_, later) = app.get("/v1/jobs/{id}", &format!("/v1/jobs/{id}")).await;
+    assert_eq!(later["results"], j["results"]);
+}
