@@ -341,3 +341,76 @@ async fn analyze_answers_at_once_for_bounded_methods_and_sends_the_rest_to_jobs(
     .await;
     assert_eq!((s.as_u16(), &p["code"]), (422, &json!("use_jobs")), "{p}");
 }
+
+/// A big target lives apart from its job row (every update of a row
+/// rewrites it whole on SQLite), survives a restart there, is read back
+/// bit for bit by the claim, and goes when its job ends.
+#[tokio::test]
+async fn a_big_target_is_kept_apart_from_its_job_row_and_dropped_at_its_end() {
+    let (dir, db) = crate::common::temp_database();
+    let app = crate::common::spawn_with(dir, db, |c| c.workers = Some(0)).await;
+    let d = 5000;
+    let bases = crate::common::random_bases(21, 3, d);
+    let space = app.create_space(crate::common::vector_space(&bases)).await;
+    let sid = space["id"].as_str().unwrap().to_string();
+    let target = crate::common::random_bases(22, 1, d).remove(0);
+    let small = crate::common::random_bases(23, 1, 3).remove(0);
+    let body = json!({"object": {"values": target}, "method": "least_squares"});
+    let job = app.submit(&sid, body.clone()).await;
+    let id = job["id"].as_str().unwrap().to_string();
+    let count = |sql: &'static str| {
+        let app = &app;
+        async move { app.sql(sql, &[]).await.remove(0) }
+    };
+    assert_eq!(
+        count("SELECT CAST(COUNT(*) AS TEXT) FROM job_targets").await,
+        "1"
+    );
+    assert_eq!(
+        app.sql(
+            "SELECT CAST(length(target) AS TEXT) FROM jobs WHERE id = $1",
+            &[&id]
+        )
+        .await,
+        vec!["0".to_string()],
+        "the job row holds no copy"
+    );
+    let (_, now) = app
+        .post(
+            "/v1/spaces/{id}/analyze",
+            &format!("/v1/spaces/{sid}/analyze"),
+            &body,
+        )
+        .await;
+    let (dir, db) = app.stop().await;
+    let app = crate::common::spawn_on(dir, db, 1, None).await;
+    let done = app.wait_job(&id).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    assert_eq!(
+        done["result"], now,
+        "the claim read the target back bit for bit"
+    );
+    assert_eq!(
+        app.sql("SELECT CAST(COUNT(*) AS TEXT) FROM job_targets", &[])
+            .await,
+        vec!["0".to_string()],
+        "dropped with the job's end"
+    );
+    // Small targets stay in the row, as before.
+    let small_space = app
+        .create_space(crate::common::vector_space(&crate::common::random_bases(
+            24, 2, 3,
+        )))
+        .await;
+    let ssid = small_space["id"].as_str().unwrap();
+    let job = app.submit(ssid, json!({"object": {"values": small}})).await;
+    assert_eq!(
+        app.wait_job(job["id"].as_str().unwrap()).await["status"],
+        "succeeded"
+    );
+    assert_eq!(
+        app.sql("SELECT CAST(COUNT(*) AS TEXT) FROM job_targets", &[])
+            .await,
+        vec!["0".to_string()]
+    );
+}

@@ -148,6 +148,12 @@ fn insert_below() -> &'static str {
 /// bindings, so every pooled connection would keep its last large target.
 const CACHED_TARGET: usize = 4096;
 
+/// Whether `target` is kept in `job_targets`, apart from its job row
+/// (see migrations/sqlite/0011): above `CACHED_TARGET` values.
+fn apart(target: &[f64]) -> bool {
+    target.len() > CACHED_TARGET
+}
+
 /// Enqueues `job` if its tenant has fewer than `limit` jobs unfinished,
 /// exactly, across replicas.
 ///
@@ -165,7 +171,11 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                 .bind(job.space_id.clone())
                 .bind(job.spec.method.as_str())
                 .bind(options_to_doc(&job.spec.options))
-                .bind(to_blob(&job.target))
+                .bind(if apart(&job.target) {
+                    vec![]
+                } else {
+                    to_blob(&job.target)
+                })
                 .bind(now())
                 .bind(job.tenant.clone())
                 .bind(below)
@@ -179,7 +189,8 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                 .persistent(job.target.len() <= CACHED_TARGET)
         };
     let sql = insert_below();
-    if limit > super::transaction::RACING {
+    // A big target goes in its own table, in the job's transaction.
+    if limit > super::transaction::RACING && !apart(&job.target) {
         if let Some(row) = bind(
             sqlx::query_as(sql),
             &job,
@@ -199,9 +210,18 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                     .execute(&mut *tx)
                     .await?;
             }
-            bind(sqlx::query_as(sql), &job, limit)
+            let row = bind(sqlx::query_as(sql), &job, limit)
                 .fetch_optional(&mut *tx)
-                .await
+                .await?;
+            if row.is_some() && apart(&job.target) {
+                sqlx::query("INSERT INTO job_targets (job_id, data) VALUES ($1, $2)")
+                    .bind(&job.id)
+                    .bind(to_blob(&job.target))
+                    .persistent(false)
+                    .execute(&mut *tx)
+                    .await?;
+            }
+            Ok(row)
         })
     })
     .await?;
@@ -328,7 +348,18 @@ pub(super) async fn claim(
                     }),
                 (None, _) => Ok(None),
             };
-            match spec.and_then(|spec| Ok((spec, from_blob(&c.target)?, batch?))) {
+            // An empty target is one kept apart: no object has no values.
+            let target = if c.target.is_empty() {
+                sqlx::query_scalar::<_, Vec<u8>>("SELECT data FROM job_targets WHERE job_id = $1")
+                    .bind(&c.id)
+                    .fetch_optional(pool)
+                    .await?
+                    .ok_or_else(|| corrupt(&c.id, "target"))
+                    .and_then(|b| from_blob(&b))
+            } else {
+                from_blob(&c.target)
+            };
+            match spec.and_then(|spec| Ok((spec, target?, batch?))) {
                 Ok((spec, target, batch)) => claimed.push(ClaimedJob {
                     id: c.id,
                     space_id: c.space_id,
