@@ -8,7 +8,12 @@ noise. Measured in one run:
   commit), the median over --repeat jobs;
 - the client's wall time from submission to seeing the job succeed;
 - numpy: normal equations with the Gram matrix cached, one pass D^T r over
-  the same data in f64 (what a careful numpy user does per target).
+  the same data in f64 (what a careful numpy user does per target);
+- the core's own least-squares call on the same data, in a process of its
+  own (`crates/core/examples/lstsq_pass.rs`, built by this script), fed
+  one round at a time.
+
+Rounds alternate the four, so that all see the same machine.
 
 The job's coordinates are checked against numpy's to 1e-9.
 
@@ -17,6 +22,9 @@ The job's coordinates are checked against numpy's to 1e-9.
 
 import argparse
 import base64
+import os
+import subprocess
+import tempfile
 import datetime
 import http.client
 import io
@@ -93,19 +101,35 @@ def main():
     def numpy_pass():
         return d @ c  # the bare pass over the bases, D^T c
 
-    times = {}
-    for name, f in [("numpy cached Gram (D^T r, solve)", numpy_gram), ("numpy bare pass D c", numpy_pass)]:
-        ts = []
-        for _ in range(args.repeat):
-            t = time.perf_counter()
-            out = f()
-            ts.append((time.perf_counter() - t) * 1e3)
-        times[name] = statistics.median(ts)
-        if name.startswith("numpy cached"):
-            want = out
+    want = numpy_gram()
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "morphspace-core", "--example", "lstsq_pass"],
+                   cwd=root, check=True)
+    scratch = tempfile.mkdtemp()
+    d.astype("<f8").tofile(os.path.join(scratch, "bases"))
+    c.astype("<f8").tofile(os.path.join(scratch, "target"))
+    core_proc = subprocess.Popen([os.path.join(root, "target", "release", "examples", "lstsq_pass"),
+                                  os.path.join(scratch, "bases"), os.path.join(scratch, "target"), str(args.n)],
+                                 stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+
+    def core_pass():
+        core_proc.stdin.write("go\n")
+        core_proc.stdin.flush()
+        ms, x0 = core_proc.stdout.readline().split()
+        assert abs(float(x0) - want[0]) < 1e-9, (x0, want[0])
+        return float(ms)
+
     body = {"object": png(target), "method": "least_squares"}
-    processing, wall = [], []
+    # Rounds alternate numpy and the service, so that both see the same
+    # machine: on a shared host the memory bandwidth drifts between runs
+    # (numpy's pass took 4 to 23 ms here on different runs).
+    gram, bare, core, processing, wall = [], [], [], [], []
     for _ in range(args.repeat):
+        for ts, f in [(gram, numpy_gram), (bare, numpy_pass)]:
+            t = time.perf_counter()
+            f()
+            ts.append((time.perf_counter() - t) * 1e3)
+        core.append(core_pass())
         t = time.perf_counter()
         s, job = call("POST", f"/v1/spaces/{sid}/analyses", body)
         assert s == 202, job
@@ -117,12 +141,24 @@ def main():
         err = float(np.abs(np.array(job["result"]["coordinates"]) - want).max())
         assert err < 1e-9, err
         processing.append((iso(job["finished_at"]) - iso(job["started_at"])) * 1e3)
-    times["job processing (finished_at - started_at)"] = statistics.median(processing)
-    times["job, client wall (submit to succeeded)"] = statistics.median(wall)
-    base = times["numpy cached Gram (D^T r, solve)"]
-    print(f"n = {args.n}, d = {side * side}; medians of {args.repeat}")
-    for name, ms in times.items():
-        print(f"{name:45} {ms:9.1f} ms {ms / base:7.2f}x numpy's cached Gram")
+    core_proc.stdin.close()
+    core_proc.wait()
+    for f in ("bases", "target"):
+        os.remove(os.path.join(scratch, f))
+    os.rmdir(scratch)
+    times = {
+        "numpy cached Gram (D^T r, solve)": gram,
+        "numpy bare pass D c": bare,
+        "core least squares (its own process)": core,
+        "job processing (finished_at - started_at)": processing,
+        "job, client wall (submit to succeeded)": wall,
+    }
+    print(f"n = {args.n}, d = {side * side}; medians of {args.repeat} alternating rounds")
+    for name, ts in times.items():
+        ratio = statistics.median(t / g for t, g in zip(ts, gram))
+        vs_core = statistics.median(t / k for t, k in zip(ts, core))
+        print(f"{name:45} {statistics.median(ts):7.1f} ms {ratio:6.2f}x numpy's cached Gram {vs_core:6.2f}x the core")
+    print("(ratios: medians over rounds of each round's ratio)")
 
 
 if __name__ == "__main__":

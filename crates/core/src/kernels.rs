@@ -7,6 +7,71 @@
 /// bandwidth.
 pub(crate) const BLOCK: usize = 8192;
 
+/// Values per segment: passes over objects larger than this are cut into
+/// segments at fixed offsets, each summed on its own and the segments' sums
+/// added in order. The offsets depend on the length alone, so a result is
+/// the same bit for bit whether its segments ran on one thread or several.
+pub(crate) const SEGMENT: usize = 16 * BLOCK;
+
+/// Values read by a pass (every stream counted) from which it is spread
+/// over threads: 32 MB, at least 2 ms of memory traffic, against tens of
+/// microseconds to start a thread. One core cannot draw a machine's memory
+/// bandwidth on its own (numpy's BLAS uses every core for the same pass).
+const PARALLEL_MIN: usize = 1 << 22;
+
+/// Most threads one pass uses.
+const THREADS_MAX: usize = 8;
+
+/// Threads for a pass reading `work` values over `segments` segments.
+fn threads_for(work: usize, segments: usize) -> usize {
+    static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    if work < PARALLEL_MIN || segments < 2 {
+        return 1;
+    }
+    let cores = *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    cores.min(segments).min(THREADS_MAX)
+}
+
+/// `f` over each segment of `0..len`, in segment order, spread over threads
+/// when the pass reads at least `PARALLEL_MIN` values (`work`).
+pub(crate) fn map_segments<T: Send>(
+    len: usize,
+    work: usize,
+    f: impl Fn(std::ops::Range<usize>) -> T + Sync,
+) -> Vec<T> {
+    let segments: Vec<_> = (0..len)
+        .step_by(SEGMENT)
+        .map(|s| s..(s + SEGMENT).min(len))
+        .collect();
+    let threads = threads_for(work, segments.len());
+    if threads == 1 {
+        return segments.into_iter().map(f).collect();
+    }
+    let per = segments.len().div_ceil(threads);
+    let mut out: Vec<Option<T>> = std::iter::repeat_with(|| None)
+        .take(segments.len())
+        .collect();
+    let run = |ranges: &[std::ops::Range<usize>], outs: &mut [Option<T>]| {
+        for (r, o) in ranges.iter().zip(outs) {
+            *o = Some(f(r.clone()));
+        }
+    };
+    std::thread::scope(|scope| {
+        let mut parts = segments.chunks(per).zip(out.chunks_mut(per));
+        // This thread takes the first share rather than waiting idle.
+        let mine = parts.next();
+        for (ranges, outs) in parts {
+            scope.spawn(|| run(ranges, outs));
+        }
+        if let Some((ranges, outs)) = mine {
+            run(ranges, outs);
+        }
+    });
+    out.into_iter()
+        .map(|o| o.expect("every segment ran"))
+        .collect()
+}
+
 /// Independent accumulators: enough that the loop vectorises and is bound
 /// by memory, not by the latency of one chain of adds.
 const LANES: usize = 8;
@@ -58,9 +123,30 @@ pub(crate) fn dot_difference(c: &[f64], x: &[f64], y: &[f64]) -> f64 {
     sum_lanes([c, x, y], |[c, x, y]| c * (x - y))
 }
 
-/// out = sum_i w[i] * bases[i], blocked so that `out` is written once.
+/// out = sum_i w[i] * bases[i], blocked so that `out` is written once, and
+/// spread over threads by segment like [`map_segments`] (each output value
+/// is formed by one thread in the same order, so threads change nothing).
 pub(crate) fn weighted_sum_into(bases: &[Vec<f64>], w: &[f64], out: &mut [f64]) {
-    for (start, block) in (0..).step_by(BLOCK).zip(out.chunks_mut(BLOCK)) {
+    let threads = threads_for(bases.len() * out.len(), out.len().div_ceil(SEGMENT));
+    if threads == 1 {
+        return weighted_sum_segment(bases, w, out, 0);
+    }
+    let per = out.len().div_ceil(SEGMENT).div_ceil(threads) * SEGMENT;
+    std::thread::scope(|scope| {
+        let mut parts = (0..).step_by(per).zip(out.chunks_mut(per));
+        let mine = parts.next();
+        for (start, part) in parts {
+            scope.spawn(move || weighted_sum_segment(bases, w, part, start));
+        }
+        if let Some((start, part)) = mine {
+            weighted_sum_segment(bases, w, part, start);
+        }
+    });
+}
+
+/// `weighted_sum_into` over the output values from `offset`.
+fn weighted_sum_segment(bases: &[Vec<f64>], w: &[f64], out: &mut [f64], offset: usize) {
+    for (start, block) in (offset..).step_by(BLOCK).zip(out.chunks_mut(BLOCK)) {
         let end = start + block.len();
         let b0 = &bases[0][start..end];
         for (o, &x) in block.iter_mut().zip(b0) {
@@ -94,6 +180,49 @@ mod tests {
             let dd: f64 = (0..n).map(|i| c[i] * (a[i] - b[i])).sum();
             assert!(close(dot_difference(&c, &a, &b), dd));
         }
+    }
+
+    #[test]
+    fn segments_cover_the_range_in_order_on_any_number_of_threads() {
+        for len in [0, 1, SEGMENT - 1, SEGMENT, 3 * SEGMENT + 17] {
+            let one = map_segments(len, 0, |r| r);
+            let many = map_segments(len, PARALLEL_MIN, |r| r);
+            assert_eq!(one, many);
+            let mut next = 0;
+            for r in &one {
+                assert_eq!(r.start, next);
+                assert!(r.len() <= SEGMENT && !r.is_empty());
+                next = r.end;
+            }
+            assert_eq!(next, len);
+        }
+    }
+
+    #[test]
+    fn the_threaded_weighted_sum_equals_the_plain_one_bit_for_bit() {
+        // Long enough for several threads: 3 bases of 2^21 values.
+        let n = PARALLEL_MIN / 2 + 3;
+        let bases: Vec<Vec<f64>> = (0..3)
+            .map(|k| {
+                (0..n)
+                    .map(|i| ((i * (k + 3)) as f64 * 1e-3).sin())
+                    .collect()
+            })
+            .collect();
+        let w = [0.25, -0.75, 1.5];
+        let mut threaded = vec![0.0; n];
+        weighted_sum_into(&bases, &w, &mut threaded);
+        let mut plain = vec![0.0; n];
+        weighted_sum_segment(&bases, &w, &mut plain, 0);
+        assert!(threaded
+            .iter()
+            .zip(&plain)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+        let i = n - 1;
+        assert_eq!(
+            plain[i],
+            0.25 * bases[0][i] - 0.75 * bases[1][i] + 1.5 * bases[2][i]
+        );
     }
 
     #[test]

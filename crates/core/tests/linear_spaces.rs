@@ -217,6 +217,44 @@ fn vector_space_axioms_through_the_morph() {
     assert!(close(&s.add(&a, &b).unwrap(), &want));
 }
 
+/// Big enough that the passes are cut into segments and spread over
+/// threads (more than 2^22 values read): the result still matches an
+/// independent SVD, in the space (the residual by a second pass) and off
+/// it (in closed form), and synthesis by threads matches a plain sum.
+#[test]
+fn least_squares_on_a_space_passed_by_threads_matches_an_independent_solve() {
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let (n, d) = (4, (1 << 20) + 4099);
+    let s = space(random_vectors(&mut rng, n, d));
+    let w = random_weights(&mut rng, n, -0.5, 1.5);
+    let exact = s.synthesize(&w).unwrap().values;
+    let plain: Vec<f64> = (0..d)
+        .map(|r| (0..n).map(|i| w[i] * s.base(i)[r]).sum())
+        .collect();
+    assert!(max_abs_diff(&exact, &plain) < 1e-12);
+    for noise in [0.0, 0.2] {
+        let c: Vec<f64> = exact
+            .iter()
+            .map(|x| x + noise * rng.gen_range(-1.0..1.0))
+            .collect();
+        let (x_ref, r_ref) = independent_lstsq(&s, &c);
+        let ls = analyze(&s, &c, Method::LeastSquares);
+        assert!(
+            max_abs_diff(&ls.coordinates, &x_ref) < 1e-9,
+            "{:?} vs {x_ref:?}",
+            ls.coordinates
+        );
+        assert!(
+            (ls.distance - r_ref).abs() <= 1e-9 * (1.0 + r_ref),
+            "{} vs {r_ref}",
+            ls.distance
+        );
+        if noise == 0.0 {
+            assert!(max_abs_diff(&ls.weights, &w) < 1e-9);
+        }
+    }
+}
+
 #[test]
 fn least_squares_and_projection_match_an_independent_solve() {
     let mut rng = ChaCha8Rng::seed_from_u64(4);

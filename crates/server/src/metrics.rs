@@ -65,6 +65,7 @@ struct Inner {
     requests: BTreeMap<String, HashMap<(Method, u16), Histogram>>,
     jobs: BTreeMap<(String, String), Histogram>,
     morphs: BTreeMap<&'static str, u64>,
+    targets: BTreeMap<&'static str, u64>,
 }
 
 impl Metrics {
@@ -86,6 +87,21 @@ impl Metrics {
             .morphs
             .entry(source)
             .or_default() += n;
+    }
+}
+
+impl Metrics {
+    /// Counts a job attempt's target by where it came from: `claim` (in the
+    /// job's row), `handoff` (in memory from its submitter) or `database`
+    /// (kept apart and read back).
+    pub fn target(&self, source: &'static str) {
+        *self
+            .inner
+            .lock()
+            .expect("metrics lock")
+            .targets
+            .entry(source)
+            .or_default() += 1;
     }
 }
 
@@ -149,6 +165,16 @@ impl Metrics {
                 let _ = writeln!(
                     out,
                     "morphspace_morph_evaluations_total{{source=\"{source}\"}} {n}"
+                );
+            }
+            out.push_str(
+                "# HELP morphspace_job_targets_total Job attempts by where their target came from.\n",
+            );
+            out.push_str("# TYPE morphspace_job_targets_total counter\n");
+            for (source, n) in &m.targets {
+                let _ = writeln!(
+                    out,
+                    "morphspace_job_targets_total{{source=\"{source}\"}} {n}"
                 );
             }
         }

@@ -5,7 +5,7 @@
 use super::{Analysis, Method, PhaseReport, Solver, Stop};
 use crate::control::Control;
 use crate::error::Result;
-use crate::kernels::{dot_difference, square_norm, BLOCK};
+use crate::kernels::{dot_difference, map_segments, square_norm, BLOCK};
 use crate::space::{weights_from_coordinates, Space};
 
 /// Below this ratio of residual^2 to |C - B0|^2 the closed-form residual
@@ -59,41 +59,57 @@ impl Solver for LeastSquares {
     }
 }
 
-/// b[i] = <C - B0, B(i+1) - B0> and |C - B0|^2, in one blocked pass.
+/// b[i] = <C - B0, B(i+1) - B0> and |C - B0|^2, in one blocked pass, by
+/// segments (threaded for big spaces) whose sums are added in order.
 fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
     let d = bases.len() - 1;
+    let parts = map_segments(c.len(), (d + 2) * c.len(), |range| {
+        let mut b = vec![0.0; d];
+        let mut c2 = 0.0;
+        let mut cd = [0.0f64; BLOCK];
+        for start in range.clone().step_by(BLOCK) {
+            let end = (start + BLOCK).min(range.end);
+            let w = end - start;
+            let b0 = &bases[0][start..end];
+            for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(b0) {
+                *x = y - z;
+            }
+            c2 += square_norm(&cd[..w]);
+            for (bi, base) in b.iter_mut().zip(&bases[1..]) {
+                *bi += dot_difference(&cd[..w], &base[start..end], b0);
+            }
+        }
+        (b, c2)
+    });
     let mut b = vec![0.0; d];
     let mut c2 = 0.0;
-    let mut cd = [0.0f64; BLOCK];
-    for start in (0..c.len()).step_by(BLOCK) {
-        let end = (start + BLOCK).min(c.len());
-        let w = end - start;
-        let b0 = &bases[0][start..end];
-        for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(b0) {
-            *x = y - z;
+    for (pb, pc) in parts {
+        for (x, y) in b.iter_mut().zip(pb) {
+            *x += y;
         }
-        c2 += square_norm(&cd[..w]);
-        for (bi, base) in b.iter_mut().zip(&bases[1..]) {
-            *bi += dot_difference(&cd[..w], &base[start..end], b0);
-        }
+        c2 += pc;
     }
     (b, c2)
 }
 
-/// |C - sum_i w_i B_i|, blocked so that nothing of object size is allocated.
+/// |C - sum_i w_i B_i|, blocked so that nothing of object size is
+/// allocated, by segments like `project_differences`.
 fn residual_norm(bases: &[Vec<f64>], weights: &[f64], c: &[f64]) -> f64 {
-    let mut block = [0.0f64; BLOCK];
-    let mut sum = 0.0;
-    for start in (0..c.len()).step_by(BLOCK) {
-        let end = (start + BLOCK).min(c.len());
-        let w = end - start;
-        block[..w].copy_from_slice(&c[start..end]);
-        for (base, &wi) in bases.iter().zip(weights) {
-            for (x, &y) in block[..w].iter_mut().zip(&base[start..end]) {
-                *x -= wi * y;
+    let parts = map_segments(c.len(), (bases.len() + 1) * c.len(), |range| {
+        let mut block = [0.0f64; BLOCK];
+        let mut sum = 0.0;
+        for start in range.clone().step_by(BLOCK) {
+            let end = (start + BLOCK).min(range.end);
+            let w = end - start;
+            block[..w].copy_from_slice(&c[start..end]);
+            for (base, &wi) in bases.iter().zip(weights) {
+                for (x, &y) in block[..w].iter_mut().zip(&base[start..end]) {
+                    *x -= wi * y;
+                }
             }
+            sum += square_norm(&block[..w]);
         }
-        sum += square_norm(&block[..w]);
-    }
-    sum.sqrt()
+        sum
+    });
+    parts.iter().sum::<f64>().sqrt()
 }

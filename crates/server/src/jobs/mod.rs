@@ -2,6 +2,7 @@
 //! the job view. Nothing here speaks HTTP.
 
 pub mod batch;
+pub mod handoff;
 pub mod view;
 pub mod worker;
 
@@ -18,6 +19,8 @@ pub struct Running {
     pub wake: Notify,
     /// Cancel flags of running jobs, by job id.
     flags: Mutex<HashMap<String, Arc<AtomicBool>>>,
+    /// Big targets of jobs submitted here, for the worker that runs them.
+    pub handoff: handoff::Handoff,
 }
 
 impl Running {

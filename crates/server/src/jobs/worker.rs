@@ -79,6 +79,11 @@ impl Pace {
 /// runs, and dropped if another replica took it over meanwhile; jobs taken
 /// ahead at shutdown go back to the queue with the rest (`release`).
 pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
+    // Targets of jobs that ended while a process died before it dropped
+    // them.
+    if let Err(e) = state.store.drop_targets(None).await {
+        tracing::warn!(error = %e, "could not sweep the targets of ended jobs");
+    }
     let me = owner(&state);
     let workers = state.config.worker_count();
     let lease = state.config.lease_seconds;
@@ -177,6 +182,9 @@ fn run_inline(
     if job.spec.method.is_iterative() || job.batch.is_some() || state.config.fault_panic_jobs {
         return Some(job);
     }
+    let Some(target) = job.target.as_deref() else {
+        return Some(job);
+    };
     let Some(loaded) = state.spaces.cached(&job.space_id, &job.tenant) else {
         return Some(job);
     };
@@ -184,10 +192,11 @@ fn run_inline(
     if n.saturating_mul(n).saturating_mul(d) > INLINE_MAX {
         return Some(job);
     }
+    state.metrics.target("claim");
     let started = Instant::now();
     let computed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         loaded.space.analyze(
-            &job.target,
+            target,
             job.spec.method,
             &job.spec.options,
             &Control::default(),
@@ -235,8 +244,46 @@ async fn run_and_log(
     pace: Arc<Pace>,
 ) {
     let id = job.id.clone();
+    let apart = job.target.is_none();
     let written = run_job(&state, job, slot, &pace).await;
-    recorded(&state, id, written);
+    recorded(&state, id.clone(), written);
+    // After the end is committed and told, off the job's path (see
+    // `Store::drop_targets`).
+    if apart {
+        if let Err(e) = state.store.drop_targets(Some(&id)).await {
+            tracing::warn!(job = %id, error = %e, "could not drop an ended job's target; the next start sweeps it");
+        }
+    }
+}
+
+/// The job's target: the one its claim read, the one handed over by the
+/// request that submitted it here, or the one kept in the database.
+/// `None` when it is lost (the job is failed then).
+async fn target_of(state: &AppState, job: &mut ClaimedJob) -> StoreResult<Option<Arc<Vec<f64>>>> {
+    if let Some(t) = job.target.take() {
+        state.metrics.target("claim");
+        return Ok(Some(Arc::new(t)));
+    }
+    if let Some(t) = state.running.handoff.take(&job.id) {
+        state.metrics.target("handoff");
+        return Ok(Some(t));
+    }
+    if let Some(t) = state.store.job_target(&job.id).await? {
+        state.metrics.target("database");
+        return Ok(Some(Arc::new(t)));
+    }
+    tracing::error!(job = %job.id, "a job's stored target is missing; failing it");
+    let error = Problem::new(
+        ErrorCode::Internal,
+        "the stored job does not read back; submit it again",
+        None,
+    );
+    let outcome = Outcome::Failed {
+        progress: None,
+        error,
+    };
+    state.store.finish(&job.id, job.attempt, outcome).await?;
+    Ok(None)
 }
 
 /// The job's space, or `None` when it is gone (the job is failed then).
@@ -318,8 +365,11 @@ async fn run_job(
     let Some(loaded) = space_of(state, &job).await? else {
         return Ok(());
     };
+    let Some(target) = target_of(state, &mut job).await? else {
+        return Ok(());
+    };
     if job.batch.is_some() {
-        return run_batch(state, job, loaded, slot, pace).await;
+        return run_batch(state, job, target, loaded, slot, pace).await;
     }
     let cancel = Arc::new(AtomicBool::new(false));
     state.running.started(&job.id, cancel.clone());
@@ -329,7 +379,6 @@ async fn run_job(
         snap.lock().expect("progress lock").clone_from(p);
     });
     let space = loaded.space.clone();
-    let target = std::mem::take(&mut job.target);
     let (method, options) = (job.spec.method, job.spec.options.clone());
     let panic = state.config.fault_panic_jobs;
     let started = Instant::now();
@@ -392,6 +441,7 @@ enum BatchEnd {
 async fn run_batch(
     state: &Arc<AppState>,
     mut job: ClaimedJob,
+    values: Arc<Vec<f64>>,
     loaded: Arc<LoadedSpace>,
     slot: OwnedSemaphorePermit,
     pace: &Pace,
@@ -405,7 +455,6 @@ async fn run_batch(
         }
     }
     let mut done = written.iter().filter(|w| **w).count();
-    let values = Arc::new(std::mem::take(&mut job.target));
     let invalid = Arc::new(batch.invalid);
     let cancel = Arc::new(AtomicBool::new(false));
     state.running.started(&job.id, cancel.clone());

@@ -25,7 +25,7 @@ use crate::jobs::batch;
 use crate::jobs::view::{job_json, result_json};
 use crate::router::AppS;
 use crate::state::AppState;
-use crate::store::{Batch, JobSpec, NewJob, Signal};
+use crate::store::{Batch, JobSpec, NewJob, Signal, INLINE_TARGET_MAX};
 
 /// Working memory of one entry of a batch's answer (its JSON value), an
 /// estimate for the compute pool's memory bound.
@@ -304,6 +304,14 @@ pub async fn submit(
         Targets::One(object) => (object.into_values(), None),
         Targets::Many { values, batch } => (values, Some(batch)),
     };
+    let target = Arc::new(target);
+    // A big target also waits in memory for this process's worker, which
+    // then reads nothing back (`jobs::handoff`); put before the insert, so
+    // that a worker claiming the job at once finds it.
+    let handed = target.len() > INLINE_TARGET_MAX;
+    if handed {
+        state.running.handoff.put(&job_id, target.clone());
+    }
     let job = NewJob {
         id: job_id.clone(),
         space_id: id,
@@ -325,11 +333,11 @@ pub async fn submit(
         )
         .retry_after(5)
     };
-    let row = state
-        .store
-        .insert_job(job, state.config.max_queue)
-        .await?
-        .ok_or_else(full)?;
+    let inserted = state.store.insert_job(job, state.config.max_queue).await;
+    if handed && !matches!(inserted, Ok(Some(_))) {
+        state.running.handoff.take(&job_id);
+    }
+    let row = inserted?.ok_or_else(full)?;
     state.store.publish(Signal::Enqueued);
     let mut view = job_json(&row);
     // The one-off endpoint's secret, shown here only.

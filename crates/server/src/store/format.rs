@@ -273,9 +273,86 @@ pub fn from_blob(bytes: &[u8]) -> Result<Vec<f64>, StoreError> {
         .collect())
 }
 
+/// `job_targets.encoding` of values stored as [`to_blob`] makes them.
+pub const F64: &str = "f64";
+/// `job_targets.encoding` of values k / 65535 stored as the 16-bit levels
+/// k, little-endian: what every PNG decodes to (`codec::png`).
+pub const LEVELS16: &str = "u16/65535";
+
+/// A big target as it is stored: as 16-bit levels when every value is
+/// exactly k / 65535 for an integer k in 0..=65535 (2 bytes a value, not 8:
+/// an image target's commit writes and flushes a quarter of the bytes),
+/// else as f64s. Exact either way: a value is stored as its level only if
+/// the level reads back to the same bits.
+pub fn target_blob(values: &[f64]) -> (Vec<u8>, &'static str) {
+    let mut levels = Vec::with_capacity(values.len() * 2);
+    for &v in values {
+        let k = (v * 65535.0).round();
+        // The check is on the level as it reads back, `k as u16` (so -0.0,
+        // whose level reads back as +0.0, stays f64).
+        let level = k as u16;
+        if !(0.0..=65535.0).contains(&k) || (level as f64 / 65535.0).to_bits() != v.to_bits() {
+            return (to_blob(values), F64);
+        }
+        levels.extend_from_slice(&level.to_le_bytes());
+    }
+    (levels, LEVELS16)
+}
+
+/// The inverse of [`target_blob`].
+pub fn target_from_blob(bytes: &[u8], encoding: &str) -> Result<Vec<f64>, StoreError> {
+    match encoding {
+        F64 => from_blob(bytes),
+        LEVELS16 if bytes.len() % 2 == 0 => Ok(bytes
+            .chunks_exact(2)
+            .map(|c| u16::from_le_bytes([c[0], c[1]]) as f64 / 65535.0)
+            .collect()),
+        _ => Err(corrupt(
+            "target",
+            format!("{} bytes as `{encoding}`", bytes.len()),
+        )),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn targets_of_png_levels_are_stored_in_two_bytes_a_value_and_read_back_exactly() {
+        // As `codec::png::decode` makes them.
+        let levels: Vec<f64> = [0u16, 1, 2, 32767, 65534, 65535]
+            .iter()
+            .map(|&x| x as f64 / 65535.0)
+            .collect();
+        let (blob, enc) = target_blob(&levels);
+        assert_eq!((blob.len(), enc), (12, LEVELS16));
+        let back = target_from_blob(&blob, enc).unwrap();
+        assert!(back
+            .iter()
+            .zip(&levels)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+        // Anything else, even one value off by an ulp, or -0.0, stays f64.
+        let mut off = levels.clone();
+        off[3] = f64::from_bits(off[3].to_bits() + 1);
+        for other in [
+            off,
+            vec![-0.0],
+            vec![1.5],
+            vec![-1.0 / 65535.0],
+            vec![f64::NAN],
+        ] {
+            let (blob, enc) = target_blob(&other);
+            assert_eq!(enc, F64);
+            let back = target_from_blob(&blob, enc).unwrap();
+            assert!(back
+                .iter()
+                .zip(&other)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+        assert!(target_from_blob(&[0; 3], LEVELS16).is_err());
+        assert!(target_from_blob(&[0; 8], "zstd").is_err());
+    }
 
     #[test]
     fn the_blob_view_is_the_blob() {

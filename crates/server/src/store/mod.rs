@@ -46,6 +46,11 @@ pub enum StoreError {
 /// The result of a store call.
 pub type StoreResult<T> = Result<T, StoreError>;
 
+/// Targets of up to this many values are kept in their job's row and come
+/// with its claim; larger ones are kept apart (migrations/sqlite/0011) and
+/// read by the worker, or handed over in memory (`jobs::handoff`).
+pub const INLINE_TARGET_MAX: usize = 4096;
+
 /// A store call's future.
 pub type Call<'a, T> = BoxFuture<'a, StoreResult<T>>;
 
@@ -120,6 +125,14 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     /// one with the fewest running first), first in, first out within a
     /// tenant; an expired lease is taken over. In queue order.
     fn claim<'a>(&'a self, owner: &'a str, lease: f64, max: usize) -> Call<'a, Vec<ClaimedJob>>;
+    /// A job's target kept apart from its row (`ClaimedJob::target` is
+    /// `None`), while the job has not ended.
+    fn job_target<'a>(&'a self, id: &'a str) -> Call<'a, Option<Vec<f64>>>;
+    /// Drops the targets kept apart of ended jobs: job `id`'s, or (`None`)
+    /// every ended job's. Not in the update that ends a job: freeing a big
+    /// value costs SQLite tens of milliseconds, which that commit, and so
+    /// the job's end, would wait for.
+    fn drop_targets<'a>(&'a self, id: Option<&'a str>) -> Call<'a, u64>;
     /// Extends an attempt's lease; false when the attempt no longer owns its
     /// job (canceled, or reclaimed after its lease expired).
     fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool>;

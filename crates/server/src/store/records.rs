@@ -94,8 +94,9 @@ pub struct NewJob {
     pub tenant: String,
     pub spec: JobSpec,
     /// The object to analyse, as the space's flat values; for a batch,
-    /// every object's values one after another.
-    pub target: Vec<f64>,
+    /// every object's values one after another. Shared with the hand-off
+    /// to this process's workers (`jobs::handoff`).
+    pub target: Arc<Vec<f64>>,
     /// `Some` for a batch over many objects.
     pub batch: Option<Batch>,
     /// A one-off endpoint told of the job's end, as the outbox trigger
@@ -153,7 +154,9 @@ pub struct ClaimedJob {
     pub space_id: String,
     pub tenant: String,
     pub spec: JobSpec,
-    pub target: Vec<f64>,
+    /// `None` for a target of more than `INLINE_TARGET_MAX` values, kept
+    /// apart from the job's row and not read by the claim.
+    pub target: Option<Vec<f64>>,
     /// `Some` for a batch job.
     pub batch: Option<Batch>,
     /// The attempt number, which fences this attempt's writes.

@@ -186,8 +186,17 @@ async fn job_events_arrive_signed_and_a_failed_attempt_is_retried_with_the_same_
     forged[10] ^= 1;
     assert!(Webhook::new(&secret).unwrap().verify(&forged, &h2).is_err());
 
-    let (s, log) = deliveries(&app, hid).await;
-    assert_eq!(s, StatusCode::OK);
+    // The attempt is settled after the endpoint answered, so the log may
+    // lag the inbox by a moment.
+    let deadline = std::time::Instant::now() + Duration::from_secs(10);
+    let log = loop {
+        let (s, log) = deliveries(&app, hid).await;
+        assert_eq!(s, StatusCode::OK);
+        if log["results"][0]["status"] != "pending" || std::time::Instant::now() > deadline {
+            break log;
+        }
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    };
     let d = &log["results"][0];
     assert_eq!(
         (

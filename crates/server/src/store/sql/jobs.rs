@@ -9,7 +9,9 @@ use super::{Db, CLAIM, EMPTY_BLOB, TENANT_LOCK};
 
 use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
-use crate::store::format::{from_blob, options_from_doc, options_to_doc, to_blob};
+use crate::store::format::{
+    from_blob, options_from_doc, options_to_doc, target_blob, target_from_blob, to_blob,
+};
 use crate::store::{
     Batch, Chunk, ClaimedJob, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome,
     StoreError, StoreResult,
@@ -141,15 +143,16 @@ fn insert_below() -> &'static str {
     })
 }
 
-/// Targets up to this many values are inserted by a statement kept in the
-/// connection's cache, parsed and planned once: planning every insert was
-/// the largest part of PostgreSQL's work per job in the queue benchmark.
-/// Larger ones are not, as for bases: a cached statement keeps its last
-/// bindings, so every pooled connection would keep its last large target.
-const CACHED_TARGET: usize = 4096;
+/// Targets up to `INLINE_TARGET_MAX` values are inserted by a statement
+/// kept in the connection's cache, parsed and planned once: planning every
+/// insert was the largest part of PostgreSQL's work per job in the queue
+/// benchmark. Larger ones are not, as for bases: a cached statement keeps
+/// its last bindings, so every pooled connection would keep its last large
+/// target.
+const CACHED_TARGET: usize = super::super::INLINE_TARGET_MAX;
 
 /// Whether `target` is kept in `job_targets`, apart from its job row
-/// (see migrations/sqlite/0011): above `CACHED_TARGET` values.
+/// (see migrations/sqlite/0011): above `INLINE_TARGET_MAX` values.
 fn apart(target: &[f64]) -> bool {
     target.len() > CACHED_TARGET
 }
@@ -189,7 +192,18 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                 .persistent(job.target.len() <= CACHED_TARGET)
         };
     let sql = insert_below();
-    // A big target goes in its own table, in the job's transaction.
+    // A big target goes in its own table, in the job's transaction, in the
+    // smallest exact form (encoded off the runtime: a pass over MBs).
+    let stored = if apart(&job.target) {
+        let target = job.target.clone();
+        Some(
+            tokio::task::spawn_blocking(move || target_blob(&target))
+                .await
+                .map_err(|e| StoreError::Internal(format!("encoding a target: {e}")))?,
+        )
+    } else {
+        None
+    };
     if limit > super::transaction::RACING && !apart(&job.target) {
         if let Some(row) = bind(
             sqlx::query_as(sql),
@@ -213,10 +227,11 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
             let row = bind(sqlx::query_as(sql), &job, limit)
                 .fetch_optional(&mut *tx)
                 .await?;
-            if row.is_some() && apart(&job.target) {
-                sqlx::query("INSERT INTO job_targets (job_id, data) VALUES ($1, $2)")
+            if let (Some(_), Some((data, encoding))) = (&row, stored) {
+                sqlx::query("INSERT INTO job_targets (job_id, data, encoding) VALUES ($1, $2, $3)")
                     .bind(&job.id)
-                    .bind(to_blob(&job.target))
+                    .bind(data)
+                    .bind(encoding)
                     .persistent(false)
                     .execute(&mut *tx)
                     .await?;
@@ -349,15 +364,12 @@ pub(super) async fn claim(
                 (None, _) => Ok(None),
             };
             // An empty target is one kept apart: no object has no values.
+            // It is not read here, on the claimer's path: the worker takes
+            // it from the submitter's hand-off or reads it (`target`).
             let target = if c.target.is_empty() {
-                sqlx::query_scalar::<_, Vec<u8>>("SELECT data FROM job_targets WHERE job_id = $1")
-                    .bind(&c.id)
-                    .fetch_optional(pool)
-                    .await?
-                    .ok_or_else(|| corrupt(&c.id, "target"))
-                    .and_then(|b| from_blob(&b))
+                Ok(None)
             } else {
-                from_blob(&c.target)
+                from_blob(&c.target).map(Some)
             };
             match spec.and_then(|spec| Ok((spec, target?, batch?))) {
                 Ok((spec, target, batch)) => claimed.push(ClaimedJob {
@@ -388,6 +400,36 @@ pub(super) async fn claim(
             return Ok(claimed);
         }
     }
+}
+
+/// A job's target kept apart from its row, if it still has one.
+pub(super) async fn target(pool: &Pool, id: &str) -> StoreResult<Option<Vec<f64>>> {
+    sqlx::query_as::<_, (Vec<u8>, String)>(
+        "SELECT data, encoding FROM job_targets WHERE job_id = $1",
+    )
+    .bind(id)
+    .fetch_optional(pool)
+    .await?
+    .map(|(data, encoding)| target_from_blob(&data, &encoding))
+    .transpose()
+}
+
+/// Drops the targets kept apart of ended jobs: of job `id`, or of every
+/// ended job. Only an ended job's: an attempt that lost its lease may not
+/// take the target from under the attempt that took the job over.
+pub(super) async fn drop_targets(pool: &Pool, id: Option<&str>) -> StoreResult<u64> {
+    let q = match id {
+        Some(id) => sqlx::query(
+            "DELETE FROM job_targets WHERE job_id = $1 AND job_id IN
+                 (SELECT id FROM jobs WHERE id = $1 AND status IN ('succeeded', 'failed', 'canceled'))",
+        )
+        .bind(id.to_string()),
+        None => sqlx::query(
+            "DELETE FROM job_targets WHERE job_id IN
+                 (SELECT id FROM jobs WHERE status IN ('succeeded', 'failed', 'canceled'))",
+        ),
+    };
+    Ok(q.execute(pool).await?.rows_affected())
 }
 
 pub(super) async fn heartbeat(

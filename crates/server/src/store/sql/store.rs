@@ -97,6 +97,16 @@ impl Store for Backend {
         Box::pin(super::jobs::claim(&self.relaxed, owner, lease, max))
     }
 
+    fn job_target<'a>(&'a self, id: &'a str) -> Call<'a, Option<Vec<f64>>> {
+        Box::pin(super::jobs::target(&self.relaxed, id))
+    }
+
+    // A lost drop costs disk until the next sweep, nothing more: the
+    // relaxed pool's commits are enough.
+    fn drop_targets<'a>(&'a self, id: Option<&'a str>) -> Call<'a, u64> {
+        Box::pin(super::jobs::drop_targets(&self.relaxed, id))
+    }
+
     fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool> {
         Box::pin(super::jobs::heartbeat(&self.relaxed, id, attempt, lease))
     }

@@ -4,10 +4,12 @@
 //! (`store/errors.rs` maps SQLite's result codes).
 
 use std::str::FromStr;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
 use sqlx::SqlitePool;
+use tokio::task::JoinHandle;
 
 use super::signals::Hub;
 use super::{Signal, StoreError, StoreResult};
@@ -83,9 +85,15 @@ pub enum Durability {
     Normal,
 }
 
+/// How often the log is checkpointed into the database file, by a task of
+/// its own (`checkpoints`).
+const CHECKPOINT_EVERY: Duration = Duration::from_millis(200);
+
 /// The SQLite store.
 #[derive(Debug, Clone)]
 pub struct SqliteStore {
+    /// The checkpointer, stopped at `close`.
+    checkpointer: Arc<Mutex<Option<JoinHandle<()>>>>,
     pool: SqlitePool,
     /// For the writes a crash may lose without harm: claims, heartbeats
     /// and progress. A lost claim leaves its job enqueued, and the attempt
@@ -101,6 +109,11 @@ pub struct SqliteStore {
 }
 
 async fn close(store: &SqliteStore) {
+    let checkpointer = store.checkpointer.lock().expect("checkpointer lock").take();
+    if let Some(task) = checkpointer {
+        task.abort();
+        let _ = task.await;
+    }
     store.relaxed.close().await;
     store.pool.close().await
 }
@@ -108,6 +121,24 @@ async fn close(store: &SqliteStore) {
 /// One process: the signal is delivered here and now.
 fn publish(store: &SqliteStore, signal: Signal) {
     store.signals.deliver(signal);
+}
+
+/// Checkpoints the log every `CHECKPOINT_EVERY`, passively, as SQLite's
+/// automatic checkpoints do: what readers still use stays in the log, and
+/// the log starts over once all of it is in the file. A failed checkpoint
+/// (a full disk) is tried again at the next tick.
+async fn checkpoints(pool: SqlitePool) {
+    let mut every = tokio::time::interval(CHECKPOINT_EVERY);
+    every.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    loop {
+        every.tick().await;
+        if let Err(e) = sqlx::query("PRAGMA wal_checkpoint(PASSIVE)")
+            .execute(&pool)
+            .await
+        {
+            tracing::debug!(error = %e, "a checkpoint failed; trying again");
+        }
+    }
 }
 
 impl SqliteStore {
@@ -133,7 +164,13 @@ impl SqliteStore {
                 Durability::Normal => SqliteSynchronous::Normal,
             })
             .busy_timeout(busy)
-            .foreign_keys(true);
+            .foreign_keys(true)
+            // No commit checkpoints (`checkpoints` does): SQLite's default
+            // makes the commit that grows the log past 1000 pages copy the
+            // log into the file and flush it before it returns, so a
+            // request or a job's claim after an 8 MB target waited for 8 MB
+            // of writes it did not make.
+            .pragma("wal_autocheckpoint", "0");
         let pool = SqlitePoolOptions::new()
             .max_connections(8)
             .acquire_timeout(Duration::from_secs(15))
@@ -148,7 +185,9 @@ impl SqliteStore {
             .acquire_timeout(Duration::from_secs(15))
             .connect_with(opts.synchronous(SqliteSynchronous::Normal))
             .await?;
+        let checkpointer = tokio::spawn(checkpoints(relaxed.clone()));
         Ok(SqliteStore {
+            checkpointer: Arc::new(Mutex::new(Some(checkpointer))),
             pool,
             relaxed,
             signals: Hub::default(),
