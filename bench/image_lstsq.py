@@ -61,6 +61,11 @@ def main():
     ap.add_argument("--side", type=int, default=1024)
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
+    # Built before the connection opens: a build may outlast the service's
+    # idle timeout.
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "morphspace-core", "--example", "lstsq_pass"],
+                   cwd=root, check=True)
     u = urllib.parse.urlparse(args.url)
     conn = http.client.HTTPConnection(u.hostname, u.port, timeout=600)
 
@@ -102,9 +107,6 @@ def main():
         return d @ c  # the bare pass over the bases, D^T c
 
     want = numpy_gram()
-    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "morphspace-core", "--example", "lstsq_pass"],
-                   cwd=root, check=True)
     scratch = tempfile.mkdtemp()
     d.astype("<f8").tofile(os.path.join(scratch, "bases"))
     c.astype("<f8").tofile(os.path.join(scratch, "target"))
