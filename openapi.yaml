@@ -334,7 +334,7 @@ paths:
       description: >-
         The body of submitAnalysis, answered 200 with the result that a job would hold. It serves `least_squares`
         and `projection` on linear spaces, and `auto` where it resolves to one of them; an iterative method
-        (`cyclic`, `annealing`, or `auto` on a non-linear space) is a 422 `use_jobs` naming `method`: submit it to
+        (`cyclic`, `annealing`, `gauss_newton`, or `auto` on a non-linear space) is a 422 `use_jobs` naming `method`: submit it to
         /v1/spaces/{id}/analyses. No row is written; every request limit applies.
       requestBody:
         required: true
@@ -937,9 +937,12 @@ components:
         method:
           type: string
           nullable: true
-          enum: [auto, least_squares, projection, cyclic, annealing, null]
+          enum: [auto, least_squares, projection, cyclic, annealing, gauss_newton, null]
           default: auto
-          description: 'auto: least_squares for linear l2 spaces, projection for other linear ones, cyclic otherwise.'
+          description: >-
+            auto: least_squares for linear l2 spaces, projection for other linear ones, cyclic otherwise.
+            gauss_newton (not in the seed): Levenberg-Marquardt on the synthesis residual, started from the
+            least-squares weights of the bases as plain vectors or from the closest base; phases linear_start, refine.
         options:
           nullable: true
           allOf:
@@ -948,7 +951,9 @@ components:
     AnalysisOptions:
       type: object
       additionalProperties: false
-      description: Options of cyclic and annealing (least_squares and projection take none); unknown options are a 422.
+      description: >-
+        Options of cyclic, annealing and gauss_newton (least_squares and projection take none; gauss_newton takes
+        tolerance, max_evaluations and max_seconds); unknown options are a 422.
       properties:
         tolerance: { type: number, minimum: 0, default: 1.0e-8 }
         max_evaluations: { type: integer, minimum: 1, default: 200000 }
@@ -973,7 +978,7 @@ components:
       nullable: true
       required: [phase, evaluations, best_distance, best_weights, step, temperature]
       properties:
-        phase: { type: string, nullable: true, description: 'The phase running: the method, or refine.' }
+        phase: { type: string, nullable: true, description: 'The phase running: the method (linear_start for gauss_newton), or refine.' }
         evaluations: { $ref: '#/components/schemas/Evaluations' }
         best_distance: { type: number, nullable: true }
         best_weights: { type: array, nullable: true, items: { type: number } }

@@ -139,6 +139,7 @@ fn spaces() -> Vec<(String, Space)> {
 
 fn main() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut gauss_newton = vec![];
     println!(
         "{:<32} {:>34} {:>34} {:>34} {:>34}",
         "space",
@@ -175,7 +176,26 @@ fn main() {
                 .analyze(&c, Method::Cyclic, &Options::default(), &Control::none())
                 .unwrap();
             let full_ms = t.elapsed().as_secs_f64() * 1e3;
-            let (nm8_morphs, _, nm8_d) = nelder_mead(&s, &c, 1e-8 * size);
+            let (nm8_morphs, nm8_s, nm8_d) = nelder_mead(&s, &c, 1e-8 * size);
+            let t = Instant::now();
+            let gn = s
+                .analyze(
+                    &c,
+                    Method::GaussNewton,
+                    &Options::default(),
+                    &Control::none(),
+                )
+                .unwrap();
+            let gn_ms = t.elapsed().as_secs_f64() * 1e3;
+            gauss_newton.push((
+                name.clone(),
+                gn.distance / size,
+                gn.morph_evaluations,
+                gn_ms,
+                nm8_morphs,
+                nm8_s * 1e3,
+                nm8_d / size,
+            ));
             println!(
                 "{:<32} {:>12.2e} {:>10} {:>10.1} {:>12} {:>10.1}{} {:>12.2e} {:>10} {:>10.1} {:>12.2e} {:>10}{}",
                 name,
@@ -195,4 +215,19 @@ fn main() {
         }
     }
     println!("* Nelder-Mead stopped (20 000 iterations or a collapsed simplex) before reaching the cyclic distance.");
+    println!();
+    println!(
+        "{:<32} {:>34} {:>34} {:>18}",
+        "space",
+        "gauss_newton: dist/size morphs ms",
+        "Nelder-Mead to 1e-8: dist/size morphs ms",
+        "GN/NM morphs, ms"
+    );
+    for (name, d, m, ms, nm_m, nm_ms, nm_d) in gauss_newton {
+        println!(
+            "{name:<32} {d:>12.2e} {m:>10} {ms:>10.2} {nm_d:>12.2e} {nm_m:>10} {nm_ms:>10.2} {:>8.3} {:>8.3}",
+            m as f64 / nm_m as f64,
+            ms / nm_ms
+        );
+    }
 }

@@ -434,3 +434,124 @@ fn refinement_under_an_unknown_distance_uses_line_searches() {
         a.phases
     );
 }
+
+/// Gauss-Newton from the linear start recovers synthesised targets, in the
+/// simplex and extrapolated in [-0.5, 1.5], to rounding level, with fewer
+/// morph evaluations than the refined cyclic search on the same target;
+/// its phases are `linear_start` and `refine`, and they add up.
+#[test]
+fn gauss_newton_recovers_targets_in_and_outside_the_simplex_with_fewer_morphs_than_cyclic() {
+    let mut rng = ChaCha8Rng::seed_from_u64(15);
+    println!("space | weights | gauss_newton: distance, morphs | cyclic+refine: distance, morphs");
+    let (mut gn_total, mut cy_total) = (0, 0);
+    for (name, s) in nonlinear_spaces() {
+        for extrapolated in [false, true] {
+            let n = s.base_count();
+            let w = if extrapolated {
+                let mut w: Vec<f64> = (1..n)
+                    .map(|_| rng.gen_range(-0.5..1.5) / n as f64)
+                    .collect();
+                w.insert(0, 1.0 - w.iter().sum::<f64>());
+                w
+            } else {
+                simplex_weights(&mut rng, n)
+            };
+            let c = s.synthesize(&w).unwrap().values;
+            let size = s.distance().distance(&c, &vec![0.0; c.len()]);
+            let gn = s
+                .analyze(
+                    &c,
+                    Method::GaussNewton,
+                    &Options::default(),
+                    &Control::none(),
+                )
+                .unwrap();
+            assert_eq!(gn.method, Method::GaussNewton);
+            assert!(
+                gn.distance <= 1e-10 * size,
+                "{name} {w:?}: {} of {size}, {:?}",
+                gn.distance,
+                gn.phases
+            );
+            let err = gn
+                .weights
+                .iter()
+                .zip(&w)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(err < 1e-6, "{name}: {:?} vs {w:?}", gn.weights);
+            let names: Vec<_> = gn.phases.iter().map(|p| p.name).collect();
+            assert_eq!(names, ["linear_start", "refine"]);
+            assert_eq!(
+                gn.morph_evaluations,
+                gn.phases.iter().map(|p| p.morph_evaluations).sum::<u64>()
+            );
+            let again = s
+                .distance()
+                .distance(&s.synthesize(&gn.weights).unwrap().values, &c);
+            assert!((again - gn.distance).abs() <= 1e-12 * size.max(1.0));
+            let cy = s
+                .analyze(&c, Method::Cyclic, &Options::default(), &Control::none())
+                .unwrap();
+            gn_total += gn.morph_evaluations;
+            cy_total += cy.morph_evaluations;
+            println!(
+                "{name} | {} | {:.2e}, {} | {:.2e}, {}",
+                if extrapolated {
+                    "extrapolated"
+                } else {
+                    "simplex"
+                },
+                gn.distance / size,
+                gn.morph_evaluations,
+                cy.distance / size,
+                cy.morph_evaluations
+            );
+        }
+    }
+    assert!(
+        2 * gn_total < cy_total,
+        "gauss_newton {gn_total} morphs against cyclic's {cy_total}"
+    );
+}
+
+/// On a linear space the linear start is the answer: Gauss-Newton agrees
+/// with least squares, and a budget of one evaluation stops it with the
+/// best so far.
+#[test]
+fn gauss_newton_on_a_linear_space_is_least_squares_and_keeps_its_budget() {
+    let mut rng = ChaCha8Rng::seed_from_u64(16);
+    let bases: Vec<Object> = (0..4)
+        .map(|_| Object::vector((0..12).map(|_| rng.gen_range(-1.0..1.0)).collect()).unwrap())
+        .collect();
+    let s = Space::new(bases, Arc::new(Linear), Arc::new(L2)).unwrap();
+    let c: Vec<f64> = (0..12).map(|_| rng.gen_range(-1.0..1.0)).collect();
+    let ls = s
+        .analyze(
+            &c,
+            Method::LeastSquares,
+            &Options::default(),
+            &Control::none(),
+        )
+        .unwrap();
+    let gn = s
+        .analyze(
+            &c,
+            Method::GaussNewton,
+            &Options::default(),
+            &Control::none(),
+        )
+        .unwrap();
+    for (a, b) in gn.weights.iter().zip(&ls.weights) {
+        assert!((a - b).abs() < 1e-9, "{:?} vs {:?}", gn.weights, ls.weights);
+    }
+    assert!((gn.distance - ls.distance).abs() <= 1e-12 * (1.0 + ls.distance));
+    let tight = Options {
+        max_evaluations: 1,
+        ..Options::default()
+    };
+    let short = s
+        .analyze(&c, Method::GaussNewton, &tight, &Control::none())
+        .unwrap();
+    assert!(short.stopped.on_budget(), "{:?}", short.stopped);
+}

@@ -11,7 +11,8 @@ use crate::space::Space;
 /// One phase's share of an analysis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PhaseReport {
-    /// `cyclic`, `annealing`, `refine`, `least_squares` or `projection`.
+    /// `cyclic`, `annealing`, `linear_start` (of `gauss_newton`), `refine`,
+    /// `least_squares` or `projection`.
     pub name: &'static str,
     /// Morph evaluations of this phase.
     pub morph_evaluations: u64,

@@ -61,7 +61,7 @@ impl Solver for LeastSquares {
 
 /// b[i] = <C - B0, B(i+1) - B0> and |C - B0|^2, in one blocked pass, by
 /// segments (threaded for big spaces) whose sums are added in order.
-fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
+pub(crate) fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
     let d = bases.len() - 1;
     let parts = map_segments(c.len(), (d + 2) * c.len(), |range| {
         let mut b = vec![0.0; d];

@@ -2,6 +2,7 @@
 
 mod annealing;
 mod cyclic;
+mod gauss_newton;
 mod iterative;
 mod least_squares;
 pub mod options;
@@ -31,13 +32,19 @@ crate::named_enum! {
         Cyclic = "cyclic",
         /// Simulated annealing along morph lines (eq. 5.34, 5.35).
         Annealing = "annealing",
+        /// Levenberg-Marquardt on the synthesis residual from the linear
+        /// least-squares start (not in the seed; see `gauss_newton.rs`).
+        GaussNewton = "gauss_newton",
     }
 }
 
 impl Method {
     /// Whether the method is iterative (takes [`Options`]).
     pub fn is_iterative(self) -> bool {
-        matches!(self, Method::Cyclic | Method::Annealing)
+        matches!(
+            self,
+            Method::Cyclic | Method::Annealing | Method::GaussNewton
+        )
     }
 }
 
@@ -113,14 +120,16 @@ impl Space {
             Method::Projection => Box::new(projection::Projection),
             // `Auto` resolves to one of the others; taken as `cyclic` here,
             // so the match needs no unreachable arm.
-            Method::Cyclic | Method::Annealing | Method::Auto => Box::new(Iterative {
-                method: if method == Method::Annealing {
-                    Method::Annealing
-                } else {
-                    Method::Cyclic
-                },
-                options,
-            }),
+            Method::Cyclic | Method::Annealing | Method::GaussNewton | Method::Auto => {
+                Box::new(Iterative {
+                    method: if method == Method::Auto {
+                        Method::Cyclic
+                    } else {
+                        method
+                    },
+                    options,
+                })
+            }
         };
         solver.solve(self, target, control)
     }
@@ -136,8 +145,9 @@ pub trait Solver {
     fn solve(&self, space: &Space, target: &[f64], control: &Control) -> Result<Analysis>;
 }
 
-/// Cyclic search (5.33) or annealing (5.34, 5.35), then refinement: the
-/// iterative methods, with their options.
+/// Cyclic search (5.33), annealing (5.34, 5.35) or the linear start of
+/// Gauss-Newton, then refinement: the iterative methods, with their
+/// options. Gauss-Newton always refines: refinement is its method.
 pub struct Iterative<'o> {
     /// `Cyclic` or `Annealing`.
     pub method: Method,
@@ -155,6 +165,7 @@ impl Solver for Iterative<'_> {
         let mut run = iterative::Run::new(space, target, control, options);
         let outcome = match method {
             Method::Annealing => annealing::annealing(&mut run),
+            Method::GaussNewton => gauss_newton::linear_start(&mut run),
             _ => cyclic::cyclic(&mut run),
         };
         let first = match outcome {
@@ -170,7 +181,8 @@ impl Solver for Iterative<'_> {
         let method_distance = first.distance;
         let (weights, stopped) = (first.weights, first.stop);
         let mut phases = vec![first.report];
-        let (weights, distance, stopped) = if options.refine && !stopped.on_budget() {
+        let refine = options.refine || method == Method::GaussNewton;
+        let (weights, distance, stopped) = if refine && !stopped.on_budget() {
             let r = refine::refine(&mut run, &weights, method_distance.max(f64::MIN_POSITIVE))?;
             phases.push(r.report);
             (r.weights, r.distance, r.stop)

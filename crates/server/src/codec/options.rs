@@ -26,9 +26,11 @@ fn allowed(method: Method) -> &'static [&'static str] {
         "seed",
         "range",
     ];
+    const GAUSS_NEWTON: &[&str] = &["tolerance", "max_evaluations", "max_seconds"];
     match method {
         Method::Cyclic => CYCLIC,
         Method::Annealing => ANNEALING,
+        Method::GaussNewton => GAUSS_NEWTON,
         _ => &[],
     }
 }

@@ -88,6 +88,59 @@ async fn auto_analysis_of_an_arap_space_is_cyclic_with_refinement() {
     );
 }
 
+#[tokio::test]
+async fn gauss_newton_jobs_recover_the_weights_with_fewer_morphs_than_cyclic() {
+    let app = spawn_app(1).await;
+    let (id, _) = arap_space(&app, 6).await;
+    let target = synthesize(&app, &id, &[0.2, 0.5, 0.3]).await;
+    let size = flat(&target).iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut morphs = vec![];
+    for method in ["gauss_newton", "cyclic"] {
+        let job = app
+            .submit(&id, json!({"object": target, "method": method}))
+            .await;
+        let done = app.wait_job(job["id"].as_str().unwrap()).await;
+        assert_eq!(done["status"], "succeeded", "{done}");
+        let r = &done["result"];
+        assert_eq!(r["method"], method);
+        assert!(r["distance"].as_f64().unwrap() <= 1e-10 * size, "{r}");
+        let w = floats(&r["weights"]);
+        assert!(
+            w.iter()
+                .zip([0.2, 0.5, 0.3])
+                .all(|(a, b)| (a - b).abs() < 1e-6),
+            "{w:?}"
+        );
+        morphs.push(r["evaluations"]["morph"].as_u64().unwrap());
+        if method == "gauss_newton" {
+            assert_eq!(r["phases"][0]["name"], "linear_start", "{r}");
+            assert_eq!(r["phases"][1]["name"], "refine", "{r}");
+        }
+    }
+    assert!(morphs[0] * 2 < morphs[1], "{morphs:?}");
+    // Its options are its own, and it is iterative: no synchronous answer.
+    let (s, p) = app
+        .post(
+            "/v1/spaces/{id}/analyses",
+            &format!("/v1/spaces/{id}/analyses"),
+            &json!({"object": target, "method": "gauss_newton", "options": {"max_cycles": 3}}),
+        )
+        .await;
+    assert_eq!(
+        (s.as_u16(), p["field"].as_str()),
+        (422, Some("options.max_cycles")),
+        "{p}"
+    );
+    let (s, p) = app
+        .post(
+            "/v1/spaces/{id}/analyze",
+            &format!("/v1/spaces/{id}/analyze"),
+            &json!({"object": target, "method": "gauss_newton"}),
+        )
+        .await;
+    assert_eq!((s.as_u16(), &p["code"]), (422, &json!("use_jobs")), "{p}");
+}
+
 /// Reads server-sent events until the stream closes: (event, data) pairs.
 async fn read_events(app: &TestApp, job: &str) -> Vec<(String, Value)> {
     let mut r = app
