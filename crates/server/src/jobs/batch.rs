@@ -5,7 +5,7 @@
 use std::ops::Range;
 
 use morphspace_core::analysis::Options;
-use morphspace_core::{Control, CoreError, Method, Space};
+use morphspace_core::{Control, CoreError, Method, Progress, Space};
 use serde_json::{json, Value};
 
 use super::view::result_json;
@@ -69,17 +69,48 @@ pub fn entries(
     Ok((out, tally))
 }
 
-/// A batch job's progress: entries done of the total, and the evaluations
-/// the entries of this attempt took.
+/// A batch job's progress: the job view's progress (phase `batch`, no best
+/// point, the step the entries done) with the entries done of the total,
+/// and the evaluations the entries of this attempt took.
 pub fn progress_json(done: usize, total: usize, tally: Tally) -> Value {
-    json!({
-        "phase": "batch",
-        "evaluations": { "morph": tally.morph, "distance": tally.distance },
-        "best_distance": null,
-        "best_weights": null,
-        "step": done,
-        "temperature": null,
-        "done": done,
-        "total": total,
-    })
+    let mut p = super::view::progress_json(&Progress {
+        phase: "batch",
+        morph_evaluations: tally.morph,
+        distance_evaluations: tally.distance,
+        step: done as u64,
+        ..Progress::default()
+    });
+    p["done"] = json!(done);
+    p["total"] = json!(total);
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_batch_progress_is_the_job_progress_with_its_counts() {
+        let p = progress_json(
+            3,
+            10,
+            Tally {
+                morph: 7,
+                distance: 9,
+            },
+        );
+        assert_eq!(
+            p,
+            json!({
+                "phase": "batch",
+                "evaluations": { "morph": 7, "distance": 9 },
+                "best_distance": null,
+                "best_weights": null,
+                "step": 3,
+                "temperature": null,
+                "done": 3,
+                "total": 10,
+            })
+        );
+    }
 }

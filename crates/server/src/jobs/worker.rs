@@ -523,19 +523,10 @@ async fn run_batch(
     let took = started.elapsed();
     pace.record(took);
     let progress = batch::progress_json(done, total, tally);
-    let method = job.spec.method;
     match end {
         BatchEnd::Done => {
-            state.metrics.morphs("analysis", tally.morph);
-            state
-                .metrics
-                .job(method.as_str(), "succeeded", took.as_secs_f64());
-            let outcome = Outcome::Succeeded {
-                progress,
-                result: Value::Null,
-            };
-            state.store.finish(&job.id, job.attempt, outcome).await?;
-            persist_projection(state, &loaded).await;
+            let ran = (tally.morph, took);
+            succeed(state, &job, &loaded, ran, progress, Value::Null).await?
         }
         BatchEnd::Lost => {}
         BatchEnd::Canceled => {
@@ -546,6 +537,30 @@ async fn run_batch(
         }
         BatchEnd::Panicked(error) => panicked(state, &job, progress, &error).await?,
     }
+    Ok(())
+}
+
+/// Ends a succeeded attempt, fenced by its attempt: its metrics (`ran`: its
+/// morph evaluations and time), its end, and the space's projection matrix
+/// if the attempt built it.
+async fn succeed(
+    state: &AppState,
+    job: &ClaimedJob,
+    loaded: &LoadedSpace,
+    ran: (u64, Duration),
+    progress: Value,
+    result: Value,
+) -> StoreResult<()> {
+    let (morphs, took) = ran;
+    state.metrics.morphs("analysis", morphs);
+    state
+        .metrics
+        .job(job.spec.method.as_str(), "succeeded", took.as_secs_f64());
+    let outcome = Outcome::Succeeded { progress, result };
+    if !state.store.finish(&job.id, job.attempt, outcome).await? {
+        tracing::info!(job = %job.id, attempt = job.attempt, "result refused: the job was canceled or another attempt owns it");
+    }
+    persist_projection(state, loaded).await;
     Ok(())
 }
 
@@ -562,7 +577,6 @@ async fn conclude(
         lost,
         took,
     } = ran;
-    let method = job.spec.method;
     let progress = progress_json(&last);
     match computed {
         Ok(Ok(analysis)) => {
@@ -575,22 +589,8 @@ async fn conclude(
                 ..last
             });
             let result = result_json(&analysis);
-            state.metrics.morphs("analysis", analysis.morph_evaluations);
-            state
-                .metrics
-                .job(method.as_str(), "succeeded", took.as_secs_f64());
-            let took = state
-                .store
-                .finish(
-                    &job.id,
-                    job.attempt,
-                    Outcome::Succeeded { progress, result },
-                )
-                .await?;
-            if !took {
-                tracing::info!(job = %job.id, attempt = job.attempt, "result refused: the job was canceled or another attempt owns it");
-            }
-            persist_projection(state, loaded).await;
+            let ran = (analysis.morph_evaluations, took);
+            succeed(state, job, loaded, ran, progress, result).await?
         }
         Ok(Err(CoreError::Canceled)) if lost => {}
         // The cancel route already marked the job canceled; keep the best

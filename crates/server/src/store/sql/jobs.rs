@@ -599,7 +599,7 @@ pub(super) async fn write_chunk(
 ) -> StoreResult<bool> {
     let (id, progress) = (id.to_string(), progress.to_string());
     let (start, count) = (chunk.start as i64, chunk.entries.len() as i64);
-    let entries = Value::Array(chunk.entries.clone()).to_string();
+    let entries = serde_json::to_string(&chunk.entries).expect("JSON values serialise");
     super::transaction::write(pool, move |tx| {
         Box::pin(async move {
             let owned = sqlx::query(
