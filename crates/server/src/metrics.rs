@@ -128,6 +128,14 @@ pub async fn track(State(metrics): State<Metrics>, req: Request, next: Next) -> 
     resp
 }
 
+/// A counter labelled by `source`, in the Prometheus text format.
+fn counters(out: &mut String, name: &str, help: &str, by_source: &BTreeMap<&'static str, u64>) {
+    let _ = writeln!(out, "# HELP {name} {help}\n# TYPE {name} counter");
+    for (source, n) in by_source {
+        let _ = writeln!(out, "{name}{{source=\"{source}\"}} {n}");
+    }
+}
+
 impl Metrics {
     /// The Prometheus text of the counters, and of `jobs` by status.
     pub fn render(&self, jobs: &[(JobStatus, i64)]) -> String {
@@ -157,26 +165,18 @@ impl Metrics {
                 let labels = format!("method=\"{method}\",status=\"{status}\"");
                 h.write(&mut out, "morphspace_job_duration_seconds", &labels);
             }
-            out.push_str(
-                "# HELP morphspace_morph_evaluations_total Black-box morph evaluations.\n",
+            counters(
+                &mut out,
+                "morphspace_morph_evaluations_total",
+                "Black-box morph evaluations.",
+                &m.morphs,
             );
-            out.push_str("# TYPE morphspace_morph_evaluations_total counter\n");
-            for (source, n) in &m.morphs {
-                let _ = writeln!(
-                    out,
-                    "morphspace_morph_evaluations_total{{source=\"{source}\"}} {n}"
-                );
-            }
-            out.push_str(
-                "# HELP morphspace_job_targets_total Job attempts by where their target came from.\n",
+            counters(
+                &mut out,
+                "morphspace_job_targets_total",
+                "Job attempts by where their target came from.",
+                &m.targets,
             );
-            out.push_str("# TYPE morphspace_job_targets_total counter\n");
-            for (source, n) in &m.targets {
-                let _ = writeln!(
-                    out,
-                    "morphspace_job_targets_total{{source=\"{source}\"}} {n}"
-                );
-            }
         }
         out.push_str("# HELP morphspace_jobs Jobs by status.\n# TYPE morphspace_jobs gauge\n");
         for status in JobStatus::ALL {

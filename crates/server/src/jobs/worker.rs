@@ -273,16 +273,10 @@ async fn target_of(state: &AppState, job: &mut ClaimedJob) -> StoreResult<Option
         return Ok(Some(Arc::new(t)));
     }
     tracing::error!(job = %job.id, "a job's stored target is missing; failing it");
-    let error = Problem::new(
-        ErrorCode::Internal,
-        "the stored job does not read back; submit it again",
-        None,
-    );
-    let outcome = Outcome::Failed {
-        progress: None,
-        error,
-    };
-    state.store.finish(&job.id, job.attempt, outcome).await?;
+    state
+        .store
+        .finish(&job.id, job.attempt, Outcome::unreadable())
+        .await?;
     Ok(None)
 }
 

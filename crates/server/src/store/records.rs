@@ -176,6 +176,21 @@ pub enum Outcome {
     },
 }
 
+impl Outcome {
+    /// The end of a job whose stored method, options or target do not read
+    /// back: failed with an internal error, never run with defaults.
+    pub fn unreadable() -> Outcome {
+        Outcome::Failed {
+            progress: None,
+            error: Problem::new(
+                crate::problem::ErrorCode::Internal,
+                "the stored job does not read back; submit it again",
+                None,
+            ),
+        }
+    }
+}
+
 /// Filters of the job list; the tenant is always one.
 #[derive(Debug, Clone)]
 pub struct JobFilter {

@@ -383,16 +383,7 @@ pub(super) async fn claim(
                 }),
                 Err(e) => {
                     tracing::error!(job = %c.id, error = %e, "a stored job does not read; failing it");
-                    let error = Problem::new(
-                        ErrorCode::Internal,
-                        "the stored job does not read back; submit it again",
-                        None,
-                    );
-                    let outcome = Outcome::Failed {
-                        progress: None,
-                        error,
-                    };
-                    finish(pool, &c.id, c.attempts, outcome).await?;
+                    finish(pool, &c.id, c.attempts, Outcome::unreadable()).await?;
                 }
             }
         }
