@@ -940,9 +940,10 @@ components:
           enum: [auto, least_squares, projection, cyclic, annealing, gauss_newton, null]
           default: auto
           description: >-
-            auto: least_squares for linear l2 spaces, projection for other linear ones, cyclic otherwise.
+            auto: least_squares for linear l2 spaces, projection for other linear ones, gauss_newton otherwise.
             gauss_newton (not in the seed): Levenberg-Marquardt on the synthesis residual, started from the
-            least-squares weights of the bases as plain vectors or from the closest base; phases linear_start, refine.
+            least-squares weights of the bases as plain vectors or from the closest base; phases linear_start, refine,
+            and, when refine ends above 1e-8 of the target's size, a restart phase per restart (options.restarts).
         options:
           nullable: true
           allOf:
@@ -953,7 +954,7 @@ components:
       additionalProperties: false
       description: >-
         Options of cyclic, annealing and gauss_newton (least_squares and projection take none; gauss_newton takes
-        tolerance, max_evaluations and max_seconds); unknown options are a 422.
+        tolerance, max_evaluations, max_seconds and restarts); unknown options are a 422.
       properties:
         tolerance: { type: number, minimum: 0, default: 1.0e-8 }
         max_evaluations: { type: integer, minimum: 1, default: 200000 }
@@ -964,6 +965,15 @@ components:
         cooling: { type: number, default: 0.995, description: annealing }
         seed: { type: integer, minimum: 0, default: 0, description: annealing }
         range: { type: array, items: { type: number }, minItems: 2, maxItems: 2, description: 'annealing; default [0, 1]' }
+        restarts:
+          type: integer
+          minimum: 0
+          maximum: 64
+          default: 2
+          description: >-
+            gauss_newton: restarts at most when refine ends above 1e-8 of the target's size, from the two closest bases,
+            then from the end of a cyclic search (a phase cyclic), then from the other bases; 0 for data known to lie off
+            the space.
     JobStatus:
       type: string
       enum: [enqueued, processing, succeeded, failed, canceled]
@@ -978,7 +988,7 @@ components:
       nullable: true
       required: [phase, evaluations, best_distance, best_weights, step, temperature]
       properties:
-        phase: { type: string, nullable: true, description: 'The phase running: the method (linear_start for gauss_newton), or refine.' }
+        phase: { type: string, nullable: true, description: 'The phase running: the method (linear_start for gauss_newton), refine, or restart (gauss_newton).' }
         evaluations: { $ref: '#/components/schemas/Evaluations' }
         best_distance: { type: number, nullable: true }
         best_weights: { type: array, nullable: true, items: { type: number } }

@@ -82,7 +82,8 @@ try {
   check((await page.locator('#downloads a').first().textContent()).includes('animation.png'), 'the animation played and its APNG is offered');
 
   // A non-linear space: a polygon (JSON file) made by arap at known weights
-  // is found by the cyclic search over SSE, which the page reports as it goes.
+  // is found by auto (gauss_newton on a non-linear space) over SSE, which the
+  // page reports as it goes.
   await page.locator('#spaces li', { hasText: 'demo: polygon' }).click();
   await page.waitForSelector('#view svg.polygon');
   const poly = spaces.results.find((s) => s.name.startsWith('demo: polygon'));
@@ -98,7 +99,7 @@ try {
   await page.waitForFunction(() => document.querySelector('#job').dataset.weights, null, { timeout: 120000 });
   const texts = await page.evaluate(() => window.jobTexts);
   const polyFound = JSON.parse(await page.locator('#job').getAttribute('data-weights'));
-  check(texts.some((t) => /enqueued|processing/.test(t)) && /succeeded · cyclic/.test(texts.at(-1)),
+  check(texts.some((t) => /enqueued|processing/.test(t)) && /succeeded · gauss_newton/.test(texts.at(-1)),
     `the arap analysis went through the SSE states to success: ${texts.at(-1)}`);
   check(polyFound.every((w, i) => Math.abs(w - [0.25, 0.45, 0.3][i]) < 1e-4), `arap weights found: ${polyFound.map((w) => w.toFixed(6))}`);
   await page.waitForSelector('#approx svg.polygon');

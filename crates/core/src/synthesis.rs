@@ -33,21 +33,78 @@ pub fn chain_order(weights: &[f64]) -> Vec<usize> {
     neg.chain(pos).collect()
 }
 
+/// The objects one synthesis chain passed through, for a later chain that
+/// starts the same way (see [`Space::chain`]).
+#[derive(Debug, Clone)]
+pub(crate) struct Chain {
+    /// (base, weight) in the order the chain visits them, its start first.
+    pub steps: Vec<(usize, f64)>,
+    /// The object after each step (after the first: the start base).
+    states: Vec<Vec<f64>>,
+    /// The partial sum of the weights after each step.
+    partials: Vec<f64>,
+}
+
 impl Space {
     /// Synthesis by n-1 morphs, eq. 5.31, through the black-box morph.
     /// Weights are checked (n of them, sum 1) and used normalised by their sum.
     pub fn synthesize_chain(&self, weights: &[f64]) -> Result<Synthesized> {
         self.check_weights(weights)?;
-        let order = chain_order(weights);
-        let (&last, rest) = order
-            .split_last()
-            .ok_or_else(|| CoreError::invalid("weights", "no positive weight"))?;
-        let mut current = self.base(last).to_vec();
+        Ok(self.chain(weights, None, false)?.0)
+    }
+
+    /// The chain of eq. 5.31 at weights with a positive sum, not necessarily
+    /// 1: each transition parameter is a ratio of partial sums, so the chain
+    /// is the same at any positive multiple of the weights (a derivative in
+    /// one weight is then a change of that weight alone). With `reuse`, the
+    /// steps that `reuse` shares with this chain from its start, the same
+    /// bases at the same weights bit for bit, are not morphed again: their
+    /// object is taken from `reuse`. With `record`, the objects the chain
+    /// passes through are kept for a later `reuse`.
+    pub(crate) fn chain(
+        &self,
+        weights: &[f64],
+        reuse: Option<&Chain>,
+        record: bool,
+    ) -> Result<(Synthesized, Option<Chain>)> {
+        let steps: Vec<(usize, f64)> = chain_order(weights)
+            .into_iter()
+            .rev()
+            .map(|k| (k, weights[k]))
+            .collect();
+        let Some(&(first, w_first)) = steps.first().filter(|s| s.1 > 0.0) else {
+            return Err(CoreError::invalid("weights", "no positive weight"));
+        };
+        let shared = reuse.map_or(0, |c| {
+            c.steps
+                .iter()
+                .zip(&steps)
+                .take_while(|(a, b)| a.0 == b.0 && a.1.to_bits() == b.1.to_bits())
+                .count()
+                .min(c.states.len())
+        });
+        let (mut current, mut partial) = match reuse {
+            Some(c) if shared > 0 => (c.states[shared - 1].clone(), c.partials[shared - 1]),
+            _ => (self.base(first).to_vec(), w_first),
+        };
+        let mut chain = record.then(|| Chain {
+            steps: steps.clone(),
+            states: Vec::with_capacity(steps.len()),
+            partials: Vec::with_capacity(steps.len()),
+        });
+        if let (Some(c), Some(r)) = (&mut chain, reuse) {
+            c.states.extend_from_slice(&r.states[..shared.max(1) - 1]);
+            c.partials
+                .extend_from_slice(&r.partials[..shared.max(1) - 1]);
+        }
+        if let Some(c) = &mut chain {
+            c.states.push(current.clone());
+            c.partials.push(partial);
+        }
         let mut next = vec![0.0; current.len()];
-        let mut partial = weights[last];
         let mut calls = 0;
-        for &k in rest.iter().rev() {
-            let sum = partial + weights[k];
+        for &(k, w) in &steps[shared.max(1)..] {
+            let sum = partial + w;
             // C_k = m(B_k, C_(k+1), S_(k+1) / S_k), eq. 5.31.
             self.morph().morph_into(
                 self.shape(),
@@ -59,11 +116,16 @@ impl Space {
             std::mem::swap(&mut current, &mut next);
             partial = sum;
             calls += 1;
+            if let Some(c) = &mut chain {
+                c.states.push(current.clone());
+                c.partials.push(partial);
+            }
         }
-        Ok(Synthesized {
+        let synthesized = Synthesized {
             values: current,
             morph_calls: calls,
-        })
+        };
+        Ok((synthesized, chain))
     }
 
     /// The weighted sum of the bases, eq. 5.17 (5.36 for meshes): equal to
@@ -101,6 +163,65 @@ impl Space {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::distance::L2;
+    use crate::morph::Intrinsic;
+    use crate::object::{Object, Shape};
+    use std::sync::Arc;
+
+    /// Four 6-gons, each a different affine image of a hexagon.
+    fn polygons() -> Space {
+        let bases = (0..4)
+            .map(|k| {
+                let a = 0.3 * k as f64;
+                let values = (0..6)
+                    .flat_map(|i| {
+                        let t = i as f64 / 6.0 * std::f64::consts::TAU;
+                        let (x, y) = ((1.0 + 0.2 * a) * t.cos(), t.sin() + a * t.cos());
+                        [x * a.cos() - y * a.sin(), x * a.sin() + y * a.cos()]
+                    })
+                    .collect();
+                Object::new(Shape::Polygon { points: 6 }, values).unwrap()
+            })
+            .collect();
+        Space::new(bases, Arc::new(Intrinsic), Arc::new(L2)).unwrap()
+    }
+
+    #[test]
+    fn a_chain_that_shares_its_start_reuses_it_and_ends_bit_for_bit_where_a_fresh_one_does() {
+        let s = polygons();
+        for w in [
+            [0.1, 0.2, 0.3, 0.4],
+            [0.6, -0.3, 0.5, 0.2],
+            [0.0, 0.5, 0.0, 0.5],
+        ] {
+            let (whole, chain) = s.chain(&w, None, true).unwrap();
+            assert_eq!(whole, s.synthesize_chain(&w).unwrap());
+            let chain = chain.unwrap();
+            for j in 0..4 {
+                let mut wp = w;
+                wp[j] += 1e-3;
+                let fresh = s.chain(&wp, None, false).unwrap().0;
+                let (reused, _) = s.chain(&wp, Some(&chain), false).unwrap();
+                assert_eq!(reused.values, fresh.values, "weights {wp:?}");
+                // Only the steps after those the chains share are morphed:
+                // the new chain's visits from base j on.
+                let steps: Vec<(usize, f64)> = chain_order(&wp)
+                    .into_iter()
+                    .rev()
+                    .map(|k| (k, wp[k]))
+                    .collect();
+                let shared = steps.iter().position(|&(k, _)| k == j).unwrap();
+                assert_eq!(steps[..shared], chain.steps[..shared]);
+                let after = (steps.len() - shared.max(1)) as u64;
+                assert_eq!(reused.morph_calls, after, "weights {wp:?}");
+                assert!(reused.morph_calls <= fresh.morph_calls);
+            }
+            // Twice the weights: every transition parameter is the same
+            // ratio, so the same object, exactly.
+            let twice: Vec<f64> = w.iter().map(|x| 2.0 * x).collect();
+            assert_eq!(s.chain(&twice, None, false).unwrap().0.values, whole.values);
+        }
+    }
 
     #[test]
     fn chain_order_keeps_partial_sums_positive() {

@@ -432,7 +432,7 @@ fn a_bent_morph_is_reported_not_neat_and_refused_by_linear_methods() {
     assert!(r.identity < 1e-15, "the identities still hold");
     assert!(r.linearity > 1e-3);
     let c = s.base(1).to_vec();
-    assert_eq!(s.resolve_method(Method::Auto).unwrap(), Method::Cyclic);
+    assert_eq!(s.resolve_method(Method::Auto).unwrap(), Method::GaussNewton);
     for m in [Method::LeastSquares, Method::Projection] {
         assert!(matches!(
             s.analyze(&c, m, &Options::default(), &Control::none()),

@@ -7,6 +7,7 @@ use crate::control::{Control, Progress};
 use crate::error::{CoreError, Result};
 use crate::line;
 use crate::space::Space;
+use crate::synthesis::Chain;
 
 /// One phase's share of an analysis.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,6 +115,27 @@ impl<'a> Run<'a> {
         self.progress.morph_evaluations += s.morph_calls;
         let d = self.distance(&s.values)?;
         Ok((s.values, d))
+    }
+
+    /// The synthesis chain at `weights` (any positive sum, see
+    /// `Space::chain`), counted, budgeted and polled; no distance.
+    pub fn chain(
+        &mut self,
+        weights: &[f64],
+        reuse: Option<&Chain>,
+        record: bool,
+    ) -> Result<(Vec<f64>, Option<Chain>)> {
+        self.budget.check(self.progress.morph_evaluations)?;
+        if let Some(bad) = weights.iter().find(|w| !w.is_finite()) {
+            return Err(CoreError::invalid(
+                "weights",
+                format!("{bad} is not finite"),
+            ));
+        }
+        let (s, chain) = self.space.chain(weights, reuse, record)?;
+        self.progress.morph_evaluations += s.morph_calls;
+        self.control.poll(&self.progress)?;
+        Ok((s.values, chain))
     }
 
     /// Records a candidate for the best point so far.

@@ -79,7 +79,10 @@ impl Space {
         let resolved = match method {
             Method::Auto if self.is_linear() && self.distance().is_l2() => Method::LeastSquares,
             Method::Auto if self.is_linear() => Method::Projection,
-            Method::Auto => Method::Cyclic,
+            // Not the seed's choice: on the issue-15 benchmark (crates/core
+            // README) it reaches rounding level in a small fraction of the
+            // morphs the refined cyclic search needs.
+            Method::Auto => Method::GaussNewton,
             m => m,
         };
         match resolved {
@@ -118,12 +121,12 @@ impl Space {
         let solver: Box<dyn Solver + '_> = match method {
             Method::LeastSquares => Box::new(least_squares::LeastSquares),
             Method::Projection => Box::new(projection::Projection),
-            // `Auto` resolves to one of the others; taken as `cyclic` here,
-            // so the match needs no unreachable arm.
+            // `Auto` resolves to one of the others; taken as `gauss_newton`
+            // here, so the match needs no unreachable arm.
             Method::Cyclic | Method::Annealing | Method::GaussNewton | Method::Auto => {
                 Box::new(Iterative {
                     method: if method == Method::Auto {
-                        Method::Cyclic
+                        Method::GaussNewton
                     } else {
                         method
                     },
@@ -163,9 +166,14 @@ impl Solver for Iterative<'_> {
         let (method, options) = (self.method, self.options);
         options.validate()?;
         let mut run = iterative::Run::new(space, target, control, options);
+        // Gauss-Newton's start also ranks the vertices, for its restarts.
+        let mut vertices = vec![];
         let outcome = match method {
             Method::Annealing => annealing::annealing(&mut run),
-            Method::GaussNewton => gauss_newton::linear_start(&mut run),
+            Method::GaussNewton => gauss_newton::linear_start(&mut run).map(|(o, v)| {
+                vertices = v;
+                o
+            }),
             _ => cyclic::cyclic(&mut run),
         };
         let first = match outcome {
@@ -183,8 +191,14 @@ impl Solver for Iterative<'_> {
         let mut phases = vec![first.report];
         let refine = options.refine || method == Method::GaussNewton;
         let (weights, distance, stopped) = if refine && !stopped.on_budget() {
-            let r = refine::refine(&mut run, &weights, method_distance.max(f64::MIN_POSITIVE))?;
-            phases.push(r.report);
+            let scale = method_distance.max(f64::MIN_POSITIVE);
+            let mut r = refine::refine(&mut run, &weights, scale, "refine")?;
+            phases.push(r.report.clone());
+            if method == Method::GaussNewton {
+                let restarts;
+                (r, restarts) = gauss_newton::restarts(&mut run, &vertices, &weights, r)?;
+                phases.extend(restarts);
+            }
             (r.weights, r.distance, r.stop)
         } else {
             // What the user gets is synthesis at the weights, measured.

@@ -29,7 +29,17 @@ pub struct Options {
     pub seed: u64,
     /// Annealing: the range x of eq. 5.34 is drawn from.
     pub range: (f64, f64),
+    /// Gauss-Newton: restarts at most, when refinement ends above 1e-8 of
+    /// the target's size (two closest bases, cyclic search, other bases).
+    /// Two by default: a refinement each, where the cyclic search that
+    /// would come third costs several refinements and rescued no target of
+    /// the benchmark to success; but every target off the space pays them.
+    pub restarts: u64,
 }
+
+/// Most restarts an analysis may ask for: one per base of a big space and
+/// the cyclic search, each bounded by the budget anyway.
+pub const RESTARTS_MAX: u64 = 64;
 
 impl Default for Options {
     fn default() -> Self {
@@ -43,6 +53,7 @@ impl Default for Options {
             cooling: 0.995,
             seed: 0,
             range: (0.0, 1.0),
+            restarts: 2,
         }
     }
 }
@@ -70,6 +81,9 @@ impl Options {
         }
         if !(self.cooling > 0.0 && self.cooling < 1.0) {
             return bad("cooling", "must lie strictly between 0 and 1");
+        }
+        if self.restarts > RESTARTS_MAX {
+            return bad("restarts", &format!("must be at most {RESTARTS_MAX}"));
         }
         if !(self.range.0.is_finite() && self.range.1.is_finite() && self.range.0 < self.range.1) {
             return bad("range", "must be two finite numbers [lo, hi] with lo < hi");

@@ -26,7 +26,7 @@ fn allowed(method: Method) -> &'static [&'static str] {
         "seed",
         "range",
     ];
-    const GAUSS_NEWTON: &[&str] = &["tolerance", "max_evaluations", "max_seconds"];
+    const GAUSS_NEWTON: &[&str] = &["tolerance", "max_evaluations", "max_seconds", "restarts"];
     match method {
         Method::Cyclic => CYCLIC,
         Method::Annealing => ANNEALING,
@@ -77,6 +77,7 @@ pub fn parse(method: Method, options: Option<&Value>) -> ApiResult<Options> {
             "initial_temperature" => o.initial_temperature = Some(num()?),
             "cooling" => o.cooling = num()?,
             "seed" => o.seed = int()?,
+            "restarts" => o.restarts = int()?,
             "range" => {
                 let r = v
                     .as_array()

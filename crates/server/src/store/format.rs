@@ -136,6 +136,13 @@ struct OptionsDoc {
     cooling: f64,
     seed: u64,
     range: [f64; 2],
+    /// Absent in rows written before gauss_newton had restarts.
+    #[serde(default = "default_restarts")]
+    restarts: u64,
+}
+
+fn default_restarts() -> u64 {
+    Options::default().restarts
 }
 
 /// Analysis options as the store keeps them (every field, defaults filled).
@@ -151,6 +158,7 @@ pub fn options_to_doc(o: &Options) -> String {
         cooling: o.cooling,
         seed: o.seed,
         range: [o.range.0, o.range.1],
+        restarts: o.restarts,
     })
     .expect("options serialise")
 }
@@ -170,6 +178,7 @@ pub fn options_from_doc(doc: &str) -> Result<Options, StoreError> {
         cooling: d.cooling,
         seed: d.seed,
         range: (d.range[0], d.range[1]),
+        restarts: d.restarts,
     })
 }
 
@@ -400,9 +409,15 @@ mod tests {
             seed: 7,
             initial_temperature: Some(0.5),
             range: (-2.0, 3.0),
+            restarts: 5,
             ..Options::default()
         };
         assert_eq!(options_from_doc(&options_to_doc(&o)).unwrap(), o);
+        // A row written before restarts existed reads with the default.
+        let mut old: serde_json::Value = serde_json::from_str(&options_to_doc(&o)).unwrap();
+        old.as_object_mut().unwrap().remove("restarts");
+        let read = options_from_doc(&old.to_string()).unwrap();
+        assert_eq!(read.restarts, Options::default().restarts);
         assert!(options_from_doc(r#"{"tolerance":1e-8}"#).is_err());
         assert!(options_from_doc("not json").is_err());
     }

@@ -38,26 +38,27 @@ fn flat(object: &Value) -> Vec<f64> {
 }
 
 #[tokio::test]
-async fn auto_analysis_of_an_arap_space_is_cyclic_with_refinement() {
+async fn auto_analysis_of_an_arap_space_is_gauss_newton() {
     let app = spawn_app(1).await;
     let (id, _) = arap_space(&app, 6).await;
     let target = synthesize(&app, &id, &[0.2, 0.5, 0.3]).await;
     let job = app.submit(&id, json!({"object": target})).await;
-    assert_eq!(job["method"], "cyclic");
+    assert_eq!(job["method"], "gauss_newton");
     let done = app.wait_job(job["id"].as_str().unwrap()).await;
     assert_eq!(done["status"], "succeeded", "{done}");
     let r = &done["result"];
     let size = flat(&target).iter().map(|x| x * x).sum::<f64>().sqrt();
-    assert!(r["distance"].as_f64().unwrap() <= 1e-4 * size, "{r}");
+    assert!(r["distance"].as_f64().unwrap() <= 1e-10 * size, "{r}");
     let w = floats(&r["weights"]);
     assert!(
         w.iter()
             .zip([0.2, 0.5, 0.3])
-            .all(|(a, b)| (a - b).abs() < 1e-4),
+            .all(|(a, b)| (a - b).abs() < 1e-6),
         "{w:?}"
     );
-    assert_eq!(r["phases"][0]["name"], "cyclic");
+    assert_eq!(r["phases"][0]["name"], "linear_start");
     assert_eq!(r["phases"][1]["name"], "refine");
+    assert_eq!(r["phases"].as_array().unwrap().len(), 2, "{r}");
     assert_eq!(r["budget_exhausted"], false);
     assert!(r["method_distance"].as_f64().unwrap() >= r["distance"].as_f64().unwrap());
     assert_eq!(done["progress"]["phase"], "refine");
@@ -131,6 +132,36 @@ async fn gauss_newton_jobs_recover_the_weights_with_fewer_morphs_than_cyclic() {
         (422, Some("options.max_cycles")),
         "{p}"
     );
+    let (s, p) = app
+        .post(
+            "/v1/spaces/{id}/analyses",
+            &format!("/v1/spaces/{id}/analyses"),
+            &json!({"object": target, "method": "gauss_newton", "options": {"restarts": 65}}),
+        )
+        .await;
+    assert_eq!(
+        (s.as_u16(), p["field"].as_str()),
+        (422, Some("options.restarts")),
+        "{p}"
+    );
+    // Off the space, restarts: 0 keeps to the first refinement.
+    let mut off = target.clone();
+    off["vertices"][0][0] = json!(off["vertices"][0][0].as_f64().unwrap() + 0.3);
+    let job = app
+        .submit(
+            &id,
+            json!({"object": off, "method": "gauss_newton", "options": {"restarts": 0}}),
+        )
+        .await;
+    let done = app.wait_job(job["id"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let names: Vec<_> = done["result"]["phases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(names, ["linear_start", "refine"], "{done}");
     let (s, p) = app
         .post(
             "/v1/spaces/{id}/analyze",

@@ -40,6 +40,9 @@ const CACHE_CAPACITY: usize = 64;
 #[derive(Debug, Default)]
 pub struct Arap {
     cache: Mutex<Vec<Arc<ArapFactor>>>,
+    /// Factors built since this instance was made: a cached analysis builds
+    /// one per base its chains start from, not one per evaluation.
+    built: std::sync::atomic::AtomicU64,
 }
 
 pub(super) fn fail(reason: impl Into<String>) -> CoreError {
@@ -72,6 +75,11 @@ impl Arap {
         Arap::default()
     }
 
+    /// Factors this instance has built (cache misses).
+    pub fn factors_built(&self) -> u64 {
+        self.built.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
     /// The cached factor of `source` (built on first use).
     pub fn factor(&self, shape: &Shape, source: &[f64]) -> Result<Arc<ArapFactor>> {
         let (_, _, faces) = mesh_parts(shape)?;
@@ -87,6 +95,8 @@ impl Arap {
             }
         }
         let f = Arc::new(ArapFactor::new(shape, source)?);
+        self.built
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut cache = self.cache.lock().expect("arap cache lock");
         if cache.len() >= CACHE_CAPACITY {
             cache.remove(0);
