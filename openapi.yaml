@@ -184,7 +184,11 @@ paths:
                   - $ref: '#/components/schemas/Synthesis'
                   - $ref: '#/components/schemas/SynthesisBatch'
             image/png:
-              schema: { type: string, format: binary }
+              schema:
+                type: string
+                format: binary
+                description: >-
+                  8 bits a sample: each value clamped to [0, 1], times 255, rounded half to even (as numpy's round).
             model/obj:
               schema: { type: string }
             image/svg+xml:
@@ -959,7 +963,7 @@ components:
         tolerance: { type: number, minimum: 0, default: 1.0e-8 }
         max_evaluations: { type: integer, minimum: 1, default: 200000 }
         max_seconds: { type: number, default: 600 }
-        max_cycles: { type: integer, minimum: 1, default: 25, description: cyclic only }
+        max_cycles: { type: integer, minimum: 1, default: 5, description: cyclic only }
         refine: { type: boolean, default: true }
         initial_temperature: { type: number, description: 'annealing; default a tenth of the first approximation''s distance' }
         cooling: { type: number, default: 0.995, description: annealing }

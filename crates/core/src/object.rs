@@ -190,7 +190,16 @@ impl Shape {
                     channels: c2,
                 },
             ) if (width, height, channels) != (w2, h2, c2) => Some((
-                "width".into(),
+                // The first dimension that differs, so that an RGB PNG on a
+                // grey space is reported at `channels`, not at `width`.
+                if width != w2 {
+                    "width"
+                } else if height != h2 {
+                    "height"
+                } else {
+                    "channels"
+                }
+                .into(),
                 format!("expected a {width}x{height} image with {channels} channels, got {w2}x{h2} with {c2}"),
             )),
             (
@@ -412,5 +421,14 @@ mod tests {
         let m1 = Object::mesh(2, vec![0.0; 6], f1).unwrap();
         let m2 = Object::mesh(2, vec![0.0; 6], f2).unwrap();
         assert_eq!(m1.shape().mismatch(m2.shape()).unwrap().0, "faces");
+        let image = |w, h, c| Object::image(w, h, c, vec![0.0; w * h * c]).unwrap();
+        let grey = image(4, 4, 1);
+        for (other, field) in [
+            (image(4, 4, 3), "channels"),
+            (image(5, 4, 1), "width"),
+            (image(4, 5, 3), "height"),
+        ] {
+            assert_eq!(grey.shape().mismatch(other.shape()).unwrap().0, field);
+        }
     }
 }

@@ -9,7 +9,14 @@ async fn main() {
         let quiet = morphspace_server::store::sqlite::QUIET_LOGS;
         tracing_subscriber::EnvFilter::new(format!("info,{quiet}"))
     });
-    let builder = tracing_subscriber::fmt().with_env_filter(filter);
+    // Logs go to standard output. Colour codes only where that is a
+    // terminal (and NO_COLOR is unset): a log file or a collector would
+    // keep them as noise.
+    let colour = std::io::IsTerminal::is_terminal(&std::io::stdout())
+        && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+    let builder = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_ansi(colour);
     match config.log_format {
         LogFormat::Json => builder.json().init(),
         LogFormat::Text => builder.init(),

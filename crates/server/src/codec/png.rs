@@ -55,11 +55,13 @@ fn dims(shape: &Shape) -> Result<(u32, u32, usize), String> {
     }
 }
 
-/// 8-bit samples, clamping to 0..1 (extrapolated images may leave that range).
+/// 8-bit samples, clamping to 0..1 (extrapolated images may leave that
+/// range), rounded half to even as numpy's `round` and `rint` do, so that
+/// a client's `(x * 255).round()` gives the same bytes.
 fn to_bytes(values: &[f64]) -> Vec<u8> {
     values
         .iter()
-        .map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
+        .map(|x| (x.clamp(0.0, 1.0) * 255.0).round_ties_even() as u8)
         .collect()
 }
 
@@ -117,4 +119,17 @@ pub fn encode_animation(
         writer.finish().map_err(|e| e.to_string())?;
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::to_bytes;
+
+    #[test]
+    fn samples_round_half_to_even_and_clamp() {
+        // k + 0.5 levels, exactly representable: 0.5/255 and 2.5/255 and so on.
+        let half = |k: f64| (k + 0.5) / 255.0;
+        let got = to_bytes(&[half(0.0), half(1.0), half(2.0), half(253.0), -0.3, 1.7, 0.5]);
+        assert_eq!(got, [0, 2, 2, 254, 0, 255, 128]);
+    }
 }

@@ -87,6 +87,46 @@ async fn every_route_is_in_the_served_spec_and_every_spec_path_is_routed() {
     app.stop().await;
 }
 
+/// Each default the spec gives for an analysis option is the one the
+/// service applies (the spec once said max_cycles 25 while it ran 5).
+#[test]
+fn the_specs_option_defaults_are_the_services() {
+    let spec = crate::common::spec::Spec::load();
+    let props = &spec.doc()["components"]["schemas"]["AnalysisOptions"]["properties"];
+    let o = morphspace_core::analysis::Options::default();
+    let ours = json!({
+        "tolerance": o.tolerance,
+        "max_evaluations": o.max_evaluations,
+        "max_seconds": o.max_seconds,
+        "max_cycles": o.max_cycles,
+        "refine": o.refine,
+        "cooling": o.cooling,
+        "seed": o.seed,
+        "restarts": o.restarts,
+    });
+    let mut checked = 0;
+    for (name, schema) in props.as_object().unwrap() {
+        let Some(default) = schema.get("default") else {
+            continue;
+        };
+        let want = &ours[name];
+        assert!(
+            !want.is_null(),
+            "options.{name}: a spec default with no service default"
+        );
+        let same = match (default.as_f64(), want.as_f64()) {
+            (Some(a), Some(b)) => a == b,
+            _ => default == want,
+        };
+        assert!(
+            same,
+            "options.{name}: the spec says {default}, the service {want}"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, ours.as_object().unwrap().len(), "{props}");
+}
+
 #[test]
 fn the_error_codes_are_the_specs_enum() {
     let spec = crate::common::spec::Spec::load();

@@ -110,14 +110,19 @@ async fn slow_headers_and_idle_sockets_are_cut_off_and_never_lock_out_a_client()
 
 /// A grey PNG of `w x h` zeros: a few hundred KB that decodes to w h values.
 fn grey_png(w: u32, h: u32) -> String {
+    png_of_zeros(w, h, png::ColorType::Grayscale)
+}
+
+/// A PNG of `w x h` zero pixels of `color`, base64.
+fn png_of_zeros(w: u32, h: u32, color: png::ColorType) -> String {
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
-        enc.set_color(png::ColorType::Grayscale);
+        enc.set_color(color);
         enc.set_depth(png::BitDepth::Eight);
         let mut writer = enc.write_header().unwrap();
         let mut stream = writer.stream_writer().unwrap();
-        let row = vec![0u8; w as usize];
+        let row = vec![0u8; w as usize * color.samples()];
         for _ in 0..h {
             std::io::Write::write_all(&mut stream, &row).unwrap();
         }
@@ -223,6 +228,25 @@ async fn decompression_bombs_and_oversized_objects_are_413_before_decoding() {
 async fn non_finite_results_are_422_naming_the_input() {
     let (dir, db) = temp_database();
     let app = spawn_with(dir, db, |_| {}).await;
+    // An RGB PNG on a grey space differs in its channels, and is named so.
+    let grey = |v: f64| json!({"width": 4, "height": 4, "channels": 1, "pixels": vec![v; 16]});
+    let images = app
+        .create_space(json!({"kind": "image", "bases": [grey(0.25), grey(0.75)]}))
+        .await;
+    let iid = images["id"].as_str().unwrap();
+    let rgb = png_of_zeros(4, 4, png::ColorType::Rgb);
+    let (s, p) = app
+        .post(
+            "/v1/spaces/{id}/analyze",
+            &format!("/v1/spaces/{iid}/analyze"),
+            &json!({"object": {"png": rgb}}),
+        )
+        .await;
+    assert_eq!(
+        (s.as_u16(), p["field"].as_str()),
+        (422, Some("object.channels")),
+        "{p}"
+    );
     let space = app
         .create_space(
             json!({"kind": "vector", "bases": [vector(&[1e150, 0.0]), vector(&[-1e150, 1.0])]}),

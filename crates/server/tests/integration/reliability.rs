@@ -353,3 +353,35 @@ async fn racing_batch_claims_take_each_job_once() {
     let counts = store.job_counts().await.unwrap();
     assert_eq!(counts, vec![(JobStatus::Succeeded, 300)]);
 }
+
+/// Text logs to a pipe or a file carry no ANSI colour codes: colour is for
+/// a terminal only.
+#[test]
+fn text_logs_to_a_pipe_have_no_colour_codes() {
+    use std::io::BufRead;
+    let dir = tempfile::tempdir().unwrap();
+    let db = format!("sqlite://{}", dir.path().join("db.sqlite").display());
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_morphspace"))
+        .args(["serve", "--bind", "127.0.0.1:0", "--database", &db])
+        .args(["--log-format", "text"])
+        .env("RUST_LOG", "info")
+        .env_remove("NO_COLOR")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("start morphspace");
+    let lines = std::io::BufReader::new(child.stdout.take().unwrap()).lines();
+    let mut seen = vec![];
+    for line in lines.take(50) {
+        let line = line.unwrap();
+        let started = line.contains("addr");
+        seen.push(line);
+        if started {
+            break;
+        }
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(seen.last().is_some_and(|l| l.contains("addr")), "{seen:?}");
+    assert!(seen.iter().all(|l| !l.contains('\u{1b}')), "{seen:?}");
+}

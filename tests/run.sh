@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Every test, on a fresh machine: installs what the suite drives where it is
+# missing, then runs the workspace's tests on SQLite and the integration
+# tests again on PostgreSQL. With MORPHSPACE_REQUIRE_TOOLS=1 (set here) a
+# missing tool fails its test instead of skipping it. Installing uses pip,
+# npm and (for Chromium and PostgreSQL, only where they are missing) apt,
+# which needs root. The README's test command and .ci/run both call this.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# Tools the test suite drives: schemathesis against the running service,
+# Debian's Chromium driven by playwright-core for the explorer, and the Khronos
+# glTF validator (npm, from the lock file). With MORPHSPACE_REQUIRE_TOOLS=1 a
+# missing tool fails its test instead of skipping it.
+if ! python3 -c 'import importlib.metadata as m, sys; sys.exit(m.version("schemathesis") != "4.32.5")' 2>/dev/null; then
+  python3 -m pip install --quiet --disable-pip-version-check "schemathesis==4.32.5"
+fi
+if [ ! -x /usr/bin/chromium ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get install -y -q chromium >/dev/null 2>&1 || {
+    apt-get update -q >/dev/null && apt-get install -y -q chromium >/dev/null
+  }
+fi
+# npm ci wipes node_modules: only when the lock file is newer than them.
+if [ ! tests/web/node_modules/.package-lock.json -nt tests/web/package-lock.json ]; then
+  npm ci --prefix tests/web --no-audit --no-fund --silent
+fi
+# PostgreSQL for the PostgreSQL backend's tests: the server on 127.0.0.1:5432
+# where one runs (trust auth, as on this project's machines); otherwise
+# Debian's, installed and started here with trust for local TCP.
+if ! { command -v pg_isready >/dev/null && pg_isready -q -h 127.0.0.1 -p 5432; }; then
+  export DEBIAN_FRONTEND=noninteractive
+  if ! command -v pg_ctlcluster >/dev/null; then
+    apt-get install -y -q postgresql >/dev/null 2>&1 || {
+      apt-get update -q >/dev/null && apt-get install -y -q postgresql >/dev/null
+    }
+  fi
+  ver=$(ls /usr/lib/postgresql | sort -V | tail -1)
+  [ -d "/etc/postgresql/$ver/main" ] || pg_createcluster "$ver" main >/dev/null
+  sed -i -E 's/^(host[[:space:]]+all[[:space:]]+all[[:space:]]+(127\.0\.0\.1\/32|::1\/128)[[:space:]]+)[a-z0-9-]+/\1trust/' \
+    "/etc/postgresql/$ver/main/pg_hba.conf"
+  pg_ctlcluster "$ver" main restart || pg_ctlcluster "$ver" main start
+  for _ in $(seq 30); do pg_isready -q -h 127.0.0.1 -p 5432 && break; sleep 1; done
+fi
+export MORPHSPACE_REQUIRE_TOOLS=1
+
+cargo test --workspace
+MORPHSPACE_TEST_DATABASE=postgres cargo test --workspace --test integration
