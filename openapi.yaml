@@ -1,4 +1,4 @@
-openapi: 3.0.3
+openapi: 3.1.0
 info:
   title: morphspace
   version: 0.1.0
@@ -8,7 +8,20 @@ info:
     weights (eq. 5.31) and find the weights of a given object with
     asynchronous analysis jobs (5.5). Errors are RFC 9457 problem+json with a
     stable `code`. The same service serves a web explorer at `/` (HTML, not
-    part of this API).
+    part of this API). The rendered reference is served at `/docs`.
+  license:
+    name: MIT OR Apache-2.0
+    identifier: MIT OR Apache-2.0
+servers:
+  - url: /
+    description: The service that serves this document.
+tags:
+  - { name: health, description: 'Liveness, readiness, metrics and this document.' }
+  - { name: spaces, description: 'Spaces: n base objects of one kind and a morph, with their precomputation.' }
+  - { name: synthesis, description: 'Objects of a space from weights or coordinates (5.31), animations, glTF, and one morph m(A, B, t).' }
+  - { name: analysis, description: 'The weights of a given object (5.32 to 5.35), as a job or at once.' }
+  - { name: jobs, description: 'Analysis jobs: state, progress events, cancel, paging.' }
+  - { name: webhooks, description: "Signed notifications of jobs' ends." }
 security:
   - {}
   - bearer: []
@@ -16,6 +29,7 @@ paths:
   /healthz:
     get:
       operationId: healthz
+      tags: [health]
       summary: Liveness; the process serves.
       responses:
         '200':
@@ -26,6 +40,7 @@ paths:
   /readyz:
     get:
       operationId: readyz
+      tags: [health]
       summary: Readiness; the database answers.
       responses:
         '200':
@@ -37,6 +52,7 @@ paths:
   /metrics:
     get:
       operationId: metrics
+      tags: [health]
       summary: Prometheus metrics (requests, queue depth, job durations, morph evaluations).
       responses:
         '200':
@@ -48,6 +64,7 @@ paths:
   /openapi.yaml:
     get:
       operationId: openapi
+      tags: [health]
       summary: This document, byte for byte.
       responses:
         '200':
@@ -58,6 +75,7 @@ paths:
   /v1/spaces:
     post:
       operationId: createSpace
+      tags: [spaces]
       summary: Register a space from its bases.
       parameters:
         - $ref: '#/components/parameters/idempotencyKey'
@@ -66,6 +84,7 @@ paths:
         content:
           application/json:
             schema: { $ref: '#/components/schemas/CreateSpace' }
+            example: { name: example, kind: vector, bases: [{ values: [0, 0, 0] }, { values: [1, 0, 0] }, { values: [0, 1, 1] }] }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
@@ -79,10 +98,31 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Space' }
+              example:
+                id: 1bc5dc81-3bae-45ce-bcb6-ada2cd583413
+                name: example
+                kind: vector
+                morph: linear
+                distance: l2
+                base_count: 3
+                dimension: 2
+                object_size: 3
+                linear: true
+                quality: { singular_values: [1.0, 1.0], condition_ratio: 1.0, rank: 2, independent: true }
+                align: none
+                alignment: null
+                created_at: '2026-12-18T07:38:48.405Z'
           links:
             GetSpace: { operationId: getSpace, parameters: { id: '$response.body#/id' } }
             GetBase: { operationId: getBase, parameters: { id: '$response.body#/id', index: 0 } }
             Synthesize: { operationId: synthesize, parameters: { id: '$response.body#/id' } }
+            SynthesizePng: { operationId: synthesizePng, parameters: { id: '$response.body#/id' } }
+            SynthesizeObj: { operationId: synthesizeObj, parameters: { id: '$response.body#/id' } }
+            SynthesizeSvg: { operationId: synthesizeSvg, parameters: { id: '$response.body#/id' } }
+            Animate: { operationId: animate, parameters: { id: '$response.body#/id' } }
+            AnimatePng: { operationId: animatePng, parameters: { id: '$response.body#/id' } }
+            AnimateSvg: { operationId: animateSvg, parameters: { id: '$response.body#/id' } }
+            AnimateGlb: { operationId: animateGlb, parameters: { id: '$response.body#/id' } }
             SubmitAnalysis: { operationId: submitAnalysis, parameters: { id: '$response.body#/id' } }
             DeleteSpace: { operationId: deleteSpace, parameters: { id: '$response.body#/id' } }
         '400': { $ref: '#/components/responses/Problem' }
@@ -97,6 +137,7 @@ paths:
         '422': { $ref: '#/components/responses/Problem' }
     get:
       operationId: listSpaces
+      tags: [spaces]
       summary: Spaces, oldest first, paged.
       parameters:
         - $ref: '#/components/parameters/limit'
@@ -116,6 +157,8 @@ paths:
       - $ref: '#/components/parameters/id'
     get:
       operationId: getSpace
+      tags: [spaces]
+      summary: One space, with its quality and alignment.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
@@ -128,6 +171,7 @@ paths:
         '404': { $ref: '#/components/responses/Problem' }
     delete:
       operationId: deleteSpace
+      tags: [spaces]
       summary: Delete a space; its unfinished jobs are canceled.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
@@ -144,6 +188,8 @@ paths:
         schema: { type: integer, minimum: 0 }
     get:
       operationId: getBase
+      tags: [spaces]
+      summary: One base object of a space, aligned as the space holds it.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
@@ -159,18 +205,20 @@ paths:
       - $ref: '#/components/parameters/id'
     post:
       operationId: synthesize
+      tags: [synthesis]
       summary: The object of the space at given weights or coordinates.
-      parameters:
-        - name: format
-          in: query
-          required: false
-          schema: { type: string, enum: [json, png, obj, svg], default: json }
-          description: png for image spaces, obj for mesh spaces, svg for polygon spaces.
+      description: >-
+        JSON is the canonical answer. An image space also answers PNG, a mesh space OBJ and a polygon space SVG, chosen
+        by `Accept` (image/png, model/obj, image/svg+xml; weights and specificity as RFC 9110 says, JSON where they
+        tie) or by the query `?format=json|png|obj|svg`, which wins over `Accept`. An `Accept` that admits neither JSON nor the space's
+        rendition is a 406 not_acceptable. Each rendition also has its own operation (synthesizePng, synthesizeObj,
+        synthesizeSvg), whose one answer suits generated clients.
       requestBody:
         required: true
         content:
           application/json:
             schema: { $ref: '#/components/schemas/SynthesizeRequest' }
+            example: { weights: [0.2, 0.5, 0.3] }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
@@ -183,26 +231,109 @@ paths:
                 oneOf:
                   - $ref: '#/components/schemas/Synthesis'
                   - $ref: '#/components/schemas/SynthesisBatch'
+              example: { object: { values: [0.5, 0.3, 0.3] }, weights: [0.2, 0.5, 0.3], coordinates: [0.5, 0.3], morph_calls: 0 }
             image/png:
-              schema:
-                type: string
-                format: binary
-                description: >-
-                  8 bits a sample: each value clamped to [0, 1], times 255, rounded half to even (as numpy's round).
+              schema: { $ref: '#/components/schemas/PngBytes' }
             model/obj:
-              schema: { type: string }
+              schema: { $ref: '#/components/schemas/ObjText' }
             image/svg+xml:
-              schema: { type: string }
+              schema: { $ref: '#/components/schemas/SvgText' }
         '400': { $ref: '#/components/responses/Problem' }
         '413': { $ref: '#/components/responses/Problem' }
         '404': { $ref: '#/components/responses/Problem' }
+        '406': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/synthesize/png:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: synthesizePng
+      tags: [synthesis]
+      summary: The object at given weights or coordinates as PNG (image spaces; others answer 422 naming format).
+      description: One point only (a batch of `points` is a 422); an `Accept` that does not admit image/png is a 406.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SynthesizeRequest' }
+      responses:
+        '200':
+          description: The synthesised object.
+          content:
+            image/png:
+              schema: { $ref: '#/components/schemas/PngBytes' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '406': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/synthesize/obj:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: synthesizeObj
+      tags: [synthesis]
+      summary: The object at given weights or coordinates as Wavefront OBJ (mesh spaces; others answer 422 naming format).
+      description: One point only (a batch of `points` is a 422); an `Accept` that does not admit model/obj is a 406.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SynthesizeRequest' }
+      responses:
+        '200':
+          description: The synthesised object.
+          content:
+            model/obj:
+              schema: { $ref: '#/components/schemas/ObjText' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '406': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/synthesize/svg:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: synthesizeSvg
+      tags: [synthesis]
+      summary: The object at given weights or coordinates as SVG (polygon spaces; others answer 422 naming format).
+      description: One point only (a batch of `points` is a 422); an `Accept` that does not admit image/svg+xml is a 406.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SynthesizeRequest' }
+      responses:
+        '200':
+          description: The synthesised object.
+          content:
+            image/svg+xml:
+              schema: { $ref: '#/components/schemas/SvgText' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '406': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
   /v1/spaces/{id}/animate:
     parameters:
       - $ref: '#/components/parameters/id'
     post:
       operationId: animate
+      tags: [synthesis]
       summary: Frames along a curve through keyframes (seed 5.6).
       description: |
         The curve runs through the keyframes in coordinate space, linearly or
@@ -211,12 +342,10 @@ paths:
         of the key times, ends included (or `fps` frames per second of that
         span; default 30 per second). A frame at a key time is exactly the
         synthesis at that key. At most 1000 frames and 2^23 values in all.
-      parameters:
-        - name: format
-          in: query
-          required: false
-          description: json; png (an animated PNG, image spaces); svg (an SMIL animation, polygon spaces); glb (glTF 2.0, mesh spaces, a weights channel over morph targets, baked frames for non-linear spaces).
-          schema: { type: string, enum: [json, png, svg, glb], default: json }
+        JSON is the canonical answer. An image space also answers an animated PNG (image/apng), a polygon space an SMIL
+        animation (image/svg+xml) and a mesh space glTF 2.0 (model/gltf-binary: a weights channel over morph targets, or
+        baked frames for non-linear spaces), chosen by `Accept` or by `?format=json|png|svg|glb` (which wins), as for
+        synthesize; each also has its own operation (animatePng, animateSvg, animateGlb).
       requestBody:
         required: true
         content:
@@ -232,21 +361,107 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Animation' }
             image/apng:
-              schema: { type: string, format: binary }
+              schema: { $ref: '#/components/schemas/PngBytes' }
             image/svg+xml:
-              schema: { type: string }
+              schema: { $ref: '#/components/schemas/SvgText' }
             model/gltf-binary:
-              schema: { type: string, format: binary }
+              schema: { $ref: '#/components/schemas/GlbBytes' }
         '400': { $ref: '#/components/responses/Problem' }
         '404': { $ref: '#/components/responses/Problem' }
+        '406': { $ref: '#/components/responses/Problem' }
         '413': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/animate/png:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: animatePng
+      tags: [synthesis]
+      summary: Frames along a curve through keyframes as an animated PNG (image spaces; others answer 422 naming format).
+      description: The body and sampling of animate; an `Accept` that does not admit image/apng is a 406.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnimateRequest' }
+      responses:
+        '200':
+          description: The animation.
+          content:
+            image/apng:
+              schema: { $ref: '#/components/schemas/PngBytes' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '406': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/animate/svg:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: animateSvg
+      tags: [synthesis]
+      summary: Frames along a curve through keyframes as an SMIL animation (polygon spaces; others answer 422 naming format).
+      description: The body and sampling of animate; an `Accept` that does not admit image/svg+xml is a 406.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnimateRequest' }
+      responses:
+        '200':
+          description: The animation.
+          content:
+            image/svg+xml:
+              schema: { $ref: '#/components/schemas/SvgText' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '406': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/animate/glb:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    post:
+      operationId: animateGlb
+      tags: [synthesis]
+      summary: Frames along a curve through keyframes as glTF 2.0 (mesh spaces; others answer 422 naming format).
+      description: The body and sampling of animate; an `Accept` that does not admit model/gltf-binary is a 406.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnimateRequest' }
+      responses:
+        '200':
+          description: The animation.
+          content:
+            model/gltf-binary:
+              schema: { $ref: '#/components/schemas/GlbBytes' }
+        '400': { $ref: '#/components/responses/Problem' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '406': { $ref: '#/components/responses/Problem' }
+        '413': { $ref: '#/components/responses/Problem' }
+        '415': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
   /v1/spaces/{id}/gltf:
     parameters:
       - $ref: '#/components/parameters/id'
     get:
       operationId: exportGltf
+      tags: [synthesis]
       summary: A linear mesh space as glTF 2.0 (.glb) morph targets.
       description: The mesh is B0 with the n-1 morph targets B_i - B0, so glTF's weights are the space's coordinates. Spaces of other kinds or non-linear morphs answer 422.
       responses:
@@ -257,18 +472,20 @@ paths:
           description: The .glb file.
           content:
             model/gltf-binary:
-              schema: { type: string, format: binary }
+              schema: { $ref: '#/components/schemas/GlbBytes' }
         '404': { $ref: '#/components/responses/Problem' }
         '422': { $ref: '#/components/responses/Problem' }
   /v1/morph:
     post:
       operationId: morph
+      tags: [synthesis]
       summary: One two-object morph m(A, B, t), t any real number.
       requestBody:
         required: true
         content:
           application/json:
             schema: { $ref: '#/components/schemas/MorphRequest' }
+            example: { kind: vector, a: { values: [0, 0] }, b: { values: [1, 2] }, t: 1.5 }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
@@ -277,11 +494,8 @@ paths:
           description: The in-between (or extrapolated) object.
           content:
             application/json:
-              schema:
-                type: object
-                required: [object]
-                properties:
-                  object: { $ref: '#/components/schemas/Object' }
+              schema: { $ref: '#/components/schemas/MorphResult' }
+              example: { object: { values: [1.5, 3.0] } }
         '400': { $ref: '#/components/responses/Problem' }
         '413': { $ref: '#/components/responses/Problem' }
         '415': { $ref: '#/components/responses/Problem' }
@@ -291,6 +505,7 @@ paths:
       - $ref: '#/components/parameters/id'
     post:
       operationId: submitAnalysis
+      tags: [analysis]
       summary: Enqueue an analysis job for an object of the space's kind.
       parameters:
         - $ref: '#/components/parameters/idempotencyKey'
@@ -299,6 +514,7 @@ paths:
         content:
           application/json:
             schema: { $ref: '#/components/schemas/AnalysisRequest' }
+            example: { method: cyclic, object: { values: [0.5, 0.3, 0.3] }, options: { max_cycles: 3 } }
       responses:
         '401': { $ref: '#/components/responses/Problem' }
         '503': { $ref: '#/components/responses/Problem' }
@@ -311,6 +527,20 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Job' }
+              example:
+                id: 5c0e8f61-2b1e-4f5e-9a51-8d7a3c9b0e42
+                type: analysis
+                space_id: 1bc5dc81-3bae-45ce-bcb6-ada2cd583413
+                status: enqueued
+                method: cyclic
+                progress: null
+                result: null
+                results: null
+                error: null
+                attempts: 0
+                enqueued_at: '2026-12-18T07:38:49.112Z'
+                started_at: null
+                finished_at: null
           links:
             GetJob: { operationId: getJob, parameters: { id: '$response.body#/id' } }
             JobEvents: { operationId: jobEvents, parameters: { id: '$response.body#/id' } }
@@ -334,6 +564,7 @@ paths:
       - $ref: '#/components/parameters/id'
     post:
       operationId: analyzeNow
+      tags: [analysis]
       summary: Analyse an object at once, without a job, for the methods whose cost is bounded before they start.
       description: >-
         The body of submitAnalysis, answered 200 with the result that a job would hold. It serves `least_squares`
@@ -345,6 +576,7 @@ paths:
         content:
           application/json:
             schema: { $ref: '#/components/schemas/AnalysisRequest' }
+            example: { object: { values: [0.5, 0.3, 0.3] } }
       responses:
         '200':
           description: The analysis, or a batch's entries in input order.
@@ -354,6 +586,16 @@ paths:
                 oneOf:
                   - $ref: '#/components/schemas/AnalysisResult'
                   - $ref: '#/components/schemas/AnalysisBatch'
+              example:
+                weights: [0.2, 0.5, 0.3]
+                coordinates: [0.5, 0.3]
+                distance: 0.0
+                method_distance: 0.0
+                evaluations: { morph: 0, distance: 1 }
+                phases: [{ name: least_squares, evaluations: { morph: 0, distance: 1 }, distance: 0.0, steps: 1 }]
+                stopped: converged
+                budget_exhausted: false
+                method: least_squares
         '400': { $ref: '#/components/responses/Problem' }
         '401': { $ref: '#/components/responses/Problem' }
         '404': { $ref: '#/components/responses/Problem' }
@@ -365,6 +607,7 @@ paths:
   /v1/jobs:
     get:
       operationId: listJobs
+      tags: [jobs]
       summary: Jobs, oldest first, filtered and paged.
       parameters:
         - name: status
@@ -392,6 +635,8 @@ paths:
       - $ref: '#/components/parameters/id'
     get:
       operationId: getJob
+      tags: [jobs]
+      summary: One job, with its progress, result or error.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
@@ -407,6 +652,7 @@ paths:
       - $ref: '#/components/parameters/id'
     get:
       operationId: jobEvents
+      tags: [jobs]
       summary: Server-sent events of a job's progress, ending with its final state.
       description: |
         Each `progress` event carries the Job (as JSON) when its status or
@@ -421,20 +667,20 @@ paths:
           content:
             text/event-stream:
               schema:
-                type: object
-                description: One server-sent event; `data` is a Job as JSON.
-                required: [data]
-                properties:
-                  event: { type: string, enum: [progress, end] }
-                  data: { type: string }
-                  id: { type: string }
-                  retry: { type: integer }
+                description: >-
+                  Server-sent events (the WHATWG event-stream format): `event: progress` or `event: end`, each with a
+                  `data:` line holding a Job as JSON, and `retry:`; it ends after `end`. As OpenAPI 3.1 has it, the
+                  schema is that of each event (JobEvent); a client that reads the whole body at once gets it as text.
+                anyOf:
+                  - $ref: '#/components/schemas/JobEvent'
+                  - type: string
         '404': { $ref: '#/components/responses/Problem' }
   /v1/jobs/{id}/cancel:
     parameters:
       - $ref: '#/components/parameters/id'
     post:
       operationId: cancelJob
+      tags: [jobs]
       summary: Cancel an enqueued or processing job.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
@@ -450,6 +696,7 @@ paths:
   /v1/webhooks:
     get:
       operationId: listWebhooks
+      tags: [webhooks]
       summary: The tenant's webhook endpoints, oldest first (at most 100).
       responses:
         '401': { $ref: '#/components/responses/Problem' }
@@ -462,6 +709,7 @@ paths:
               schema: { $ref: '#/components/schemas/WebhookList' }
     post:
       operationId: createWebhook
+      tags: [webhooks]
       summary: Register an endpoint for signed job events; its secret is shown here only.
       description: >-
         Events (WebhookEvent, a thin event: fetch the job for its result) are POSTed per the Standard Webhooks
@@ -507,6 +755,7 @@ paths:
       - $ref: '#/components/parameters/id'
     get:
       operationId: getWebhook
+      tags: [webhooks]
       summary: One endpoint, without its secret.
       responses:
         '200':
@@ -520,6 +769,7 @@ paths:
         '503': { $ref: '#/components/responses/Problem' }
     delete:
       operationId: deleteWebhook
+      tags: [webhooks]
       summary: Delete an endpoint and its delivery log; its pending deliveries are dropped.
       responses:
         '204': { description: Deleted. }
@@ -532,6 +782,7 @@ paths:
       - $ref: '#/components/parameters/id'
     get:
       operationId: listDeliveries
+      tags: [webhooks]
       summary: An endpoint's delivery log, newest first (the last 100).
       responses:
         '200':
@@ -543,6 +794,26 @@ paths:
         '404': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
+webhooks:
+  jobEnded:
+    post:
+      operationId: jobEnded
+      tags: [webhooks]
+      summary: A job ended; POSTed to each endpoint registered for the event, and to a submission's one-off webhook.
+      description: >-
+        Signed per the Standard Webhooks specification as createWebhook describes; delivered at least once, so
+        deduplicate by the webhook-id header. Answer 2xx within 10 s; anything else is retried.
+      parameters:
+        - { name: webhook-id, in: header, required: true, schema: { type: string } }
+        - { name: webhook-timestamp, in: header, required: true, schema: { type: string } }
+        - { name: webhook-signature, in: header, required: true, schema: { type: string } }
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/WebhookEvent' }
+      responses:
+        '200': { description: Received; any 2xx will do. }
 components:
   securitySchemes:
     bearer:
@@ -586,6 +857,13 @@ components:
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
+          example:
+            type: 'urn:morphspace:problem:invalid_field'
+            title: Unprocessable Entity
+            status: 422
+            detail: 'object.values: expected 3 numbers, got 2'
+            code: invalid_field
+            field: object.values
   schemas:
     Health:
       type: object
@@ -602,9 +880,62 @@ components:
         detail: { type: string }
         code:
           type: string
-          description: "Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, webhook_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503."
-          enum: [bad_request, malformed_json, unauthorized, space_quota_exceeded, webhook_quota_exceeded, not_found, route_not_found, method_not_allowed, canceled, space_deleted, job_finished, request_in_progress, payload_too_large, too_many_values, too_much_memory, unsupported_media_type, invalid_body, invalid_field, idempotency_key_reused, method_not_applicable, morph_failed, non_finite_result, use_jobs, rate_limited, queue_full, internal, storage_unavailable, request_timeout, compute_busy]
+          description: "Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, webhook_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, not_acceptable 406, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503."
+          enum: [bad_request, malformed_json, unauthorized, space_quota_exceeded, webhook_quota_exceeded, not_found, route_not_found, method_not_allowed, not_acceptable, canceled, space_deleted, job_finished, request_in_progress, payload_too_large, too_many_values, too_much_memory, unsupported_media_type, invalid_body, invalid_field, idempotency_key_reused, method_not_applicable, morph_failed, non_finite_result, use_jobs, rate_limited, queue_full, internal, storage_unavailable, request_timeout, compute_busy]
         field: { type: string, description: 'The offending input, such as bases[3].values.' }
+    PngBytes:
+      type: string
+      format: binary
+      contentMediaType: image/png
+      description: 8 bits a sample; each value clamped to [0, 1], times 255, rounded half to even (as numpy's round).
+    GlbBytes:
+      type: string
+      format: binary
+      contentMediaType: model/gltf-binary
+      description: A binary glTF 2.0 file (.glb).
+    ObjText:
+      type: string
+      description: Wavefront OBJ text (v and f lines).
+    SvgText:
+      type: string
+      description: An SVG document.
+    LinearMorph:
+      type: string
+      enum: [linear]
+      description: "The morph of vector and image spaces: the weighted sum (the seed's linear morph, 5.13)."
+    Distance:
+      type: string
+      enum: [l2, l1]
+      description: "l2 (Euclidean) or l1, between objects as vectors of their values."
+    NoAlign:
+      type: string
+      enum: [none]
+      description: "Vector and image bases are not aligned."
+    PolygonMorph:
+      type: string
+      enum: [linear, arap, intrinsic]
+      description: "linear; arap (as-rigid-as-possible, Alexa et al. 2000); intrinsic (edge lengths and angles, Sederberg et al. 1993)."
+    Align:
+      type: string
+      enum: [none, pca]
+      description: "none, or pca: each polygon or mesh base moved to its centroid and principal axes (seed 5.6)."
+    MeshMorph:
+      type: string
+      enum: [linear, arap]
+      description: "linear; arap (as-rigid-as-possible over the triangles)."
+    Interpolation:
+      type: string
+      enum: [linear, catmull_rom]
+      description: "linear, or catmull_rom: cubic Hermite with chord tangents."
+    AutoMethod:
+      type: string
+      enum: [auto]
+      description: "auto, the default method."
+    MorphResult:
+      type: object
+      required: [object]
+      properties:
+        object: { $ref: '#/components/schemas/Object' }
     Kind:
       type: string
       enum: [vector, image, polygon, mesh]
@@ -695,11 +1026,11 @@ components:
       additionalProperties: false
       required: [kind, bases]
       properties:
-        name: { nullable: true, type: string, maxLength: 200 }
-        kind: { type: string, enum: [vector] }
-        morph: { nullable: true, type: string, enum: [linear, null], default: linear }
-        distance: { nullable: true, type: string, enum: [l2, l1, null], default: l2 }
-        align: { nullable: true, type: string, enum: [none, null], default: none }
+        name: { type: [string, 'null'], maxLength: 200 }
+        kind: { type: string, const: vector }
+        morph: { anyOf: [{ $ref: '#/components/schemas/LinearMorph' }, { type: 'null' }], default: linear }
+        distance: { anyOf: [{ $ref: '#/components/schemas/Distance' }, { type: 'null' }], default: l2 }
+        align: { anyOf: [{ $ref: '#/components/schemas/NoAlign' }, { type: 'null' }], default: none }
         bases:
           type: array
           minItems: 2
@@ -710,11 +1041,11 @@ components:
       additionalProperties: false
       required: [kind, bases]
       properties:
-        name: { nullable: true, type: string, maxLength: 200 }
-        kind: { type: string, enum: [image] }
-        morph: { nullable: true, type: string, enum: [linear, null], default: linear }
-        distance: { nullable: true, type: string, enum: [l2, l1, null], default: l2 }
-        align: { nullable: true, type: string, enum: [none, null], default: none }
+        name: { type: [string, 'null'], maxLength: 200 }
+        kind: { type: string, const: image }
+        morph: { anyOf: [{ $ref: '#/components/schemas/LinearMorph' }, { type: 'null' }], default: linear }
+        distance: { anyOf: [{ $ref: '#/components/schemas/Distance' }, { type: 'null' }], default: l2 }
+        align: { anyOf: [{ $ref: '#/components/schemas/NoAlign' }, { type: 'null' }], default: none }
         bases:
           type: array
           minItems: 2
@@ -728,11 +1059,11 @@ components:
       additionalProperties: false
       required: [kind, bases]
       properties:
-        name: { nullable: true, type: string, maxLength: 200 }
-        kind: { type: string, enum: [polygon] }
-        morph: { nullable: true, type: string, enum: [linear, arap, intrinsic, null], default: linear }
-        distance: { nullable: true, type: string, enum: [l2, l1, null], default: l2 }
-        align: { nullable: true, type: string, enum: [none, pca, null], default: none, description: 'pca moves each polygon or mesh base to its centroid and principal axes (seed 5.6).' }
+        name: { type: [string, 'null'], maxLength: 200 }
+        kind: { type: string, const: polygon }
+        morph: { anyOf: [{ $ref: '#/components/schemas/PolygonMorph' }, { type: 'null' }], default: linear }
+        distance: { anyOf: [{ $ref: '#/components/schemas/Distance' }, { type: 'null' }], default: l2 }
+        align: { anyOf: [{ $ref: '#/components/schemas/Align' }, { type: 'null' }], default: none }
         bases:
           type: array
           minItems: 2
@@ -743,11 +1074,11 @@ components:
       additionalProperties: false
       required: [kind, bases]
       properties:
-        name: { nullable: true, type: string, maxLength: 200 }
-        kind: { type: string, enum: [mesh] }
-        morph: { nullable: true, type: string, enum: [linear, arap, null], default: linear }
-        distance: { nullable: true, type: string, enum: [l2, l1, null], default: l2 }
-        align: { nullable: true, type: string, enum: [none, pca, null], default: none, description: 'pca moves each polygon or mesh base to its centroid and principal axes (seed 5.6).' }
+        name: { type: [string, 'null'], maxLength: 200 }
+        kind: { type: string, const: mesh }
+        morph: { anyOf: [{ $ref: '#/components/schemas/MeshMorph' }, { type: 'null' }], default: linear }
+        distance: { anyOf: [{ $ref: '#/components/schemas/Distance' }, { type: 'null' }], default: l2 }
+        align: { anyOf: [{ $ref: '#/components/schemas/Align' }, { type: 'null' }], default: none }
         bases:
           type: array
           minItems: 2
@@ -770,7 +1101,7 @@ components:
       required: [id, name, kind, morph, distance, base_count, dimension, object_size, linear, quality, align, alignment, created_at]
       properties:
         id: { type: string }
-        name: { type: string, nullable: true }
+        name: { type: [string, 'null'] }
         kind: { $ref: '#/components/schemas/Kind' }
         morph: { type: string }
         distance: { type: string }
@@ -779,10 +1110,9 @@ components:
         object_size: { type: integer, minimum: 1 }
         linear: { type: boolean }
         quality: { $ref: '#/components/schemas/Quality' }
-        align: { type: string, enum: [none, pca] }
+        align: { $ref: '#/components/schemas/Align' }
         alignment:
-          type: array
-          nullable: true
+          type: [array, 'null']
           items: { $ref: '#/components/schemas/Alignment' }
         created_at: { type: string, format: date-time }
     SpaceList:
@@ -792,26 +1122,25 @@ components:
         results: { type: array, items: { $ref: '#/components/schemas/Space' } }
         total: { type: integer }
         limit: { type: integer }
-        from: { type: string, nullable: true, description: 'The cursor this page was asked from; null for the first page.' }
-        next: { type: string, nullable: true, description: 'Cursor of the next page; null on the last.' }
+        from: { type: [string, 'null'], description: 'The cursor this page was asked from; null for the first page.' }
+        next: { type: [string, 'null'], description: 'Cursor of the next page; null on the last.' }
     SynthesizeRequest:
       type: object
       additionalProperties: false
       description: Exactly one of weights (n, summing to 1) or coordinates (n - 1, B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON only; errors name points[i].weights). In request bodies an optional field given as null means the field is absent.
       properties:
-        weights: { nullable: true, type: array, items: { type: number } }
-        coordinates: { nullable: true, type: array, items: { type: number } }
+        weights: { type: [array, 'null'], items: { type: number } }
+        coordinates: { type: [array, 'null'], items: { type: number } }
         points:
-          nullable: true
-          type: array
+          type: [array, 'null']
           items: { $ref: '#/components/schemas/SynthesisPoint' }
     SynthesisPoint:
       type: object
       additionalProperties: false
       description: Exactly one of weights or coordinates.
       properties:
-        weights: { nullable: true, type: array, items: { type: number } }
-        coordinates: { nullable: true, type: array, items: { type: number } }
+        weights: { type: [array, 'null'], items: { type: number } }
+        coordinates: { type: [array, 'null'], items: { type: number } }
     SynthesisBatch:
       type: object
       required: [objects]
@@ -837,8 +1166,8 @@ components:
       additionalProperties: false
       required: [kind, a, b, t]
       properties:
-        kind: { type: string, enum: [vector] }
-        morph: { nullable: true, type: string, enum: [linear, null], default: linear }
+        kind: { type: string, const: vector }
+        morph: { anyOf: [{ $ref: '#/components/schemas/LinearMorph' }, { type: 'null' }], default: linear }
         a: { $ref: '#/components/schemas/VectorObject' }
         b: { $ref: '#/components/schemas/VectorObject' }
         t: { type: number }
@@ -847,8 +1176,8 @@ components:
       additionalProperties: false
       required: [kind, a, b, t]
       properties:
-        kind: { type: string, enum: [image] }
-        morph: { nullable: true, type: string, enum: [linear, null], default: linear }
+        kind: { type: string, const: image }
+        morph: { anyOf: [{ $ref: '#/components/schemas/LinearMorph' }, { type: 'null' }], default: linear }
         a: 
           oneOf:
             - $ref: '#/components/schemas/ImageObject'
@@ -863,8 +1192,8 @@ components:
       additionalProperties: false
       required: [kind, a, b, t]
       properties:
-        kind: { type: string, enum: [polygon] }
-        morph: { nullable: true, type: string, enum: [linear, arap, intrinsic, null], default: linear }
+        kind: { type: string, const: polygon }
+        morph: { anyOf: [{ $ref: '#/components/schemas/PolygonMorph' }, { type: 'null' }], default: linear }
         a: { $ref: '#/components/schemas/PolygonObject' }
         b: { $ref: '#/components/schemas/PolygonObject' }
         t: { type: number }
@@ -873,8 +1202,8 @@ components:
       additionalProperties: false
       required: [kind, a, b, t]
       properties:
-        kind: { type: string, enum: [mesh] }
-        morph: { nullable: true, type: string, enum: [linear, arap, null], default: linear }
+        kind: { type: string, const: mesh }
+        morph: { anyOf: [{ $ref: '#/components/schemas/MeshMorph' }, { type: 'null' }], default: linear }
         a: 
           oneOf:
             - $ref: '#/components/schemas/MeshObject'
@@ -893,17 +1222,17 @@ components:
       description: A key time and exactly one of weights (n) or coordinates (n - 1).
       properties:
         time: { type: number }
-        weights: { type: array, nullable: true, items: { type: number } }
-        coordinates: { type: array, nullable: true, items: { type: number } }
+        weights: { type: [array, 'null'], items: { type: number } }
+        coordinates: { type: [array, 'null'], items: { type: number } }
     AnimateRequest:
       type: object
       additionalProperties: false
       required: [keyframes]
       properties:
         keyframes: { type: array, minItems: 1, maxItems: 1000, items: { $ref: '#/components/schemas/Keyframe' } }
-        frames: { type: integer, nullable: true, minimum: 1, maximum: 1000 }
-        fps: { type: number, nullable: true, exclusiveMinimum: true, minimum: 0 }
-        interpolation: { type: string, nullable: true, enum: [linear, catmull_rom, null], default: catmull_rom }
+        frames: { type: [integer, 'null'], minimum: 1, maximum: 1000 }
+        fps: { type: [number, 'null'], exclusiveMinimum: 0 }
+        interpolation: { anyOf: [{ $ref: '#/components/schemas/Interpolation' }, { type: 'null' }], default: catmull_rom }
     Animation:
       type: object
       required: [frames, morph_calls]
@@ -920,64 +1249,155 @@ components:
               object: { $ref: '#/components/schemas/Object' }
         morph_calls: { type: integer, minimum: 0 }
     AnalysisRequest:
-      type: object
-      additionalProperties: false
       description: >-
         Exactly one of `object`, or `objects`: a batch of 1 to --max-batch (default 10000) objects, whose values
         together are bounded by --max-space-values. In a batch, an object that is not an object of the space's kind
         fails the request (422 naming objects[i]); one that is but does not fit the space (another size, other faces)
         fails its own entry (a Problem naming objects[i]), not the batch, and so does one whose analysis fails. In request bodies an optional
         field given as null means the field is absent.
-      properties:
-        object:
-          nullable: true
-          allOf:
-            - $ref: '#/components/schemas/Object'
-        objects:
-          nullable: true
-          type: array
-          minItems: 1
-          items: { $ref: '#/components/schemas/Object' }
-        method:
-          type: string
-          nullable: true
-          enum: [auto, least_squares, projection, cyclic, annealing, gauss_newton, null]
-          default: auto
-          description: >-
-            auto: least_squares for linear l2 spaces, projection for other linear ones, gauss_newton otherwise.
-            gauss_newton (not in the seed): Levenberg-Marquardt on the synthesis residual, started from the
-            least-squares weights of the bases as plain vectors or from the closest base; phases linear_start, refine,
-            and, when refine ends above 1e-8 of the target's size, a restart phase per restart (options.restarts).
-        options:
-          nullable: true
-          allOf:
-            - $ref: '#/components/schemas/AnalysisOptions'
-        webhook: { $ref: '#/components/schemas/OneOffWebhook' }
-    AnalysisOptions:
+        Each method is its own schema, told apart by `method`: a `const` in each, absent or null in AutoAnalysis only,
+        so exactly one matches (no `discriminator` keyword, which would make `method` required where the service
+        takes its absence for `auto`). Each has the options that method takes; the defaults given are the service's, so a client may send them. An option the method does not take is a
+        422 naming it.
+      oneOf:
+        - $ref: '#/components/schemas/AutoAnalysis'
+        - $ref: '#/components/schemas/LeastSquaresAnalysis'
+        - $ref: '#/components/schemas/ProjectionAnalysis'
+        - $ref: '#/components/schemas/CyclicAnalysis'
+        - $ref: '#/components/schemas/AnnealingAnalysis'
+        - $ref: '#/components/schemas/GaussNewtonAnalysis'
+    AutoAnalysis:
       type: object
       additionalProperties: false
       description: >-
-        Options of cyclic, annealing and gauss_newton (least_squares and projection take none; gauss_newton takes
-        tolerance, max_evaluations, max_seconds and restarts); unknown options are a 422.
+        least_squares for linear l2 spaces, projection for other linear ones, gauss_newton otherwise; the options are those of the method it resolves to (none on a linear space).
+      properties:
+        method: { anyOf: [{ $ref: '#/components/schemas/AutoMethod' }, { type: 'null' }], default: auto }
+        object: { anyOf: [{ $ref: '#/components/schemas/Object' }, { type: 'null' }] }
+        objects: { type: [array, 'null'], minItems: 1, items: { $ref: '#/components/schemas/Object' } }
+        options: { anyOf: [{ $ref: '#/components/schemas/AutoOptions' }, { type: 'null' }] }
+        webhook: { anyOf: [{ $ref: '#/components/schemas/OneOffWebhook' }, { type: 'null' }] }
+    LeastSquaresAnalysis:
+      type: object
+      additionalProperties: false
+      description: >-
+        The l2-closest weights on a linear space, from the cached factor of the bases' Gram matrix (exact to rounding).
+      required: [method]
+      properties:
+        method: { type: string, const: least_squares }
+        object: { anyOf: [{ $ref: '#/components/schemas/Object' }, { type: 'null' }] }
+        objects: { type: [array, 'null'], minItems: 1, items: { $ref: '#/components/schemas/Object' } }
+        options: { anyOf: [{ $ref: '#/components/schemas/NoOptions' }, { type: 'null' }] }
+        webhook: { anyOf: [{ $ref: '#/components/schemas/OneOffWebhook' }, { type: 'null' }] }
+    ProjectionAnalysis:
+      type: object
+      additionalProperties: false
+      description: >-
+        The seed's axis projection with the SVD of M (5.32), on linear spaces.
+      required: [method]
+      properties:
+        method: { type: string, const: projection }
+        object: { anyOf: [{ $ref: '#/components/schemas/Object' }, { type: 'null' }] }
+        objects: { type: [array, 'null'], minItems: 1, items: { $ref: '#/components/schemas/Object' } }
+        options: { anyOf: [{ $ref: '#/components/schemas/NoOptions' }, { type: 'null' }] }
+        webhook: { anyOf: [{ $ref: '#/components/schemas/OneOffWebhook' }, { type: 'null' }] }
+    CyclicAnalysis:
+      type: object
+      additionalProperties: false
+      description: >-
+        The seed's cyclic line minimisation (5.33), then, with refine, a local refinement.
+      required: [method]
+      properties:
+        method: { type: string, const: cyclic }
+        object: { anyOf: [{ $ref: '#/components/schemas/Object' }, { type: 'null' }] }
+        objects: { type: [array, 'null'], minItems: 1, items: { $ref: '#/components/schemas/Object' } }
+        options: { anyOf: [{ $ref: '#/components/schemas/CyclicOptions' }, { type: 'null' }] }
+        webhook: { anyOf: [{ $ref: '#/components/schemas/OneOffWebhook' }, { type: 'null' }] }
+    AnnealingAnalysis:
+      type: object
+      additionalProperties: false
+      description: >-
+        The seed's simulated annealing (5.34, 5.35), then, with refine, a local refinement.
+      required: [method]
+      properties:
+        method: { type: string, const: annealing }
+        object: { anyOf: [{ $ref: '#/components/schemas/Object' }, { type: 'null' }] }
+        objects: { type: [array, 'null'], minItems: 1, items: { $ref: '#/components/schemas/Object' } }
+        options: { anyOf: [{ $ref: '#/components/schemas/AnnealingOptions' }, { type: 'null' }] }
+        webhook: { anyOf: [{ $ref: '#/components/schemas/OneOffWebhook' }, { type: 'null' }] }
+    GaussNewtonAnalysis:
+      type: object
+      additionalProperties: false
+      description: >-
+        Not in the seed: Levenberg-Marquardt on the synthesis residual, started from the least-squares weights of the bases as plain vectors or from the closest base; phases linear_start, refine, and, when refine ends above 1e-8 of the target's size, a restart phase per restart (options.restarts).
+      required: [method]
+      properties:
+        method: { type: string, const: gauss_newton }
+        object: { anyOf: [{ $ref: '#/components/schemas/Object' }, { type: 'null' }] }
+        objects: { type: [array, 'null'], minItems: 1, items: { $ref: '#/components/schemas/Object' } }
+        options: { anyOf: [{ $ref: '#/components/schemas/GaussNewtonOptions' }, { type: 'null' }] }
+        webhook: { anyOf: [{ $ref: '#/components/schemas/OneOffWebhook' }, { type: 'null' }] }
+    NoOptions:
+      type: object
+      additionalProperties: false
+      maxProperties: 0
+      description: least_squares and projection take no options.
+    CyclicOptions:
+      type: object
+      additionalProperties: false
       properties:
         tolerance: { type: number, minimum: 0, default: 1.0e-8 }
         max_evaluations: { type: integer, minimum: 1, default: 200000 }
-        max_seconds: { type: number, default: 600 }
-        max_cycles: { type: integer, minimum: 1, default: 5, description: cyclic only }
+        max_seconds: { type: number, exclusiveMinimum: 0, description: 'Default 600, or --max-job-seconds where that is lower; beyond --max-job-seconds is a 422.' }
+        max_cycles: { type: integer, minimum: 1, default: 5 }
         refine: { type: boolean, default: true }
-        initial_temperature: { type: number, description: 'annealing; default a tenth of the first approximation''s distance' }
-        cooling: { type: number, default: 0.995, description: annealing }
-        seed: { type: integer, minimum: 0, default: 0, description: annealing }
-        range: { type: array, items: { type: number }, minItems: 2, maxItems: 2, description: 'annealing; default [0, 1]' }
+    AnnealingOptions:
+      type: object
+      additionalProperties: false
+      properties:
+        tolerance: { type: number, minimum: 0, default: 1.0e-8 }
+        max_evaluations: { type: integer, minimum: 1, default: 200000 }
+        max_seconds: { type: number, exclusiveMinimum: 0, description: 'Default 600, or --max-job-seconds where that is lower; beyond --max-job-seconds is a 422.' }
+        refine: { type: boolean, default: true }
+        initial_temperature: { type: number, exclusiveMinimum: 0, description: 'Default a tenth of the first approximation''s distance.' }
+        cooling: { type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.995 }
+        seed: { type: integer, minimum: 0, default: 0 }
+        range: { type: array, items: { type: number }, minItems: 2, maxItems: 2, default: [0, 1], description: 'The box [lo, hi] each weight is drawn from.' }
+    GaussNewtonOptions:
+      type: object
+      additionalProperties: false
+      properties:
+        tolerance: { type: number, minimum: 0, default: 1.0e-8 }
+        max_evaluations: { type: integer, minimum: 1, default: 200000 }
+        max_seconds: { type: number, exclusiveMinimum: 0, description: 'Default 600, or --max-job-seconds where that is lower; beyond --max-job-seconds is a 422.' }
         restarts:
           type: integer
           minimum: 0
           maximum: 64
           default: 2
           description: >-
-            gauss_newton: restarts at most when refine ends above 1e-8 of the target's size, from the two closest bases,
-            then from the end of a cyclic search (a phase cyclic), then from the other bases; 0 for data known to lie off
-            the space.
+            Restarts at most when refine ends above 1e-8 of the target's size, from the two closest bases, then from the
+            end of a cyclic search (a phase cyclic), then from the other bases; 0 for data known to lie off the space.
+    AutoOptions:
+      type: object
+      additionalProperties: false
+      description: >-
+        Those of gauss_newton, for a non-linear space; a linear space takes none. No defaults are given here, as they
+        depend on the space: those of gauss_newton apply.
+      properties:
+        tolerance: { type: number, minimum: 0 }
+        max_evaluations: { type: integer, minimum: 1 }
+        max_seconds: { type: number, exclusiveMinimum: 0 }
+        restarts: { type: integer, minimum: 0, maximum: 64 }
+    JobEvent:
+      type: object
+      description: One server-sent event of a job's stream; `data` is a Job as JSON.
+      required: [data]
+      properties:
+        event: { type: string, enum: [progress, end] }
+        data: { type: string }
+        id: { type: string }
+        retry: { type: integer }
     JobStatus:
       type: string
       enum: [enqueued, processing, succeeded, failed, canceled]
@@ -989,15 +1409,14 @@ components:
         distance: { type: integer, minimum: 0 }
     Progress:
       type: object
-      nullable: true
       required: [phase, evaluations, best_distance, best_weights, step, temperature]
       properties:
-        phase: { type: string, nullable: true, description: 'The phase running: the method (linear_start for gauss_newton), refine, or restart (gauss_newton).' }
+        phase: { type: [string, 'null'], description: 'The phase running: the method (linear_start for gauss_newton), refine, or restart (gauss_newton).' }
         evaluations: { $ref: '#/components/schemas/Evaluations' }
-        best_distance: { type: number, nullable: true }
-        best_weights: { type: array, nullable: true, items: { type: number } }
+        best_distance: { type: [number, 'null'] }
+        best_weights: { type: [array, 'null'], items: { type: number } }
         step: { type: integer, minimum: 0, description: 'Cycle, sweep, annealing step or axis.' }
-        temperature: { type: number, nullable: true, description: 'Annealing''s kT.' }
+        temperature: { type: [number, 'null'], description: 'Annealing''s kT.' }
         done: { type: integer, minimum: 0, description: 'A batch job''s entries written (phase batch; evaluations count this attempt''s).' }
         total: { type: integer, minimum: 1, description: 'A batch job''s objects.' }
     Phase:
@@ -1006,11 +1425,10 @@ components:
       properties:
         name: { type: string }
         evaluations: { $ref: '#/components/schemas/Evaluations' }
-        distance: { type: number, nullable: true }
+        distance: { type: [number, 'null'] }
         steps: { type: integer, minimum: 0 }
     AnalysisResult:
       type: object
-      nullable: true
       required: [weights, coordinates, distance, method_distance, evaluations, phases, stopped, budget_exhausted, method]
       properties:
         weights: { type: array, items: { type: number } }
@@ -1029,8 +1447,7 @@ components:
       properties:
         url: { type: string, maxLength: 2048, description: 'An absolute http or https URL, without credentials.' }
         events:
-          nullable: true
-          type: array
+          type: [array, 'null']
           minItems: 1
           items: { $ref: '#/components/schemas/WebhookEventType' }
           description: 'Default: all three.'
@@ -1045,8 +1462,8 @@ components:
         url: { type: string }
         events: { type: array, items: { $ref: '#/components/schemas/WebhookEventType' } }
         enabled: { type: boolean, description: 'False once disabled for failing; delete and register it again.' }
-        disabled_at: { type: string, format: date-time, nullable: true }
-        disabled_reason: { type: string, nullable: true }
+        disabled_at: { type: [string, 'null'], format: date-time }
+        disabled_reason: { type: [string, 'null'] }
         consecutive_failures: { type: integer, minimum: 0, description: 'Failed attempts in a row over all its deliveries.' }
         created_at: { type: string, format: date-time }
     WebhookCreated:
@@ -1058,8 +1475,8 @@ components:
         url: { type: string }
         events: { type: array, items: { $ref: '#/components/schemas/WebhookEventType' } }
         enabled: { type: boolean }
-        disabled_at: { type: string, format: date-time, nullable: true }
-        disabled_reason: { type: string, nullable: true }
+        disabled_at: { type: [string, 'null'], format: date-time }
+        disabled_reason: { type: [string, 'null'] }
         consecutive_failures: { type: integer, minimum: 0 }
         created_at: { type: string, format: date-time }
         secret: { type: string, pattern: '^whsec_', description: 'The signing secret: whsec_ and the base64 of the HMAC key.' }
@@ -1078,11 +1495,11 @@ components:
         job_id: { type: string }
         status: { type: string, enum: [pending, delivered, failed] }
         attempts: { type: integer, minimum: 0 }
-        last_status_code: { type: integer, nullable: true }
-        last_error: { type: string, nullable: true }
-        next_attempt_at: { type: string, format: date-time, nullable: true }
+        last_status_code: { type: [integer, 'null'] }
+        last_error: { type: [string, 'null'] }
+        next_attempt_at: { type: [string, 'null'], format: date-time }
         created_at: { type: string, format: date-time }
-        delivered_at: { type: string, format: date-time, nullable: true }
+        delivered_at: { type: [string, 'null'], format: date-time }
     DeliveryList:
       type: object
       required: [results, limit]
@@ -1092,8 +1509,7 @@ components:
     WebhookEvent:
       type: object
       description: >-
-        The body POSTed to an endpoint (OpenAPI 3.0 has no webhooks section; this is its documented schema),
-        signed as createWebhook describes.
+        The body POSTed to an endpoint (the webhooks section's jobEnded), signed as createWebhook describes.
       required: [type, timestamp, data]
       properties:
         type: { $ref: '#/components/schemas/WebhookEventType' }
@@ -1109,13 +1525,12 @@ components:
             finished_at: { type: string, format: date-time }
     OneOffWebhook:
       type: object
-      nullable: true
       additionalProperties: false
       required: [url]
       description: 'A submission''s own endpoint, told of the job''s end (any of the three events), signed with `secret` (whsec_ and base64; one is made and answered in the 202 when absent). Only for jobs.'
       properties:
         url: { type: string, maxLength: 2048 }
-        secret: { type: string, nullable: true, pattern: '^whsec_' }
+        secret: { type: [string, 'null'], pattern: '^whsec_' }
     AnalysisEntry:
       description: One object's entry in a batch, in input order; the result of its own analysis (bit for bit what a job over that object alone gives), or the problem that failed it.
       oneOf:
@@ -1126,10 +1541,6 @@ components:
       required: [results]
       properties:
         results: { type: array, items: { $ref: '#/components/schemas/AnalysisEntry' } }
-    JobError:
-      allOf:
-        - $ref: '#/components/schemas/Problem'
-      nullable: true
     Job:
       type: object
       required: [id, type, space_id, status, method, progress, result, results, error, attempts, enqueued_at, started_at, finished_at]
@@ -1139,18 +1550,17 @@ components:
         space_id: { type: string }
         status: { $ref: '#/components/schemas/JobStatus' }
         method: { type: string, description: 'The method that runs (auto resolved at submission).' }
-        progress: { $ref: '#/components/schemas/Progress' }
-        result: { $ref: '#/components/schemas/AnalysisResult' }
+        progress: { anyOf: [{ $ref: '#/components/schemas/Progress' }, { type: 'null' }] }
+        result: { anyOf: [{ $ref: '#/components/schemas/AnalysisResult' }, { type: 'null' }] }
         results:
-          type: array
-          nullable: true
+          type: [array, 'null']
           description: >-
             A batch job's entries written so far, in input order (null for a job over one object, whose answer is
             `result`). They are written in chunks of about a second of computation each, so a crash loses at most
             the chunk in flight, and a resumed attempt continues after the last chunk written. A canceled or failed
             batch keeps the entries written before it ended.
           items: { $ref: '#/components/schemas/AnalysisEntry' }
-        error: { $ref: '#/components/schemas/JobError' }
+        error: { anyOf: [{ $ref: '#/components/schemas/Problem' }, { type: 'null' }] }
         webhook:
           type: object
           required: [url, secret]
@@ -1160,8 +1570,8 @@ components:
             secret: { type: string }
         attempts: { type: integer, minimum: 0 }
         enqueued_at: { type: string, format: date-time }
-        started_at: { type: string, format: date-time, nullable: true }
-        finished_at: { type: string, format: date-time, nullable: true }
+        started_at: { type: [string, 'null'], format: date-time }
+        finished_at: { type: [string, 'null'], format: date-time }
     JobList:
       type: object
       required: [results, total, limit, from, next]
@@ -1169,5 +1579,5 @@ components:
         results: { type: array, items: { $ref: '#/components/schemas/Job' } }
         total: { type: integer }
         limit: { type: integer }
-        from: { type: string, nullable: true, description: 'The cursor this page was asked from; null for the first page.' }
-        next: { type: string, nullable: true, description: 'Cursor of the next page; null on the last.' }
+        from: { type: [string, 'null'], description: 'The cursor this page was asked from; null for the first page.' }
+        next: { type: [string, 'null'], description: 'Cursor of the next page; null on the last.' }

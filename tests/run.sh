@@ -12,8 +12,15 @@ cd "$(dirname "$0")/.."
 # Debian's Chromium driven by playwright-core for the explorer, and the Khronos
 # glTF validator (npm, from the lock file). With MORPHSPACE_REQUIRE_TOOLS=1 a
 # missing tool fails its test instead of skipping it.
-if ! python3 -c 'import importlib.metadata as m, sys; sys.exit(m.version("schemathesis") != "4.32.5")' 2>/dev/null; then
-  python3 -m pip install --quiet --disable-pip-version-check "schemathesis==4.32.5"
+# Python: schemathesis; the Python client's generator and what its end-to-end
+# script reads renditions with (clients/python/requirements.txt, pinned).
+python_tools="schemathesis==4.32.5 $(grep -v '^#' clients/python/requirements.txt | tr '\n' ' ')"
+if ! python3 - $python_tools <<'PY' 2>/dev/null
+import importlib.metadata as m, sys
+sys.exit(any(m.version(p.split("==")[0]) != p.split("==")[1] for p in sys.argv[1:]))
+PY
+then
+  python3 -m pip install --quiet --disable-pip-version-check $python_tools
 fi
 if [ ! -x /usr/bin/chromium ]; then
   export DEBIAN_FRONTEND=noninteractive
@@ -22,9 +29,13 @@ if [ ! -x /usr/bin/chromium ]; then
   }
 fi
 # npm ci wipes node_modules: only when the lock file is newer than them.
-if [ ! tests/web/node_modules/.package-lock.json -nt tests/web/package-lock.json ]; then
-  npm ci --prefix tests/web --no-audit --no-fund --silent
-fi
+# tests/web: the explorer's browser test, glTF validation and the spec's lint;
+# clients/typescript: the TypeScript client's generator and end-to-end script.
+for pkg in tests/web clients/typescript; do
+  if [ ! $pkg/node_modules/.package-lock.json -nt $pkg/package-lock.json ]; then
+    npm ci --prefix $pkg --no-audit --no-fund --silent
+  fi
+done
 # PostgreSQL for the PostgreSQL backend's tests: the server on 127.0.0.1:5432
 # where one runs (trust auth, as on this project's machines); otherwise
 # Debian's, installed and started here with trust for local TCP.
@@ -42,7 +53,17 @@ if ! { command -v pg_isready >/dev/null && pg_isready -q -h 127.0.0.1 -p 5432; }
   pg_ctlcluster "$ver" main restart || pg_ctlcluster "$ver" main start
   for _ in $(seq 30); do pg_isready -q -h 127.0.0.1 -p 5432 && break; sleep 1; done
 fi
-export MORPHSPACE_REQUIRE_TOOLS=1
+# MORPHSPACE_REQUIRE_TOOLS=0 lets a test whose tool is missing skip; each
+# skip is listed in the summary below.
+export MORPHSPACE_REQUIRE_TOOLS=${MORPHSPACE_REQUIRE_TOOLS:-1}
+rm -f target/skipped-tests.txt
 
 cargo test --workspace
 MORPHSPACE_TEST_DATABASE=postgres cargo test --workspace --test integration
+
+if [ -s target/skipped-tests.txt ]; then
+  echo "SKIPPED, for want of a tool:"
+  sed 's/^/  /' target/skipped-tests.txt
+else
+  echo "every test ran; none skipped"
+fi

@@ -1,7 +1,8 @@
 // Browser test of the explorer in Debian's Chromium, driven by playwright-core:
 // open the page, pick the demo image space, drag the picker and see the
 // picture change, submit an analysis by file and see it succeed at the
-// weights the file was made with; check the polygon and mesh viewers draw.
+// weights the file was made with; check the polygon and mesh viewers draw;
+// and the API reference at /docs renders every operation.
 //
 // usage: node explorer.mjs <base-url> <screenshot-dir>
 import { chromium } from 'playwright-core';
@@ -21,7 +22,8 @@ const browser = await chromium.launch({
 });
 const page = await browser.newPage({ viewport: { width: 1300, height: 1000 } });
 const external = [];
-page.on('request', (r) => { if (!r.url().startsWith(base)) external.push(r.url()); });
+// A blob: URL of this origin (Redoc's search worker) is made here, not fetched.
+page.on('request', (r) => { if (!r.url().startsWith(base) && !r.url().startsWith(`blob:${base}/`)) external.push(r.url()); });
 const consoleErrors = [];
 page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
 page.on('pageerror', (e) => consoleErrors.push(String(e)));
@@ -118,6 +120,19 @@ try {
   }
   const webgl = await page.evaluate(() => !!document.querySelector('#view canvas.mesh')._view.gl);
   console.log(`# mesh viewer: ${webgl ? 'WebGL' : 'Canvas 2D fallback'}`);
+
+  // The API reference: Redoc renders every operation of the served spec
+  // from the vendored bundle (a CSP violation would be a console error).
+  const spec = await (await page.request.get(base + '/openapi.yaml')).text();
+  const summaries = [...spec.matchAll(/^      summary: (.*)$/gm)].map((m) => m[1].replace(/^'|'$/g, ''));
+  await page.goto(base + '/docs');
+  await page.waitForFunction((n) => document.querySelectorAll('h2').length >= n, summaries.length, { timeout: 30000 });
+  const rendered = (await page.locator('h2').allTextContents()).map((t) => t.trim());
+  // A webhook's title ends with Redoc's "Webhook" badge.
+  const missing = summaries.filter((t) => !rendered.some((r) => r === t || r.startsWith(t + ' ')));
+  check(summaries.length > 30 && missing.length === 0,
+    `/docs renders all ${summaries.length} operations (missing: ${missing.join(' | ')})`);
+  await page.screenshot({ path: join(outDir, 'docs.png') });
 
   check(external.length === 0, `nothing was fetched from outside the service (${external.join(', ')})`);
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.join(' | ')})`);

@@ -25,6 +25,7 @@ pub mod jobs;
 pub mod keyed;
 pub mod limits;
 pub mod metrics;
+pub mod negotiate;
 pub mod problem;
 pub mod relay;
 pub mod router;

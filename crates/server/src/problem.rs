@@ -53,6 +53,7 @@ codes! {
     NotFound = ("not_found", 404, "Not Found"),
     RouteNotFound = ("route_not_found", 404, "Not Found"),
     MethodNotAllowed = ("method_not_allowed", 405, "Method Not Allowed"),
+    NotAcceptable = ("not_acceptable", 406, "Not Acceptable"),
     Canceled = ("canceled", 409, "Canceled"),
     SpaceDeleted = ("space_deleted", 409, "Canceled"),
     JobFinished = ("job_finished", 409, "Conflict"),

@@ -80,7 +80,37 @@ pub fn router_and_routes(state: Arc<AppState>) -> (Router, Vec<Route>) {
             post(routes::synthesis::synthesize),
         )
         .at(
+            "/v1/spaces/{id}/synthesize/png",
+            &["post"],
+            post(routes::synthesis::synthesize),
+        )
+        .at(
+            "/v1/spaces/{id}/synthesize/obj",
+            &["post"],
+            post(routes::synthesis::synthesize),
+        )
+        .at(
+            "/v1/spaces/{id}/synthesize/svg",
+            &["post"],
+            post(routes::synthesis::synthesize),
+        )
+        .at(
             "/v1/spaces/{id}/animate",
+            &["post"],
+            post(routes::animate::animate),
+        )
+        .at(
+            "/v1/spaces/{id}/animate/png",
+            &["post"],
+            post(routes::animate::animate),
+        )
+        .at(
+            "/v1/spaces/{id}/animate/svg",
+            &["post"],
+            post(routes::animate::animate),
+        )
+        .at(
+            "/v1/spaces/{id}/animate/glb",
             &["post"],
             post(routes::animate::animate),
         )
@@ -140,6 +170,12 @@ pub fn router_and_routes(state: Arc<AppState>) -> (Router, Vec<Route>) {
         .at("/ui/app.js", &["get"], get(routes::ui::app_js))
         .at("/ui/viewer.js", &["get"], get(routes::ui::viewer_js))
         .at("/ui/style.css", &["get"], get(routes::ui::style))
+        .at("/docs", &["get"], get(routes::ui::docs))
+        .at(
+            "/docs/redoc.standalone.js",
+            &["get"],
+            get(routes::ui::redoc_js),
+        )
         .at("/healthz", &["get"], get(routes::health::healthz))
         .at("/readyz", &["get"], get(routes::health::readyz))
         .at("/openapi.yaml", &["get"], get(routes::health::openapi));

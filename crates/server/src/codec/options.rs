@@ -8,7 +8,7 @@ use serde_json::{Map, Value};
 use crate::error::{ApiError, ApiResult};
 
 /// Options each method accepts.
-fn allowed(method: Method) -> &'static [&'static str] {
+pub fn allowed(method: Method) -> &'static [&'static str] {
     const CYCLIC: &[&str] = &[
         "tolerance",
         "max_evaluations",

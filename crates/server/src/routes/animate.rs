@@ -5,7 +5,8 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use axum::extract::{Path, Query, State};
+use axum::extract::{MatchedPath, Path, Query, State};
+use axum::http::HeaderMap;
 use axum::response::{IntoResponse, Response};
 use morphspace_core::curve::{Curve, Interpolation};
 use morphspace_core::{Kind, Shape, Space};
@@ -18,7 +19,7 @@ use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
 use crate::extract::ApiJson;
 use crate::router::AppS;
-use crate::routes::{space_in_format, Encoded};
+use crate::routes::{accept, fixed_format, space_in_format, Encoded, Rendition};
 
 /// Most frames one request may ask for.
 pub const MAX_FRAMES: usize = 1000;
@@ -169,12 +170,22 @@ fn render(
     })
 }
 
-/// Handler; `?format=json` (default), `png` (APNG, image spaces), `svg`
-/// (SMIL animation, polygon spaces) or `glb` (glTF, mesh spaces).
+/// The renditions beside JSON, one for each kind that has one.
+const RENDITIONS: &[Rendition] = &[
+    ("png", Kind::Image, "image/apng"),
+    ("svg", Kind::Polygon, "image/svg+xml"),
+    ("glb", Kind::Mesh, GLB),
+];
+
+/// Handler of `/animate` and of its dedicated routes (`/animate/png|svg|glb`):
+/// JSON, or an APNG (image spaces), an SMIL animation (polygon spaces) or
+/// glTF (mesh spaces), chosen by the route, `?format=` or `Accept`.
 pub async fn animate(
     State(state): AppS,
     tenant: Tenant,
     Path(id): Path<String>,
+    matched: MatchedPath,
+    headers: HeaderMap,
     Query(q): Query<HashMap<String, String>>,
     ApiJson(body): ApiJson<AnimateBody>,
 ) -> ApiResult<Response> {
@@ -183,17 +194,14 @@ pub async fn animate(
         &tenant,
         &id,
         &q,
-        &[
-            ("png", Kind::Image),
-            ("svg", Kind::Polygon),
-            ("glb", Kind::Mesh),
-        ],
+        accept(&headers),
+        fixed_format(&matched, "animate"),
+        RENDITIONS,
     )
     .await?;
     let (curve, key_weights) = curve(&space, &body)?;
     let count = frame_count(&curve, &body, space.shape().len())?;
     let cost = count * space.base_count() * space.shape().len();
-    let format = format.to_owned();
     // Frames as f64 (8 bytes a value) and their encoding (JSON text takes
     // up to 24 bytes a value; PNG, SVG and glTF less).
     let bytes = count * space.shape().len() * 32;

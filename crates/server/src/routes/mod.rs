@@ -74,20 +74,83 @@ impl axum::response::IntoResponse for Encoded {
     }
 }
 
-/// The space of a `?format=` request (the only query parameter allowed) and
-/// the checked format: `json` or one of `formats`.
-pub async fn space_in_format<'q>(
+/// A rendition of an operation with several: its `?format=` name, the kind
+/// of space that has it, and its media type.
+pub type Rendition = (&'static str, morphspace_core::Kind, &'static str);
+
+/// The space of a request to an operation with several renditions, and the
+/// rendition to answer: `fixed` on a dedicated route (`.../synthesize/png`,
+/// where no query parameter is taken), else `?format=` (the only query
+/// parameter), else the one `Accept` prefers among JSON and the space's
+/// kind's rendition. A kind without the named format is a 422 naming
+/// `format`; an `Accept` that admits none of the offers is a 406.
+pub async fn space_in_format(
     state: &crate::state::AppState,
     tenant: &crate::auth::Tenant,
     id: &str,
-    q: &'q HashMap<String, String>,
-    formats: &[(&str, morphspace_core::Kind)],
-) -> ApiResult<(std::sync::Arc<morphspace_core::Space>, &'q str)> {
-    only_params(q, &["format"])?;
+    q: &HashMap<String, String>,
+    accept: Option<&str>,
+    fixed: Option<&str>,
+    formats: &[Rendition],
+) -> ApiResult<(std::sync::Arc<morphspace_core::Space>, String)> {
+    only_params(q, if fixed.is_some() { &[] } else { &["format"] })?;
     let space = state.tenant_space(id, tenant).await?.space.clone();
-    let format = q.get("format").map(String::as_str).unwrap_or("json");
-    check_format(format, space.shape(), formats)?;
-    Ok((space, format))
+    if let Some(format) = fixed.or(q.get("format").map(String::as_str)) {
+        check_format(format, space.shape(), formats)?;
+        if fixed.is_some() {
+            let (_, _, media) = formats.iter().find(|f| f.0 == format).expect("routed");
+            if crate::negotiate::choose(accept, &[(format, media)]).is_none() {
+                return Err(not_acceptable(accept, &[media]));
+            }
+        }
+        return Ok((space, format.to_owned()));
+    }
+    let mut offers = vec![("json", "application/json")];
+    offers.extend(
+        formats
+            .iter()
+            .filter(|f| f.1 == space.shape().kind())
+            .map(|f| (f.0, f.2)),
+    );
+    match crate::negotiate::choose(accept, &offers) {
+        Some(format) => Ok((space, format.to_owned())),
+        None => Err(not_acceptable(
+            accept,
+            &offers.iter().map(|o| o.1).collect::<Vec<_>>(),
+        )),
+    }
+}
+
+/// 406 naming `Accept` and what this space can answer.
+fn not_acceptable(accept: Option<&str>, media: &[&str]) -> ApiError {
+    ApiError::of_field(
+        crate::problem::ErrorCode::NotAcceptable,
+        "Accept",
+        format!(
+            "`{}` admits none of {}",
+            accept.unwrap_or_default(),
+            media.join(", ")
+        ),
+    )
+}
+
+/// The `Accept` header, where it is readable text.
+pub fn accept(headers: &axum::http::HeaderMap) -> Option<&str> {
+    headers
+        .get(axum::http::header::ACCEPT)
+        .and_then(|v| v.to_str().ok())
+}
+
+/// The rendition a dedicated route names: the path's last segment after
+/// `/{operation}/` (`png` in `/v1/spaces/{id}/synthesize/png`).
+pub fn fixed_format<'p>(
+    matched: &'p axum::extract::MatchedPath,
+    operation: &str,
+) -> Option<&'p str> {
+    matched
+        .as_str()
+        .rsplit_once(&format!("/{operation}/"))
+        .map(|(_, f)| f)
 }
 
 /// Checks `?format=`: `json` always, otherwise one of `formats`, each for
@@ -95,14 +158,17 @@ pub async fn space_in_format<'q>(
 pub fn check_format(
     format: &str,
     shape: &morphspace_core::Shape,
-    formats: &[(&str, morphspace_core::Kind)],
+    formats: &[Rendition],
 ) -> ApiResult<()> {
     if format == "json" {
         return Ok(());
     }
-    let names: Vec<String> = formats.iter().map(|(f, k)| format!("{f} ({k})")).collect();
-    match formats.iter().find(|(f, _)| *f == format) {
-        Some((_, kind)) if *kind == shape.kind() => Ok(()),
+    let names: Vec<String> = formats
+        .iter()
+        .map(|(f, k, _)| format!("{f} ({k})"))
+        .collect();
+    match formats.iter().find(|(f, _, _)| *f == format) {
+        Some((_, kind, _)) if *kind == shape.kind() => Ok(()),
         Some(_) => Err(ApiError::invalid(
             "format",
             format!(

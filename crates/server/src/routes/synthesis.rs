@@ -3,7 +3,8 @@
 
 use std::collections::HashMap;
 
-use axum::extract::{Path, Query, State};
+use axum::extract::{MatchedPath, Path, Query, State};
+use axum::http::HeaderMap;
 use axum::response::{IntoResponse, Response};
 use morphspace_core::{CoreError, Kind, Shape};
 use serde::Deserialize;
@@ -15,7 +16,7 @@ use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
 use crate::extract::ApiJson;
 use crate::router::AppS;
-use crate::routes::{space_in_format, Encoded};
+use crate::routes::{accept, fixed_format, space_in_format, Encoded, Rendition};
 
 /// Body: exactly one of `weights` (n) or `coordinates` (n - 1), or
 /// `points`, a list of such.
@@ -137,12 +138,22 @@ async fn synthesize_points(
     Ok(body.into_response())
 }
 
-/// Handler; `?format=png|obj|svg` answers that media type for image, mesh
-/// and polygon spaces.
+/// The renditions beside JSON, one for each kind that has one.
+const RENDITIONS: &[Rendition] = &[
+    ("png", Kind::Image, "image/png"),
+    ("obj", Kind::Mesh, "model/obj"),
+    ("svg", Kind::Polygon, "image/svg+xml"),
+];
+
+/// Handler of `/synthesize` and of its dedicated routes
+/// (`/synthesize/png|obj|svg`); PNG, OBJ and SVG for image, mesh and polygon
+/// spaces, chosen by the route, `?format=` or `Accept`.
 pub async fn synthesize(
     State(state): AppS,
     tenant: Tenant,
     Path(id): Path<String>,
+    matched: MatchedPath,
+    headers: HeaderMap,
     Query(q): Query<HashMap<String, String>>,
     ApiJson(body): ApiJson<SynthesizeBody>,
 ) -> ApiResult<Response> {
@@ -151,11 +162,9 @@ pub async fn synthesize(
         &tenant,
         &id,
         &q,
-        &[
-            ("png", Kind::Image),
-            ("obj", Kind::Mesh),
-            ("svg", Kind::Polygon),
-        ],
+        accept(&headers),
+        fixed_format(&matched, "synthesize"),
+        RENDITIONS,
     )
     .await?;
     if let Some(points) = body.points {
@@ -176,7 +185,6 @@ pub async fn synthesize(
     let from_coordinates = body.coordinates.is_some();
     let weights = point_weights(&space, body.weights, body.coordinates, None)?;
     let cost = space.base_count() * space.shape().len();
-    let format = format.to_owned();
     // The object as f64, a scratch copy, and its JSON text (up to 24 bytes
     // a value).
     let bytes = space.shape().len() * 40;

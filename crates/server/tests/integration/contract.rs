@@ -6,10 +6,10 @@ use serde_json::{json, Value};
 
 use crate::common::spawn_app;
 
-/// The explorer's page and assets: HTML and scripts for browsers, outside
-/// the JSON API the spec describes.
+/// The explorer's and the API reference's pages and assets: HTML and
+/// scripts for browsers, outside the JSON API the spec describes.
 fn is_explorer(path: &str) -> bool {
-    path == "/" || path.starts_with("/ui/")
+    path == "/" || path.starts_with("/ui/") || path == "/docs" || path.starts_with("/docs/")
 }
 
 #[tokio::test]
@@ -87,44 +87,118 @@ async fn every_route_is_in_the_served_spec_and_every_spec_path_is_routed() {
     app.stop().await;
 }
 
-/// Each default the spec gives for an analysis option is the one the
-/// service applies (the spec once said max_cycles 25 while it ran 5).
+/// Each method's options in the spec are the ones the service takes, and
+/// each default the spec gives is the one it applies (the spec once said
+/// max_cycles 25 while it ran 5, and gave every method every option, so
+/// generated clients sent options that the service refused).
 #[test]
-fn the_specs_option_defaults_are_the_services() {
+fn each_methods_options_in_the_spec_are_the_services_with_its_defaults() {
+    use morphspace_core::Method;
     let spec = crate::common::spec::Spec::load();
-    let props = &spec.doc()["components"]["schemas"]["AnalysisOptions"]["properties"];
+    let schemas = &spec.doc()["components"]["schemas"];
     let o = morphspace_core::analysis::Options::default();
     let ours = json!({
         "tolerance": o.tolerance,
         "max_evaluations": o.max_evaluations,
-        "max_seconds": o.max_seconds,
         "max_cycles": o.max_cycles,
         "refine": o.refine,
         "cooling": o.cooling,
         "seed": o.seed,
+        "range": [o.range.0, o.range.1],
         "restarts": o.restarts,
     });
-    let mut checked = 0;
-    for (name, schema) in props.as_object().unwrap() {
-        let Some(default) = schema.get("default") else {
-            continue;
-        };
-        let want = &ours[name];
-        assert!(
-            !want.is_null(),
-            "options.{name}: a spec default with no service default"
+    // The variants, by the `method` each holds as a const.
+    let variants: Vec<&Value> = schemas["AnalysisRequest"]["oneOf"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| &schemas[r["$ref"].as_str().unwrap().rsplit('/').next().unwrap()])
+        .collect();
+    let mut defaults = 0;
+    for method in [
+        Method::LeastSquares,
+        Method::Projection,
+        Method::Cyclic,
+        Method::Annealing,
+        Method::GaussNewton,
+    ] {
+        let name = method.as_str();
+        let variant = variants
+            .iter()
+            .find(|v| v["properties"]["method"]["const"] == json!(name))
+            .unwrap_or_else(|| panic!("no AnalysisRequest variant for {name}"));
+        let options = variant["properties"]["options"]["anyOf"][0]["$ref"]
+            .as_str()
+            .unwrap();
+        let options = &schemas[options.rsplit('/').next().unwrap()];
+        let props = options["properties"]
+            .as_object()
+            .cloned()
+            .unwrap_or_default();
+        let mut in_spec: Vec<&str> = props.keys().map(String::as_str).collect();
+        let mut taken = morphspace_server::codec::options::allowed(method).to_vec();
+        in_spec.sort();
+        taken.sort();
+        assert_eq!(
+            in_spec, taken,
+            "{name}: the spec's options and the service's"
         );
-        let same = match (default.as_f64(), want.as_f64()) {
-            (Some(a), Some(b)) => a == b,
-            _ => default == want,
-        };
-        assert!(
-            same,
-            "options.{name}: the spec says {default}, the service {want}"
-        );
-        checked += 1;
+        for (option, schema) in &props {
+            let Some(default) = schema.get("default") else {
+                continue;
+            };
+            let want = &ours[option];
+            assert!(
+                !want.is_null(),
+                "{name}.{option}: a spec default the service lacks"
+            );
+            let same = match (default.as_f64(), want.as_f64()) {
+                (Some(a), Some(b)) => a == b,
+                _ => {
+                    serde_json::from_value::<Vec<f64>>(default.clone()).ok()
+                        == serde_json::from_value::<Vec<f64>>(want.clone()).ok()
+                        || default == want
+                }
+            };
+            assert!(
+                same,
+                "{name}.{option}: the spec says {default}, the service {want}"
+            );
+            defaults += 1;
+        }
     }
-    assert_eq!(checked, ours.as_object().unwrap().len(), "{props}");
+    // Cyclic 4, annealing 6, gauss_newton 3 (max_seconds and the initial
+    // temperature depend on the service's cap and on the data).
+    assert_eq!(defaults, 13);
+}
+
+/// Redocly's lint of the committed spec, by the committed ruleset
+/// (redocly.yaml: recommended, warnings as errors), is clean.
+#[test]
+fn the_spec_passes_its_lint() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let redocly = format!("{root}/tests/web/node_modules/.bin/redocly");
+    if !crate::common::tool_ready(
+        std::path::Path::new(&redocly).exists(),
+        "@redocly/cli (npm ci --prefix tests/web)",
+    ) {
+        return;
+    }
+    let out = std::process::Command::new(redocly)
+        .args(["lint", "openapi.yaml", "--format", "stylish"])
+        .current_dir(root)
+        .env("REDOCLY_TELEMETRY", "off")
+        .env("REDOCLY_SUPPRESS_UPDATE_NOTICE", "true")
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    let said = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "redocly lint:\n{said}");
+    assert!(said.contains("Your API description is valid"), "{said}");
 }
 
 #[test]
@@ -175,6 +249,32 @@ fn the_validator_rejects_bodies_that_break_the_spec() {
         let e = spec.validate(&problem, &bad, "$").unwrap_err();
         assert!(e.contains(why), "{e}");
     }
+    // 3.1's forms: a null only where the type lists it, const, anyOf with
+    // null, and exclusive bounds as numbers.
+    let options = json!({ "$ref": "#/components/schemas/CyclicOptions" });
+    let cyclic = json!({ "$ref": "#/components/schemas/CyclicAnalysis" });
+    let progress = &spec.doc()["components"]["schemas"]["Job"]["properties"]["progress"];
+    assert!(spec.validate(progress, &json!(null), "$").is_ok());
+    assert!(spec
+        .validate(progress, &json!(3), "$")
+        .unwrap_err()
+        .contains("anyOf"));
+    let name = &spec.doc()["components"]["schemas"]["Space"]["properties"]["name"];
+    assert!(spec.validate(name, &json!(null), "$").is_ok());
+    assert!(spec.validate(name, &json!(3), "$").is_err());
+    let id = &spec.doc()["components"]["schemas"]["Job"]["properties"]["id"];
+    assert!(spec
+        .validate(id, &json!(null), "$")
+        .unwrap_err()
+        .contains("expected string"));
+    assert!(spec
+        .validate(&cyclic, &json!({ "method": "annealing" }), "$")
+        .unwrap_err()
+        .contains("is not \"cyclic\""));
+    assert!(spec
+        .validate(&options, &json!({ "max_seconds": 0 }), "$")
+        .unwrap_err()
+        .contains("exclusiveMinimum"));
     // oneOf: an object of no kind, and one of two at once, are refused.
     let object = json!({ "$ref": "#/components/schemas/Object" });
     assert!(spec
@@ -195,4 +295,106 @@ async fn health_and_readiness_answer_ok() {
     assert_eq!((s, h), (reqwest::StatusCode::OK, json!({"status": "ok"})));
     let (s, h) = app.get("/readyz", "/readyz").await;
     assert_eq!((s, h), (reqwest::StatusCode::OK, json!({"status": "ok"})));
+}
+
+/// Whether `got` is `want` up to rounding in numbers, both JSON; fields in
+/// `volatile` (ids, timestamps) only have to be there.
+fn same_as_example(got: &Value, want: &Value, volatile: &[&str], at: &str) -> Result<(), String> {
+    match (got, want) {
+        (Value::Object(g), Value::Object(w)) => {
+            let mut gk: Vec<&String> = g.keys().collect();
+            let mut wk: Vec<&String> = w.keys().collect();
+            gk.sort();
+            wk.sort();
+            if gk != wk {
+                return Err(format!("{at}: fields {gk:?}, the example's {wk:?}"));
+            }
+            for (k, wv) in w {
+                if !volatile.contains(&k.as_str()) {
+                    same_as_example(&g[k], wv, volatile, &format!("{at}.{k}"))?;
+                }
+            }
+            Ok(())
+        }
+        (Value::Array(g), Value::Array(w)) if g.len() == w.len() => g
+            .iter()
+            .zip(w)
+            .enumerate()
+            .try_for_each(|(i, (g, w))| same_as_example(g, w, volatile, &format!("{at}[{i}]"))),
+        (Value::Number(g), Value::Number(w)) => {
+            let (g, w) = (g.as_f64().unwrap(), w.as_f64().unwrap());
+            if (g - w).abs() <= 1e-12 * (1.0 + w.abs()) {
+                Ok(())
+            } else {
+                Err(format!("{at}: {g}, the example's {w}"))
+            }
+        }
+        _ if got == want => Ok(()),
+        _ => Err(format!("{at}: {got}, the example's {want}")),
+    }
+}
+
+/// The examples the spec gives (and /docs shows) are what the service
+/// answers to them: each example request is sent, and the answer is the
+/// example response but for ids and timestamps.
+#[tokio::test]
+async fn the_specs_examples_are_what_the_service_answers() {
+    let app = spawn_app(0).await;
+    let paths = &app.spec.doc()["paths"];
+    let example = |template: &str, method: &str, status: &str, media: &str| {
+        let op = &paths[template][method];
+        let request = op["requestBody"]["content"]["application/json"]["example"].clone();
+        let mut response = &op["responses"][status];
+        if let Some(r) = response.get("$ref") {
+            let name = r.as_str().unwrap().rsplit('/').next().unwrap();
+            response = &app.spec.doc()["components"]["responses"][name];
+        }
+        let response = response["content"][media]["example"].clone();
+        assert!(
+            !response.is_null(),
+            "{method} {template} {status}: no example"
+        );
+        (request, response)
+    };
+    let volatile = ["id", "space_id", "created_at", "enqueued_at"];
+    let (body, want) = example("/v1/spaces", "post", "201", "application/json");
+    let (status, space) = app.post("/v1/spaces", "/v1/spaces", &body).await;
+    assert_eq!(status, 201);
+    same_as_example(&space, &want, &volatile, "createSpace").unwrap();
+    let id = space["id"].as_str().unwrap();
+    let mut checked = 1;
+    for (template, status, media) in [
+        ("/v1/spaces/{id}/synthesize", 200, "application/json"),
+        ("/v1/spaces/{id}/analyze", 200, "application/json"),
+        ("/v1/morph", 200, "application/json"),
+        ("/v1/spaces/{id}/analyses", 202, "application/json"),
+    ] {
+        let (body, want) = example(template, "post", &status.to_string(), media);
+        let (got_status, got) = app
+            .post(template, &template.replace("{id}", id), &body)
+            .await;
+        assert_eq!(got_status, status, "{template}: {got}");
+        if let Err(e) = same_as_example(&got, &want, &volatile, template) {
+            panic!("{template}: {e}\n{got}");
+        }
+        checked += 1;
+    }
+    // The Problem example: an object of the wrong size.
+    let (_, want) = example(
+        "/v1/spaces/{id}/analyze",
+        "post",
+        "422",
+        "application/problem+json",
+    );
+    let (status, got) = app
+        .post(
+            "/v1/spaces/{id}/analyze",
+            &format!("/v1/spaces/{id}/analyze"),
+            &json!({ "object": { "values": [0.5, 0.3] } }),
+        )
+        .await;
+    assert_eq!(status, 422);
+    same_as_example(&got, &want, &[], "problem").unwrap();
+    assert_eq!(checked, 5);
+    app.stop().await;
 }

@@ -5,6 +5,7 @@
 mod animate;
 mod architecture;
 mod batch;
+mod clients;
 mod common;
 mod contract;
 mod cutoff;
@@ -17,6 +18,7 @@ mod nonlinear;
 mod postgres;
 mod queue;
 mod reliability;
+mod renditions;
 mod schemathesis;
 mod soak;
 mod spaces;

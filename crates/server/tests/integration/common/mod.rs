@@ -39,18 +39,37 @@ pub async fn spawn_app(workers: usize) -> TestApp {
 }
 
 /// Whether an external tool a test drives is there. Without it the test is
-/// skipped (and says so), unless `MORPHSPACE_REQUIRE_TOOLS=1` (set by
-/// `.ci/run`), where it fails.
+/// skipped, unless `MORPHSPACE_REQUIRE_TOOLS=1` (set by tests/run.sh), where
+/// it fails. A skip is said on stderr, which cargo captures, and added to
+/// the file [`SKIPS`], which tests/run.sh prints in its summary.
 pub fn tool_ready(ready: bool, what: &str) -> bool {
     if !ready {
         assert!(
             std::env::var("MORPHSPACE_REQUIRE_TOOLS").as_deref() != Ok("1"),
             "{what} is missing"
         );
-        eprintln!("SKIPPED: {what} is missing");
+        let test = std::thread::current()
+            .name()
+            .unwrap_or("a test")
+            .to_string();
+        eprintln!("SKIPPED {test}: {what} is missing");
+        use std::io::Write;
+        if let Ok(mut f) = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(SKIPS)
+        {
+            let _ = writeln!(f, "{test}: {what} is missing");
+        }
     }
     ready
 }
+
+/// Where skipped tests are listed, one line each (see [`tool_ready`]).
+pub const SKIPS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../target/skipped-tests.txt"
+);
 
 /// Whether this process should run the test `name` itself: true in a
 /// process of its own, started here for it (the test binary again, filtered

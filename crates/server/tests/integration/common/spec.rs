@@ -1,7 +1,9 @@
-//! A small validator of JSON responses against the committed openapi.yaml:
-//! `$ref`, `type`, `nullable`, `required`, `properties` (no undocumented
-//! fields), `items`, `enum`, `oneOf`, `allOf`, `minimum`/`maximum`,
-//! `minItems`/`maxItems`. Enough to catch drift between code and spec.
+//! A small validator of JSON responses against the committed openapi.yaml
+//! (OpenAPI 3.1, JSON Schema 2020-12): `$ref`, `type` (a name or a list,
+//! `"null"` among them), `const`, `required`, `properties` (no undocumented
+//! fields), `items`, `enum`, `oneOf`, `anyOf`, `allOf`, `minimum`/`maximum`,
+//! `exclusiveMinimum`/`exclusiveMaximum`, `minItems`/`maxItems`. Enough to
+//! catch drift between code and spec.
 
 use serde_json::Value;
 
@@ -67,9 +69,10 @@ impl Spec {
         if let Some(r) = schema.get("$ref") {
             return self.validate(self.resolve(r.as_str().unwrap()), v, at);
         }
-        if v.is_null() && schema.get("nullable") == Some(&Value::Bool(true)) {
-            return Ok(());
-        }
+        assert!(
+            schema.get("nullable").is_none(),
+            "`nullable` is OpenAPI 3.0; 3.1 says type: [.., 'null']"
+        );
         if let Some(all) = schema.get("allOf").and_then(Value::as_array) {
             for s in all {
                 self.validate(s, v, at)?;
@@ -86,18 +89,34 @@ impl Spec {
                 ));
             }
         }
-        if let Some(t) = schema.get("type").and_then(Value::as_str) {
-            let ok = match t {
+        if let Some(any) = schema.get("anyOf").and_then(Value::as_array) {
+            if !any.iter().any(|s| self.validate(s, v, at).is_ok()) {
+                return Err(format!("{at}: matches none of the anyOf schemas: {v}"));
+            }
+        }
+        let types: Vec<&str> = match schema.get("type") {
+            Some(Value::String(t)) => vec![t.as_str()],
+            Some(Value::Array(ts)) => ts.iter().filter_map(Value::as_str).collect(),
+            _ => vec![],
+        };
+        if !types.is_empty() {
+            let ok = types.iter().any(|t| match *t {
                 "object" => v.is_object(),
                 "array" => v.is_array(),
                 "string" => v.is_string(),
                 "integer" => v.is_i64() || v.is_u64(),
                 "number" => v.is_number(),
                 "boolean" => v.is_boolean(),
+                "null" => v.is_null(),
                 _ => false,
-            };
+            });
             if !ok {
-                return Err(format!("{at}: expected {t}, got {v}"));
+                return Err(format!("{at}: expected {}, got {v}", types.join(" or ")));
+            }
+        }
+        if let Some(c) = schema.get("const") {
+            if c != v {
+                return Err(format!("{at}: {v} is not {c}"));
             }
         }
         if let Some(e) = schema.get("enum").and_then(Value::as_array) {
@@ -113,6 +132,17 @@ impl Spec {
         if let (Some(max), Some(x)) = (schema.get("maximum").and_then(Value::as_f64), v.as_f64()) {
             if x > max {
                 return Err(format!("{at}: {x} > maximum {max}"));
+            }
+        }
+        let bound = |k: &str| schema.get(k).and_then(Value::as_f64).zip(v.as_f64());
+        if let Some((min, x)) = bound("exclusiveMinimum") {
+            if x <= min {
+                return Err(format!("{at}: {x} <= exclusiveMinimum {min}"));
+            }
+        }
+        if let Some((max, x)) = bound("exclusiveMaximum") {
+            if x >= max {
+                return Err(format!("{at}: {x} >= exclusiveMaximum {max}"));
             }
         }
         if let Some(arr) = v.as_array() {

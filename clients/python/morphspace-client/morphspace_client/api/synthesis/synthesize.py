@@ -1,0 +1,313 @@
+from http import HTTPStatus
+from typing import Any, cast
+from urllib.parse import quote
+
+import httpx
+
+from ...client import AuthenticatedClient, Client
+from ...types import Response, UNSET
+from ... import errors
+
+from ...models.problem import Problem
+from ...models.synthesis import Synthesis
+from ...models.synthesis_batch import SynthesisBatch
+from ...models.synthesize_request import SynthesizeRequest
+from typing import cast
+
+
+
+def _get_kwargs(
+    id: str,
+    *,
+    body: SynthesizeRequest,
+
+) -> dict[str, Any]:
+    headers: dict[str, Any] = {}
+
+
+    
+
+    
+
+    _kwargs: dict[str, Any] = {
+        "method": "post",
+        "url": "/v1/spaces/{id}/synthesize".format(id=quote(str(id), safe=""),),
+    }
+
+    _kwargs["json"] = body.to_dict()
+
+    headers["Content-Type"] = "application/json"
+
+    _kwargs["headers"] = headers
+    return _kwargs
+
+
+
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Problem | Synthesis | SynthesisBatch | None:
+    if response.status_code == 200:
+        def _parse_response_200(data: object) -> Synthesis | SynthesisBatch:
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                response_200_type_0 = Synthesis.from_dict(data)
+
+
+
+                return response_200_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            response_200_type_1 = SynthesisBatch.from_dict(data)
+
+
+
+            return response_200_type_1
+
+        response_200 = _parse_response_200(response.json())
+
+        return response_200
+
+    if response.status_code == 400:
+        response_400 = Problem.from_dict(response.json())
+
+
+
+        return response_400
+
+    if response.status_code == 401:
+        response_401 = Problem.from_dict(response.json())
+
+
+
+        return response_401
+
+    if response.status_code == 404:
+        response_404 = Problem.from_dict(response.json())
+
+
+
+        return response_404
+
+    if response.status_code == 406:
+        response_406 = Problem.from_dict(response.json())
+
+
+
+        return response_406
+
+    if response.status_code == 413:
+        response_413 = Problem.from_dict(response.json())
+
+
+
+        return response_413
+
+    if response.status_code == 415:
+        response_415 = Problem.from_dict(response.json())
+
+
+
+        return response_415
+
+    if response.status_code == 422:
+        response_422 = Problem.from_dict(response.json())
+
+
+
+        return response_422
+
+    if response.status_code == 429:
+        response_429 = Problem.from_dict(response.json())
+
+
+
+        return response_429
+
+    if response.status_code == 503:
+        response_503 = Problem.from_dict(response.json())
+
+
+
+        return response_503
+
+    if client.raise_on_unexpected_status:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    else:
+        return None
+
+
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Problem | Synthesis | SynthesisBatch]:
+    return Response(
+        status_code=HTTPStatus(response.status_code),
+        content=response.content,
+        headers=response.headers,
+        parsed=_parse_response(client=client, response=response),
+    )
+
+
+def sync_detailed(
+    id: str,
+    *,
+    client: AuthenticatedClient | Client,
+    body: SynthesizeRequest,
+
+) -> Response[Problem | Synthesis | SynthesisBatch]:
+    """ The object of the space at given weights or coordinates.
+
+     JSON is the canonical answer. An image space also answers PNG, a mesh space OBJ and a polygon space
+    SVG, chosen by `Accept` (image/png, model/obj, image/svg+xml; weights and specificity as RFC 9110
+    says, JSON where they tie) or by the query `?format=json|png|obj|svg`, which wins over `Accept`. An
+    `Accept` that admits neither JSON nor the space's rendition is a 406 not_acceptable. Each rendition
+    also has its own operation (synthesizePng, synthesizeObj, synthesizeSvg), whose one answer suits
+    generated clients.
+
+    Args:
+        id (str):
+        body (SynthesizeRequest): Exactly one of weights (n, summing to 1) or coordinates (n - 1,
+            B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON
+            only; errors name points[i].weights). In request bodies an optional field given as null
+            means the field is absent.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[Problem | Synthesis | SynthesisBatch]
+     """
+
+
+    kwargs = _get_kwargs(
+        id=id,
+body=body,
+
+    )
+
+    response = client.get_httpx_client().request(
+        **kwargs,
+    )
+
+    return _build_response(client=client, response=response)
+
+def sync(
+    id: str,
+    *,
+    client: AuthenticatedClient | Client,
+    body: SynthesizeRequest,
+
+) -> Problem | Synthesis | SynthesisBatch | None:
+    """ The object of the space at given weights or coordinates.
+
+     JSON is the canonical answer. An image space also answers PNG, a mesh space OBJ and a polygon space
+    SVG, chosen by `Accept` (image/png, model/obj, image/svg+xml; weights and specificity as RFC 9110
+    says, JSON where they tie) or by the query `?format=json|png|obj|svg`, which wins over `Accept`. An
+    `Accept` that admits neither JSON nor the space's rendition is a 406 not_acceptable. Each rendition
+    also has its own operation (synthesizePng, synthesizeObj, synthesizeSvg), whose one answer suits
+    generated clients.
+
+    Args:
+        id (str):
+        body (SynthesizeRequest): Exactly one of weights (n, summing to 1) or coordinates (n - 1,
+            B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON
+            only; errors name points[i].weights). In request bodies an optional field given as null
+            means the field is absent.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Problem | Synthesis | SynthesisBatch
+     """
+
+
+    return sync_detailed(
+        id=id,
+client=client,
+body=body,
+
+    ).parsed
+
+async def asyncio_detailed(
+    id: str,
+    *,
+    client: AuthenticatedClient | Client,
+    body: SynthesizeRequest,
+
+) -> Response[Problem | Synthesis | SynthesisBatch]:
+    """ The object of the space at given weights or coordinates.
+
+     JSON is the canonical answer. An image space also answers PNG, a mesh space OBJ and a polygon space
+    SVG, chosen by `Accept` (image/png, model/obj, image/svg+xml; weights and specificity as RFC 9110
+    says, JSON where they tie) or by the query `?format=json|png|obj|svg`, which wins over `Accept`. An
+    `Accept` that admits neither JSON nor the space's rendition is a 406 not_acceptable. Each rendition
+    also has its own operation (synthesizePng, synthesizeObj, synthesizeSvg), whose one answer suits
+    generated clients.
+
+    Args:
+        id (str):
+        body (SynthesizeRequest): Exactly one of weights (n, summing to 1) or coordinates (n - 1,
+            B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON
+            only; errors name points[i].weights). In request bodies an optional field given as null
+            means the field is absent.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[Problem | Synthesis | SynthesisBatch]
+     """
+
+
+    kwargs = _get_kwargs(
+        id=id,
+body=body,
+
+    )
+
+    response = await client.get_async_httpx_client().request(
+        **kwargs
+    )
+
+    return _build_response(client=client, response=response)
+
+async def asyncio(
+    id: str,
+    *,
+    client: AuthenticatedClient | Client,
+    body: SynthesizeRequest,
+
+) -> Problem | Synthesis | SynthesisBatch | None:
+    """ The object of the space at given weights or coordinates.
+
+     JSON is the canonical answer. An image space also answers PNG, a mesh space OBJ and a polygon space
+    SVG, chosen by `Accept` (image/png, model/obj, image/svg+xml; weights and specificity as RFC 9110
+    says, JSON where they tie) or by the query `?format=json|png|obj|svg`, which wins over `Accept`. An
+    `Accept` that admits neither JSON nor the space's rendition is a 406 not_acceptable. Each rendition
+    also has its own operation (synthesizePng, synthesizeObj, synthesizeSvg), whose one answer suits
+    generated clients.
+
+    Args:
+        id (str):
+        body (SynthesizeRequest): Exactly one of weights (n, summing to 1) or coordinates (n - 1,
+            B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON
+            only; errors name points[i].weights). In request bodies an optional field given as null
+            means the field is absent.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Problem | Synthesis | SynthesisBatch
+     """
+
+
+    return (await asyncio_detailed(
+        id=id,
+client=client,
+body=body,
+
+    )).parsed

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The committed clients, generated from openapi.yaml: the Python package
+# (openapi-python-client 0.29.1 with clients/python/config.yaml, in
+# clients/python/morphspace-client) and the TypeScript types
+# (openapi-typescript 7.13.0, clients/typescript/src/schema.d.ts, used with
+# openapi-fetch). Run it after changing openapi.yaml. With --check nothing is
+# written: it fails if a generator warns or if what it makes differs from
+# what is committed (crates/server/tests/integration/clients.rs runs that).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode=${1:-write}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+openapi-python-client generate --path openapi.yaml --config clients/python/config.yaml \
+  --meta pdm --output-path "$tmp/py" > "$tmp/py.log" 2>&1 || { cat "$tmp/py.log"; exit 1; }
+(cd clients/typescript && npx --no-install openapi-typescript ../../openapi.yaml \
+  --default-non-nullable false -o "$tmp/schema.d.ts") > "$tmp/ts.log" 2>&1 || { cat "$tmp/ts.log"; exit 1; }
+for gen in py ts; do
+  if grep -qiE "warn|error" "$tmp/$gen.log"; then
+    echo "the $gen generator warned on openapi.yaml:"
+    cat "$tmp/$gen.log"
+    exit 1
+  fi
+done
+
+if [ "$mode" = --check ]; then
+  if ! diff -ru -x __pycache__ clients/python/morphspace-client "$tmp/py" ||
+     ! diff -u clients/typescript/src/schema.d.ts "$tmp/schema.d.ts"; then
+    echo "the committed clients differ from what openapi.yaml generates: run bash clients/regenerate.sh"
+    exit 1
+  fi
+  echo "clients match openapi.yaml; no generator warned"
+else
+  rm -rf clients/python/morphspace-client
+  cp -r "$tmp/py" clients/python/morphspace-client
+  cp "$tmp/schema.d.ts" clients/typescript/src/schema.d.ts
+fi
