@@ -869,7 +869,26 @@ components:
       type: object
       required: [status]
       properties:
-        status: { type: string, enum: [ok] }
+        status: { type: string, const: ok }
+    DeliveryStatus:
+      type: string
+      enum: [pending, delivered, failed]
+    SubmittedWebhook:
+      type: object
+      required: [url, secret]
+      description: 'In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown here only.'
+      properties:
+        url: { type: string }
+        secret: { type: string }
+    Frame:
+      type: object
+      required: [time, weights, coordinates, object]
+      description: One frame of an animation.
+      properties:
+        time: { type: number }
+        weights: { type: array, items: { type: number } }
+        coordinates: { type: array, items: { type: number } }
+        object: { $ref: '#/components/schemas/Object' }
     Problem:
       type: object
       required: [type, title, status, detail, code]
@@ -1237,16 +1256,7 @@ components:
       type: object
       required: [frames, morph_calls]
       properties:
-        frames:
-          type: array
-          items:
-            type: object
-            required: [time, weights, coordinates, object]
-            properties:
-              time: { type: number }
-              weights: { type: array, items: { type: number } }
-              coordinates: { type: array, items: { type: number } }
-              object: { $ref: '#/components/schemas/Object' }
+        frames: { type: array, items: { $ref: '#/components/schemas/Frame' } }
         morph_calls: { type: integer, minimum: 0 }
     AnalysisRequest:
       description: >-
@@ -1493,7 +1503,7 @@ components:
         id: { type: string, description: 'The webhook-id header, the same on every attempt.' }
         event: { $ref: '#/components/schemas/WebhookEventType' }
         job_id: { type: string }
-        status: { type: string, enum: [pending, delivered, failed] }
+        status: { $ref: '#/components/schemas/DeliveryStatus' }
         attempts: { type: integer, minimum: 0 }
         last_status_code: { type: [integer, 'null'] }
         last_error: { type: [string, 'null'] }
@@ -1546,7 +1556,7 @@ components:
       required: [id, type, space_id, status, method, progress, result, results, error, attempts, enqueued_at, started_at, finished_at]
       properties:
         id: { type: string }
-        type: { type: string, enum: [analysis] }
+        type: { type: string, const: analysis }
         space_id: { type: string }
         status: { $ref: '#/components/schemas/JobStatus' }
         method: { type: string, description: 'The method that runs (auto resolved at submission).' }
@@ -1561,13 +1571,7 @@ components:
             batch keeps the entries written before it ended.
           items: { $ref: '#/components/schemas/AnalysisEntry' }
         error: { anyOf: [{ $ref: '#/components/schemas/Problem' }, { type: 'null' }] }
-        webhook:
-          type: object
-          required: [url, secret]
-          description: 'In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown here only.'
-          properties:
-            url: { type: string }
-            secret: { type: string }
+        webhook: { $ref: '#/components/schemas/SubmittedWebhook' }
         attempts: { type: integer, minimum: 0 }
         enqueued_at: { type: string, format: date-time }
         started_at: { type: [string, 'null'], format: date-time }

@@ -16,7 +16,16 @@ openapi-python-client generate --path openapi.yaml --config clients/python/confi
   --meta pdm --output-path "$tmp/py" > "$tmp/py.log" 2>&1 || { cat "$tmp/py.log"; exit 1; }
 (cd clients/typescript && npx --no-install openapi-typescript ../../openapi.yaml \
   --default-non-nullable false -o "$tmp/schema.d.ts") > "$tmp/ts.log" 2>&1 || { cat "$tmp/ts.log"; exit 1; }
-for gen in py ts; do
+# datamodel-code-generator (pydantic models, not committed): the spec must
+# give it no warning and no numbered class name (Kind1, Status1, ...).
+datamodel-codegen --input openapi.yaml --input-file-type openapi --output "$tmp/models.py" \
+  --output-model-type pydantic_v2.BaseModel --formatters builtin > "$tmp/dm.log" 2>&1 || { cat "$tmp/dm.log"; exit 1; }
+if grep -nE '^class [A-Za-z_]+[0-9]+\(' "$tmp/models.py" >> "$tmp/dm.log"; then
+  echo "datamodel-code-generator made numbered classes:"
+  cat "$tmp/dm.log"
+  exit 1
+fi
+for gen in py ts dm; do
   if grep -qiE "warn|error" "$tmp/$gen.log"; then
     echo "the $gen generator warned on openapi.yaml:"
     cat "$tmp/$gen.log"

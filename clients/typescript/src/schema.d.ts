@@ -560,8 +560,22 @@ export interface webhooks {
 export interface components {
     schemas: {
         Health: {
-            /** @enum {string} */
+            /** @constant */
             status: "ok";
+        };
+        /** @enum {string} */
+        DeliveryStatus: "pending" | "delivered" | "failed";
+        /** @description In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown here only. */
+        SubmittedWebhook: {
+            url: string;
+            secret: string;
+        };
+        /** @description One frame of an animation. */
+        Frame: {
+            time: number;
+            weights: number[];
+            coordinates: number[];
+            object: components["schemas"]["Object"];
         };
         Problem: {
             type: string;
@@ -827,12 +841,7 @@ export interface components {
             interpolation?: components["schemas"]["Interpolation"] | null;
         };
         Animation: {
-            frames: {
-                time: number;
-                weights: number[];
-                coordinates: number[];
-                object: components["schemas"]["Object"];
-            }[];
+            frames: components["schemas"]["Frame"][];
             morph_calls: number;
         };
         /** @description Exactly one of `object`, or `objects`: a batch of 1 to --max-batch (default 10000) objects, whose values together are bounded by --max-space-values. In a batch, an object that is not an object of the space's kind fails the request (422 naming objects[i]); one that is but does not fit the space (another size, other faces) fails its own entry (a Problem naming objects[i]), not the batch, and so does one whose analysis fails. In request bodies an optional field given as null means the field is absent. Each method is its own schema, told apart by `method`: a `const` in each, absent or null in AutoAnalysis only, so exactly one matches (no `discriminator` keyword, which would make `method` required where the service takes its absence for `auto`). Each has the options that method takes; the defaults given are the service's, so a client may send them. An option the method does not take is a 422 naming it. */
@@ -1045,8 +1054,7 @@ export interface components {
             id: string;
             event: components["schemas"]["WebhookEventType"];
             job_id: string;
-            /** @enum {string} */
-            status: "pending" | "delivered" | "failed";
+            status: components["schemas"]["DeliveryStatus"];
             attempts: number;
             last_status_code: number | null;
             last_error: string | null;
@@ -1091,7 +1099,7 @@ export interface components {
         };
         Job: {
             id: string;
-            /** @enum {string} */
+            /** @constant */
             type: "analysis";
             space_id: string;
             status: components["schemas"]["JobStatus"];
@@ -1102,11 +1110,7 @@ export interface components {
             /** @description A batch job's entries written so far, in input order (null for a job over one object, whose answer is `result`). They are written in chunks of about a second of computation each, so a crash loses at most the chunk in flight, and a resumed attempt continues after the last chunk written. A canceled or failed batch keeps the entries written before it ended. */
             results: components["schemas"]["AnalysisEntry"][] | null;
             error: components["schemas"]["Problem"] | null;
-            /** @description In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown here only. */
-            webhook?: {
-                url: string;
-                secret: string;
-            };
+            webhook?: components["schemas"]["SubmittedWebhook"];
             attempts: number;
             /** Format: date-time */
             enqueued_at: string;

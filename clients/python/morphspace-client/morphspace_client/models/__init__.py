@@ -7,7 +7,6 @@ from .analysis_result import AnalysisResult
 from .analysis_result_stopped import AnalysisResultStopped
 from .animate_request import AnimateRequest
 from .animation import Animation
-from .animation_frames_item import AnimationFramesItem
 from .annealing_analysis import AnnealingAnalysis
 from .annealing_options import AnnealingOptions
 from .auto_analysis import AutoAnalysis
@@ -24,10 +23,10 @@ from .delivery_list import DeliveryList
 from .delivery_status import DeliveryStatus
 from .distance import Distance
 from .evaluations import Evaluations
+from .frame import Frame
 from .gauss_newton_analysis import GaussNewtonAnalysis
 from .gauss_newton_options import GaussNewtonOptions
 from .health import Health
-from .health_status import HealthStatus
 from .image_object import ImageObject
 from .image_object_channels import ImageObjectChannels
 from .interpolation import Interpolation
@@ -36,8 +35,6 @@ from .job_event import JobEvent
 from .job_event_event import JobEventEvent
 from .job_list import JobList
 from .job_status import JobStatus
-from .job_type import JobType
-from .job_webhook import JobWebhook
 from .keyframe import Keyframe
 from .kind import Kind
 from .least_squares_analysis import LeastSquaresAnalysis
@@ -65,6 +62,7 @@ from .projection_analysis import ProjectionAnalysis
 from .quality import Quality
 from .space import Space
 from .space_list import SpaceList
+from .submitted_webhook import SubmittedWebhook
 from .synthesis import Synthesis
 from .synthesis_batch import SynthesisBatch
 from .synthesis_point import SynthesisPoint
@@ -86,7 +84,6 @@ __all__ = (
     "AnalysisResultStopped",
     "AnimateRequest",
     "Animation",
-    "AnimationFramesItem",
     "AnnealingAnalysis",
     "AnnealingOptions",
     "AutoAnalysis",
@@ -103,10 +100,10 @@ __all__ = (
     "DeliveryStatus",
     "Distance",
     "Evaluations",
+    "Frame",
     "GaussNewtonAnalysis",
     "GaussNewtonOptions",
     "Health",
-    "HealthStatus",
     "ImageObject",
     "ImageObjectChannels",
     "Interpolation",
@@ -115,8 +112,6 @@ __all__ = (
     "JobEventEvent",
     "JobList",
     "JobStatus",
-    "JobType",
-    "JobWebhook",
     "Keyframe",
     "Kind",
     "LeastSquaresAnalysis",
@@ -144,6 +139,7 @@ __all__ = (
     "Quality",
     "Space",
     "SpaceList",
+    "SubmittedWebhook",
     "Synthesis",
     "SynthesisBatch",
     "SynthesisPoint",

@@ -11,7 +11,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
-  from ..models.animation_frames_item import AnimationFramesItem
+  from ..models.frame import Frame
 
 
 
@@ -25,11 +25,11 @@ T = TypeVar("T", bound="Animation")
 class Animation:
     """ 
         Attributes:
-            frames (list[AnimationFramesItem]):
+            frames (list[Frame]):
             morph_calls (int):
      """
 
-    frames: list[AnimationFramesItem]
+    frames: list[Frame]
     morph_calls: int
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -38,7 +38,7 @@ class Animation:
 
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.animation_frames_item import AnimationFramesItem # noqa: PLC0415
+        from ..models.frame import Frame # noqa: PLC0415
         frames = []
         for frames_item_data in self.frames:
             frames_item = frames_item_data.to_dict()
@@ -62,12 +62,12 @@ class Animation:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.animation_frames_item import AnimationFramesItem # noqa: PLC0415
+        from ..models.frame import Frame # noqa: PLC0415
         d = dict(src_dict)
         frames = []
         _frames = d.pop("frames")
         for frames_item_data in (_frames):
-            frames_item = AnimationFramesItem.from_dict(frames_item_data)
+            frames_item = Frame.from_dict(frames_item_data)
 
 
 

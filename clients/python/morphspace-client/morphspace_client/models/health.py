@@ -8,9 +8,7 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
-from ..models.health_status import check_health_status
-from ..models.health_status import HealthStatus
-from typing import cast
+from typing import Literal, cast
 
 
 
@@ -25,10 +23,10 @@ T = TypeVar("T", bound="Health")
 class Health:
     """ 
         Attributes:
-            status (HealthStatus):
+            status (Literal['ok']):
      """
 
-    status: HealthStatus
+    status: Literal['ok']
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -36,7 +34,7 @@ class Health:
 
 
     def to_dict(self) -> dict[str, Any]:
-        status: str = self.status
+        status = self.status
 
 
         field_dict: dict[str, Any] = {}
@@ -52,10 +50,9 @@ class Health:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        status = check_health_status(d.pop("status"))
-
-
-
+        status = cast(Literal['ok'] , d.pop("status"))
+        if status != 'ok':
+            raise ValueError(f"status must match const 'ok', got '{status}'")
 
         health = cls(
             status=status,

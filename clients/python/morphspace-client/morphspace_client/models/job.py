@@ -10,17 +10,16 @@ from ..types import UNSET, Unset
 
 from ..models.job_status import check_job_status
 from ..models.job_status import JobStatus
-from ..models.job_type import check_job_type
-from ..models.job_type import JobType
 from ..types import UNSET, Unset
 from typing import cast
+from typing import Literal, cast
 import datetime
 
 if TYPE_CHECKING:
   from ..models.analysis_result import AnalysisResult
-  from ..models.job_webhook import JobWebhook
   from ..models.problem import Problem
   from ..models.progress import Progress
+  from ..models.submitted_webhook import SubmittedWebhook
 
 
 
@@ -35,7 +34,7 @@ class Job:
     """ 
         Attributes:
             id (str):
-            type_ (JobType):
+            type_ (Literal['analysis']):
             space_id (str):
             status (JobStatus):
             method (str): The method that runs (auto resolved at submission).
@@ -50,12 +49,12 @@ class Job:
             enqueued_at (datetime.datetime):
             started_at (datetime.datetime | None):
             finished_at (datetime.datetime | None):
-            webhook (JobWebhook | Unset): In the 202 of a submission with a one-off `webhook` only: its endpoint and signing
-                secret, shown here only.
+            webhook (SubmittedWebhook | Unset): In the 202 of a submission with a one-off `webhook` only: its endpoint and
+                signing secret, shown here only.
      """
 
     id: str
-    type_: JobType
+    type_: Literal['analysis']
     space_id: str
     status: JobStatus
     method: str
@@ -67,7 +66,7 @@ class Job:
     enqueued_at: datetime.datetime
     started_at: datetime.datetime | None
     finished_at: datetime.datetime | None
-    webhook: JobWebhook | Unset = UNSET
+    webhook: SubmittedWebhook | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -76,12 +75,12 @@ class Job:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.analysis_result import AnalysisResult # noqa: PLC0415
-        from ..models.job_webhook import JobWebhook # noqa: PLC0415
         from ..models.problem import Problem # noqa: PLC0415
         from ..models.progress import Progress # noqa: PLC0415
+        from ..models.submitted_webhook import SubmittedWebhook # noqa: PLC0415
         id = self.id
 
-        type_: str = self.type_
+        type_ = self.type_
 
         space_id = self.space_id
 
@@ -171,16 +170,15 @@ class Job:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.analysis_result import AnalysisResult # noqa: PLC0415
-        from ..models.job_webhook import JobWebhook # noqa: PLC0415
         from ..models.problem import Problem # noqa: PLC0415
         from ..models.progress import Progress # noqa: PLC0415
+        from ..models.submitted_webhook import SubmittedWebhook # noqa: PLC0415
         d = dict(src_dict)
         id = d.pop("id")
 
-        type_ = check_job_type(d.pop("type"))
-
-
-
+        type_ = cast(Literal['analysis'] , d.pop("type"))
+        if type_ != 'analysis':
+            raise ValueError(f"type must match const 'analysis', got '{type_}'")
 
         space_id = d.pop("space_id")
 
@@ -329,11 +327,11 @@ class Job:
 
 
         _webhook = d.pop("webhook", UNSET)
-        webhook: JobWebhook | Unset
+        webhook: SubmittedWebhook | Unset
         if isinstance(_webhook,  Unset):
             webhook = UNSET
         else:
-            webhook = JobWebhook.from_dict(_webhook)
+            webhook = SubmittedWebhook.from_dict(_webhook)
 
 
 
