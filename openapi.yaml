@@ -125,6 +125,8 @@ paths:
             AnimateGlb: { operationId: animateGlb, parameters: { id: '$response.body#/id' } }
             SubmitAnalysis: { operationId: submitAnalysis, parameters: { id: '$response.body#/id' } }
             DeleteSpace: { operationId: deleteSpace, parameters: { id: '$response.body#/id' } }
+            GetProperties: { operationId: getProperties, parameters: { id: '$response.body#/id' } }
+            GetModes: { operationId: getModes, parameters: { id: '$response.body#/id' } }
         '400': { $ref: '#/components/responses/Problem' }
         '403':
           description: The tenant keeps as many spaces as --max-spaces allows (space_quota_exceeded).
@@ -200,6 +202,56 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Object' }
         '404': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/properties:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: getProperties
+      tags: [spaces]
+      summary: The morph's properties on this space (seed 5.1, 5.12 to 5.14), checked on sampled triples.
+      description: >-
+        The identities m(A, B, 0) = A and m(A, B, 1) = B, linearity (5.12), distributivity (5.13) and
+        compositionability (5.6, 5.7), each as the largest residual over 24 seeded triples of bases and syntheses
+        at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance between two bases.
+        A property holds where its residual is at most its `tolerance`; the space is neat (5.14) where linearity and
+        distributivity hold. `at` says where the residual was largest: the triple and the parameters, enough to
+        recompute it with /v1/morph. Computed once per space, in the compute pool, and kept.
+      responses:
+        '200':
+          description: The checks.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SpaceProperties' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
+  /v1/spaces/{id}/modes:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: getModes
+      tags: [spaces]
+      summary: The principal modes of the space's bases (seed 5.6), as menpo's and scalismo's shape models give them.
+      description: >-
+        The PCA of the bases' values about their mean: the thin SVD of the centred bases, variances s_k^2 / (n - 1)
+        largest first (numpy's and scikit-learn's convention), each mode's fraction of the total and the cumulative
+        fraction, and each mode's unit direction as an object of the space's kind (the sign makes its entry of
+        largest magnitude positive). Modes below rounding are left out, so at most n - 1 remain. Exact for a linear
+        space (`exact`), whose points are the mean plus a combination of the directions; for a non-linear morph the
+        space is curved and the modes are those of its bases as points, a linear approximation near their mean.
+        Computed once per space and kept.
+      responses:
+        '200':
+          description: The modes.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SpaceModes' }
+        '401': { $ref: '#/components/responses/Problem' }
+        '404': { $ref: '#/components/responses/Problem' }
+        '429': { $ref: '#/components/responses/Limited' }
+        '503': { $ref: '#/components/responses/Problem' }
   /v1/spaces/{id}/synthesize:
     parameters:
       - $ref: '#/components/parameters/id'
@@ -955,6 +1007,75 @@ components:
       required: [object]
       properties:
         object: { $ref: '#/components/schemas/Object' }
+    SpaceProperties:
+      type: object
+      required: [samples, seed, neat, identity, linearity, distributivity, compositionability]
+      properties:
+        samples: { type: integer, minimum: 1 }
+        seed: { type: integer, minimum: 0 }
+        neat: { type: boolean, description: 'Linearity and distributivity hold (5.14).' }
+        identity: { $ref: '#/components/schemas/PropertyCheck' }
+        linearity: { $ref: '#/components/schemas/PropertyCheck' }
+        distributivity: { $ref: '#/components/schemas/PropertyCheck' }
+        compositionability: { $ref: '#/components/schemas/PropertyCheck' }
+    PropertyCheck:
+      type: object
+      required: [holds, largest_residual, tolerance, at]
+      properties:
+        holds: { type: boolean, description: 'largest_residual is at most tolerance.' }
+        largest_residual: { type: number, description: 'Relative to the largest distance between two bases.' }
+        tolerance: { type: number, description: "1e-9; 1e-7 for compositionability, whose residual comes from a line search that places t to 1.5e-8." }
+        at: { anyOf: [{ $ref: '#/components/schemas/PropertyEvidence' }, { type: 'null' }] }
+    PropertyEvidence:
+      type: object
+      required: [sample, a, b, c, parameters]
+      description: >-
+        The sample with the largest residual. identity: d(m(A,B,0), A) and d(m(A,B,1), B). linearity x, y, z:
+        m(m(A,B,x), m(A,B,y), z) against m(A, B, x + z(y - x)). distributivity x, z: m(m(A,B,x), m(A,C,x), z) against
+        m(A, m(B,C,z), x). compositionability tau, s, side: the distance from the line of (A, B) to m(A,C',s) (side 0)
+        or m(C',B,s) (side 1), C' = m(A,B,tau).
+      properties:
+        sample: { type: integer, minimum: 0 }
+        a: { $ref: '#/components/schemas/SampledObject' }
+        b: { $ref: '#/components/schemas/SampledObject' }
+        c: { $ref: '#/components/schemas/SampledObject' }
+        parameters:
+          type: object
+          additionalProperties: { type: number }
+    SampledObject:
+      description: A base by index, or the synthesis at weights drawn in the simplex.
+      oneOf:
+        - $ref: '#/components/schemas/SampledBase'
+        - $ref: '#/components/schemas/SampledSynthesis'
+    SampledBase:
+      type: object
+      required: [base]
+      additionalProperties: false
+      properties:
+        base: { type: integer, minimum: 0 }
+    SampledSynthesis:
+      type: object
+      required: [weights]
+      additionalProperties: false
+      properties:
+        weights: { type: array, items: { type: number } }
+    SpaceModes:
+      type: object
+      required: [exact, mean, total_variance, modes]
+      properties:
+        exact: { type: boolean, description: 'The space is linear, so the modes span it exactly.' }
+        mean: { $ref: '#/components/schemas/Object' }
+        total_variance: { type: number, minimum: 0 }
+        modes: { type: array, items: { $ref: '#/components/schemas/Mode' } }
+    Mode:
+      type: object
+      required: [variance, sd, fraction, cumulative, direction]
+      properties:
+        variance: { type: number, minimum: 0 }
+        sd: { type: number, minimum: 0 }
+        fraction: { type: number, minimum: 0, maximum: 1 }
+        cumulative: { type: number, minimum: 0, maximum: 1 }
+        direction: { $ref: '#/components/schemas/Object' }
     Kind:
       type: string
       enum: [vector, image, polygon, mesh]

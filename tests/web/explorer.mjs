@@ -124,7 +124,7 @@ try {
   // The API reference: Redoc renders every operation of the served spec
   // from the vendored bundle (a CSP violation would be a console error).
   const spec = await (await page.request.get(base + '/openapi.yaml')).text();
-  const summaries = [...spec.matchAll(/^      summary: (.*)$/gm)].map((m) => m[1].replace(/^'|'$/g, ''));
+  const summaries = [...spec.matchAll(/^      summary: (.*)$/gm)].map((m) => m[1].replace(/^(['"])(.*)\1$/, '$2'));
   await page.goto(base + '/docs');
   await page.waitForFunction((n) => document.querySelectorAll('h2').length >= n, summaries.length, { timeout: 30000 });
   const rendered = (await page.locator('h2').allTextContents()).map((t) => t.trim());

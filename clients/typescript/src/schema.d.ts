@@ -130,6 +130,50 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/v1/spaces/{id}/properties": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                id: components["parameters"]["id"];
+            };
+            cookie?: never;
+        };
+        /**
+         * The morph's properties on this space (seed 5.1, 5.12 to 5.14), checked on sampled triples.
+         * @description The identities m(A, B, 0) = A and m(A, B, 1) = B, linearity (5.12), distributivity (5.13) and compositionability (5.6, 5.7), each as the largest residual over 24 seeded triples of bases and syntheses at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance between two bases. A property holds where its residual is at most its `tolerance`; the space is neat (5.14) where linearity and distributivity hold. `at` says where the residual was largest: the triple and the parameters, enough to recompute it with /v1/morph. Computed once per space, in the compute pool, and kept.
+         */
+        get: operations["getProperties"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/v1/spaces/{id}/modes": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                id: components["parameters"]["id"];
+            };
+            cookie?: never;
+        };
+        /**
+         * The principal modes of the space's bases (seed 5.6), as menpo's and scalismo's shape models give them.
+         * @description The PCA of the bases' values about their mean: the thin SVD of the centred bases, variances s_k^2 / (n - 1) largest first (numpy's and scikit-learn's convention), each mode's fraction of the total and the cumulative fraction, and each mode's unit direction as an object of the space's kind (the sign makes its entry of largest magnitude positive). Modes below rounding are left out, so at most n - 1 remain. Exact for a linear space (`exact`), whose points are the mean plus a combination of the directions; for a non-linear morph the space is curved and the modes are those of its bases as points, a linear approximation near their mean. Computed once per space and kept.
+         */
+        get: operations["getModes"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/v1/spaces/{id}/synthesize": {
         parameters: {
             query?: never;
@@ -646,6 +690,57 @@ export interface components {
         AutoMethod: "auto";
         MorphResult: {
             object: components["schemas"]["Object"];
+        };
+        SpaceProperties: {
+            samples: number;
+            seed: number;
+            /** @description Linearity and distributivity hold (5.14). */
+            neat: boolean;
+            identity: components["schemas"]["PropertyCheck"];
+            linearity: components["schemas"]["PropertyCheck"];
+            distributivity: components["schemas"]["PropertyCheck"];
+            compositionability: components["schemas"]["PropertyCheck"];
+        };
+        PropertyCheck: {
+            /** @description largest_residual is at most tolerance. */
+            holds: boolean;
+            /** @description Relative to the largest distance between two bases. */
+            largest_residual: number;
+            /** @description 1e-9; 1e-7 for compositionability, whose residual comes from a line search that places t to 1.5e-8. */
+            tolerance: number;
+            at: components["schemas"]["PropertyEvidence"] | null;
+        };
+        /** @description The sample with the largest residual. identity: d(m(A,B,0), A) and d(m(A,B,1), B). linearity x, y, z: m(m(A,B,x), m(A,B,y), z) against m(A, B, x + z(y - x)). distributivity x, z: m(m(A,B,x), m(A,C,x), z) against m(A, m(B,C,z), x). compositionability tau, s, side: the distance from the line of (A, B) to m(A,C',s) (side 0) or m(C',B,s) (side 1), C' = m(A,B,tau). */
+        PropertyEvidence: {
+            sample: number;
+            a: components["schemas"]["SampledObject"];
+            b: components["schemas"]["SampledObject"];
+            c: components["schemas"]["SampledObject"];
+            parameters: {
+                [key: string]: number;
+            };
+        };
+        /** @description A base by index, or the synthesis at weights drawn in the simplex. */
+        SampledObject: components["schemas"]["SampledBase"] | components["schemas"]["SampledSynthesis"];
+        SampledBase: {
+            base: number;
+        };
+        SampledSynthesis: {
+            weights: number[];
+        };
+        SpaceModes: {
+            /** @description The space is linear, so the modes span it exactly. */
+            exact: boolean;
+            mean: components["schemas"]["Object"];
+            total_variance: number;
+            modes: components["schemas"]["Mode"][];
+        };
+        Mode: {
+            variance: number;
+            sd: number;
+            fraction: number;
+            cumulative: number;
+            direction: components["schemas"]["Object"];
         };
         /** @enum {string} */
         Kind: "vector" | "image" | "polygon" | "mesh";
@@ -1453,6 +1548,59 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["Object"];
+                };
+            };
+            401: components["responses"]["Problem"];
+            404: components["responses"]["Problem"];
+            429: components["responses"]["Limited"];
+            503: components["responses"]["Problem"];
+        };
+    };
+    getProperties: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                id: components["parameters"]["id"];
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description The checks. */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["SpaceProperties"];
+                };
+            };
+            401: components["responses"]["Problem"];
+            404: components["responses"]["Problem"];
+            422: components["responses"]["Problem"];
+            429: components["responses"]["Limited"];
+            503: components["responses"]["Problem"];
+        };
+    };
+    getModes: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                id: components["parameters"]["id"];
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description The modes. */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["SpaceModes"];
                 };
             };
             401: components["responses"]["Problem"];

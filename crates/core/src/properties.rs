@@ -1,17 +1,16 @@
-//! Numerical checks of a morph's properties on a space (5.1 to 5.3): the
-//! identities (5.1, 5.2), linearity (5.12), distributivity (5.13) and
-//! compositionability (5.6, 5.7), on seeded random samples.
-
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-
-use crate::error::Result;
-use crate::line;
-use crate::space::Space;
+//! What the numerical checks of a morph's properties on a space report (5.1
+//! to 5.3): the identities (5.1, 5.2), linearity (5.12), distributivity
+//! (5.13) and compositionability (5.6, 5.7), on seeded random samples. The
+//! checks themselves are `Space::check_properties` (space/properties.rs).
 
 /// Residuals at or below this (relative to the space's scale) count as zero
 /// for the `neat` verdict; linear interpolation lands around 1e-15.
 pub const NEAT_TOL: f64 = 1e-9;
+
+/// Compositionability's residual is a distance found by line minimisation,
+/// which places t to [`crate::line::DEFAULT_TOL`] (1.5e-8, relative): a residual
+/// below this is the search's accuracy, not the morph's.
+pub const COMPOSITION_TOL: f64 = 1e-7;
 
 /// The largest residual of each property over the samples, each divided by
 /// the largest distance between two bases so that they compare across spaces.
@@ -30,72 +29,46 @@ pub struct PropertyReport {
     pub neat: bool,
     /// Samples tried.
     pub samples: usize,
+    /// Where each residual above was largest, in the order identity,
+    /// linearity, distributivity, compositionability: `None` where every
+    /// sample gave exactly zero.
+    pub evidence: [Option<Evidence>; 4],
 }
 
-impl Space {
-    /// Tests the space's morph on `samples` random triples (bases and random
-    /// in-between objects) with parameters drawn from [-0.5, 1.5], seeded.
-    pub fn check_properties(&self, samples: usize, seed: u64) -> Result<PropertyReport> {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let n = self.base_count();
-        let mut scale = 0.0f64;
-        for i in 0..n {
-            for j in i + 1..n {
-                scale = scale.max(self.distance().distance(self.base(i), self.base(j)));
-            }
-        }
-        let scale = if scale > 0.0 { scale } else { 1.0 };
-        let d = |a: &[f64], b: &[f64]| self.distance().distance(a, b) / scale;
-        let m = |a: &[f64], b: &[f64], t: f64| self.morph().morph(self.shape(), a, b, t);
-        let mut r = PropertyReport {
-            identity: 0.0,
-            linearity: 0.0,
-            distributivity: 0.0,
-            compositionability: 0.0,
-            neat: false,
-            samples,
-        };
-        for s in 0..samples {
-            let [a, b, c] = [0, 1, 2].map(|_| self.sample_object(&mut rng, s % 2 == 1));
-            let (a, b, c) = (a?, b?, c?);
-            let x: f64 = rng.gen_range(-0.5..1.5);
-            let y: f64 = rng.gen_range(-0.5..1.5);
-            let z: f64 = rng.gen_range(-0.5..1.5);
-            r.identity = r
-                .identity
-                .max(d(&m(&a, &b, 0.0)?, &a))
-                .max(d(&m(&a, &b, 1.0)?, &b));
-            let lhs = m(&m(&a, &b, x)?, &m(&a, &b, y)?, z)?;
-            r.linearity = r.linearity.max(d(&lhs, &m(&a, &b, x + z * (y - x))?));
-            let lhs = m(&m(&a, &b, x)?, &m(&a, &c, x)?, z)?;
-            r.distributivity = r.distributivity.max(d(&lhs, &m(&a, &m(&b, &c, z)?, x)?));
-            let tau: f64 = rng.gen_range(0.1..0.9);
-            let sp: f64 = rng.gen_range(0.0..1.0);
-            let cm = m(&a, &b, tau)?;
-            for probe in [m(&a, &cm, sp)?, m(&cm, &b, sp)?] {
-                let fit = line::minimize(
-                    |t| {
-                        let p = m(&a, &b, t)?;
-                        Ok(d(&p, &probe))
-                    },
-                    line::DEFAULT_TOL,
-                )?;
-                r.compositionability = r.compositionability.max(fit.value);
-            }
-        }
-        r.neat = r.linearity <= NEAT_TOL && r.distributivity <= NEAT_TOL;
-        Ok(r)
-    }
+/// How one sampled object was drawn: a base, or the synthesis at weights
+/// drawn in the simplex.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Drawn {
+    Base(usize),
+    Mix(Vec<f64>),
+}
 
-    /// A base, or (when `mixed`) the synthesis at random weights in the simplex.
-    fn sample_object(&self, rng: &mut ChaCha8Rng, mixed: bool) -> Result<Vec<f64>> {
-        let n = self.base_count();
-        if !mixed {
-            return Ok(self.base(rng.gen_range(0..n)).to_vec());
-        }
-        let raw: Vec<f64> = (0..n).map(|_| rng.gen_range(0.05..1.0)).collect();
-        let sum: f64 = raw.iter().sum();
-        let w: Vec<f64> = raw.iter().map(|x| x / sum).collect();
-        Ok(self.synthesize_chain(&w)?.values)
+/// The sample where a property's residual was largest: its index, the
+/// triple A, B, C and the parameters, enough to recompute it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evidence {
+    pub sample: usize,
+    pub objects: [Drawn; 3],
+    /// identity: []; linearity: [x, y, z]; distributivity: [x, z];
+    /// compositionability: [tau, s] and 0 for m(A, C, s) or 1 for m(C, B, s).
+    pub parameters: Vec<f64>,
+}
+
+/// Raises `worst` to `residual` and keeps its evidence when it is larger.
+pub(crate) fn record(
+    worst: &mut f64,
+    evidence: &mut Option<Evidence>,
+    residual: f64,
+    at: impl FnOnce() -> Evidence,
+) {
+    if residual > *worst || (residual.is_nan() && !worst.is_nan()) {
+        *worst = residual;
+        *evidence = Some(at());
     }
 }
+
+/// Samples and seed of the report a space keeps (`Space::properties`):
+/// 24 triples cost about 1 500 morphs, a few seconds for the largest arap
+/// meshes, once per space.
+pub const SAMPLES: usize = 24;
+pub const SEED: u64 = 0;

@@ -75,6 +75,16 @@ pub fn router_and_routes(state: Arc<AppState>) -> (Router, Vec<Route>) {
             get(routes::spaces::base),
         )
         .at(
+            "/v1/spaces/{id}/properties",
+            &["get"],
+            get(routes::family::properties),
+        )
+        .at(
+            "/v1/spaces/{id}/modes",
+            &["get"],
+            get(routes::family::modes),
+        )
+        .at(
             "/v1/spaces/{id}/synthesize",
             &["post"],
             post(routes::synthesis::synthesize),

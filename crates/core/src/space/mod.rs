@@ -2,6 +2,7 @@
 //! with weights and coordinates (eq. 5.17, 5.18) and the per-space caches.
 
 mod precompute;
+mod properties;
 
 use std::fmt;
 use std::sync::{Arc, OnceLock};
@@ -29,6 +30,8 @@ pub struct Space {
     distance: Arc<dyn Distance>,
     pub(crate) projection: OnceLock<ProjectionMatrix>,
     pub(crate) linear: OnceLock<LinearFactor>,
+    pub(crate) modes: OnceLock<crate::modes::Modes>,
+    pub(crate) properties: OnceLock<crate::properties::PropertyReport>,
 }
 
 impl fmt::Debug for Space {
@@ -82,6 +85,8 @@ impl Space {
             distance,
             projection: OnceLock::new(),
             linear: OnceLock::new(),
+            modes: OnceLock::new(),
+            properties: OnceLock::new(),
         })
     }
 

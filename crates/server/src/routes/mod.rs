@@ -2,6 +2,7 @@
 
 pub mod analyses;
 pub mod animate;
+pub mod family;
 pub mod health;
 pub mod jobs;
 pub mod morph;

@@ -9,6 +9,7 @@ mod clients;
 mod common;
 mod contract;
 mod cutoff;
+mod family;
 mod hostile;
 mod jobs;
 mod limits;

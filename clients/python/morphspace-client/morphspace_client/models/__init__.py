@@ -41,6 +41,7 @@ from .least_squares_analysis import LeastSquaresAnalysis
 from .linear_morph import LinearMorph
 from .mesh_morph import MeshMorph
 from .mesh_object import MeshObject
+from .mode import Mode
 from .morph_image_request import MorphImageRequest
 from .morph_mesh_request import MorphMeshRequest
 from .morph_polygon_request import MorphPolygonRequest
@@ -59,9 +60,16 @@ from .problem import Problem
 from .problem_code import ProblemCode
 from .progress import Progress
 from .projection_analysis import ProjectionAnalysis
+from .property_check import PropertyCheck
+from .property_evidence import PropertyEvidence
+from .property_evidence_parameters import PropertyEvidenceParameters
 from .quality import Quality
+from .sampled_base import SampledBase
+from .sampled_synthesis import SampledSynthesis
 from .space import Space
 from .space_list import SpaceList
+from .space_modes import SpaceModes
+from .space_properties import SpaceProperties
 from .submitted_webhook import SubmittedWebhook
 from .synthesis import Synthesis
 from .synthesis_batch import SynthesisBatch
@@ -118,6 +126,7 @@ __all__ = (
     "LinearMorph",
     "MeshMorph",
     "MeshObject",
+    "Mode",
     "MorphImageRequest",
     "MorphMeshRequest",
     "MorphPolygonRequest",
@@ -136,9 +145,16 @@ __all__ = (
     "ProblemCode",
     "Progress",
     "ProjectionAnalysis",
+    "PropertyCheck",
+    "PropertyEvidence",
+    "PropertyEvidenceParameters",
     "Quality",
+    "SampledBase",
+    "SampledSynthesis",
     "Space",
     "SpaceList",
+    "SpaceModes",
+    "SpaceProperties",
     "SubmittedWebhook",
     "Synthesis",
     "SynthesisBatch",

@@ -1,0 +1,217 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, BinaryIO, TextIO, TYPE_CHECKING, Generator
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+from typing import cast
+
+if TYPE_CHECKING:
+  from ..models.image_object import ImageObject
+  from ..models.mesh_object import MeshObject
+  from ..models.obj_mesh import ObjMesh
+  from ..models.ply_mesh import PlyMesh
+  from ..models.png_image import PngImage
+  from ..models.polygon_object import PolygonObject
+  from ..models.vector_object import VectorObject
+
+
+
+
+
+T = TypeVar("T", bound="Mode")
+
+
+
+@_attrs_define
+class Mode:
+    """ 
+        Attributes:
+            variance (float):
+            sd (float):
+            fraction (float):
+            cumulative (float):
+            direction (ImageObject | MeshObject | ObjMesh | PlyMesh | PngImage | PolygonObject | VectorObject): An object in
+                the JSON form of its kind.
+     """
+
+    variance: float
+    sd: float
+    fraction: float
+    cumulative: float
+    direction: ImageObject | MeshObject | ObjMesh | PlyMesh | PngImage | PolygonObject | VectorObject
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+
+
+
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.image_object import ImageObject # noqa: PLC0415
+        from ..models.mesh_object import MeshObject # noqa: PLC0415
+        from ..models.obj_mesh import ObjMesh # noqa: PLC0415
+        from ..models.ply_mesh import PlyMesh # noqa: PLC0415
+        from ..models.png_image import PngImage # noqa: PLC0415
+        from ..models.polygon_object import PolygonObject # noqa: PLC0415
+        from ..models.vector_object import VectorObject # noqa: PLC0415
+        variance = self.variance
+
+        sd = self.sd
+
+        fraction = self.fraction
+
+        cumulative = self.cumulative
+
+        direction: dict[str, Any]
+        if isinstance(self.direction, VectorObject):
+            direction = self.direction.to_dict()
+        elif isinstance(self.direction, ImageObject):
+            direction = self.direction.to_dict()
+        elif isinstance(self.direction, PngImage):
+            direction = self.direction.to_dict()
+        elif isinstance(self.direction, PolygonObject):
+            direction = self.direction.to_dict()
+        elif isinstance(self.direction, MeshObject):
+            direction = self.direction.to_dict()
+        elif isinstance(self.direction, ObjMesh):
+            direction = self.direction.to_dict()
+        else:
+            direction = self.direction.to_dict()
+
+
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update({
+            "variance": variance,
+            "sd": sd,
+            "fraction": fraction,
+            "cumulative": cumulative,
+            "direction": direction,
+        })
+
+        return field_dict
+
+
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.image_object import ImageObject # noqa: PLC0415
+        from ..models.mesh_object import MeshObject # noqa: PLC0415
+        from ..models.obj_mesh import ObjMesh # noqa: PLC0415
+        from ..models.ply_mesh import PlyMesh # noqa: PLC0415
+        from ..models.png_image import PngImage # noqa: PLC0415
+        from ..models.polygon_object import PolygonObject # noqa: PLC0415
+        from ..models.vector_object import VectorObject # noqa: PLC0415
+        d = dict(src_dict)
+        variance = d.pop("variance")
+
+        sd = d.pop("sd")
+
+        fraction = d.pop("fraction")
+
+        cumulative = d.pop("cumulative")
+
+        def _parse_direction(data: object) -> ImageObject | MeshObject | ObjMesh | PlyMesh | PngImage | PolygonObject | VectorObject:
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_object_type_0 = VectorObject.from_dict(data)
+
+
+
+                return componentsschemas_object_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_object_type_1 = ImageObject.from_dict(data)
+
+
+
+                return componentsschemas_object_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_object_type_2 = PngImage.from_dict(data)
+
+
+
+                return componentsschemas_object_type_2
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_object_type_3 = PolygonObject.from_dict(data)
+
+
+
+                return componentsschemas_object_type_3
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_object_type_4 = MeshObject.from_dict(data)
+
+
+
+                return componentsschemas_object_type_4
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_object_type_5 = ObjMesh.from_dict(data)
+
+
+
+                return componentsschemas_object_type_5
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            componentsschemas_object_type_6 = PlyMesh.from_dict(data)
+
+
+
+            return componentsschemas_object_type_6
+
+        direction = _parse_direction(d.pop("direction"))
+
+
+        mode = cls(
+            variance=variance,
+            sd=sd,
+            fraction=fraction,
+            cumulative=cumulative,
+            direction=direction,
+        )
+
+
+        mode.additional_properties = d
+        return mode
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

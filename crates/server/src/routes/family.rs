@@ -1,0 +1,131 @@
+//! What the core computes about a space as a whole, once per space:
+//! `GET /v1/spaces/{id}/properties` (the morph's property checks, seed 5.1
+//! and 5.12 to 5.14) and `GET /v1/spaces/{id}/modes` (the principal modes of
+//! its bases, seed 5.6). Both run in the compute pool; the core keeps the
+//! result with the space, so a second call only encodes it.
+
+use axum::extract::{Path, State};
+use axum::response::{IntoResponse, Response};
+use morphspace_core::properties::{Drawn, Evidence, COMPOSITION_TOL, NEAT_TOL, SAMPLES, SEED};
+use morphspace_core::PropertyReport;
+use serde_json::{json, Value};
+
+use crate::auth::Tenant;
+use crate::codec::json::encode;
+use crate::compute::Cost;
+use crate::error::ApiResult;
+use crate::router::AppS;
+use crate::routes::Encoded;
+
+/// One sampled object: a base by index, or the synthesis at weights.
+fn drawn_json(d: &Drawn) -> Value {
+    match d {
+        Drawn::Base(i) => json!({ "base": i }),
+        Drawn::Mix(w) => json!({ "weights": w }),
+    }
+}
+
+/// A property's verdict, its largest residual and where it was found,
+/// with the parameters named as the property's equation names them.
+fn check_json(residual: f64, tolerance: f64, evidence: &Option<Evidence>, names: &[&str]) -> Value {
+    let at = evidence.as_ref().map(|e| {
+        let parameters: serde_json::Map<String, Value> = names
+            .iter()
+            .zip(&e.parameters)
+            .map(|(n, p)| (n.to_string(), json!(p)))
+            .collect();
+        json!({
+            "sample": e.sample,
+            "a": drawn_json(&e.objects[0]),
+            "b": drawn_json(&e.objects[1]),
+            "c": drawn_json(&e.objects[2]),
+            "parameters": parameters,
+        })
+    });
+    json!({
+        "holds": residual <= tolerance,
+        "largest_residual": residual,
+        "tolerance": tolerance,
+        "at": at,
+    })
+}
+
+fn properties_json(r: &PropertyReport) -> Value {
+    let [id, lin, dist, comp] = &r.evidence;
+    json!({
+        "samples": r.samples,
+        "seed": SEED,
+        "neat": r.neat,
+        "identity": check_json(r.identity, NEAT_TOL, id, &[]),
+        "linearity": check_json(r.linearity, NEAT_TOL, lin, &["x", "y", "z"]),
+        "distributivity": check_json(r.distributivity, NEAT_TOL, dist, &["x", "z"]),
+        "compositionability": check_json(
+            r.compositionability,
+            COMPOSITION_TOL,
+            comp,
+            &["tau", "s", "side"],
+        ),
+    })
+}
+
+/// `GET /v1/spaces/{id}/properties`.
+pub async fn properties(
+    State(state): AppS,
+    tenant: Tenant,
+    Path(id): Path<String>,
+) -> ApiResult<Response> {
+    let space = state.tenant_space(&id, &tenant).await?.space.clone();
+    let size = space.shape().len();
+    // About 60 morphs a sample, each with a few objects in flight.
+    let cost = Cost::new(SAMPLES * 60 * size * space.base_count(), size * 8 * 16);
+    let body = state
+        .compute
+        .run(cost, move |_| -> ApiResult<_> {
+            Encoded::json(&properties_json(space.properties()?))
+        })
+        .await??;
+    Ok(body.into_response())
+}
+
+/// `GET /v1/spaces/{id}/modes`.
+pub async fn modes(
+    State(state): AppS,
+    tenant: Tenant,
+    Path(id): Path<String>,
+) -> ApiResult<Response> {
+    let space = state.tenant_space(&id, &tenant).await?.space.clone();
+    let (n, size) = (space.base_count(), space.shape().len());
+    // The thin SVD of the d x n centred bases, U and the JSON of n objects.
+    let cost = Cost::new(size * n * n, size * (n + 2) * 40);
+    let body = state
+        .compute
+        .run(cost, move |_| -> ApiResult<_> {
+            let m = space.modes()?;
+            let shape = space.shape();
+            let mut cumulative = 0.0;
+            let modes: Vec<Value> = m
+                .variances
+                .iter()
+                .zip(m.fractions())
+                .zip(&m.directions)
+                .map(|((v, f), d)| {
+                    cumulative += f;
+                    json!({
+                        "variance": v,
+                        "sd": v.sqrt(),
+                        "fraction": f,
+                        "cumulative": cumulative.min(1.0),
+                        "direction": encode(shape, d),
+                    })
+                })
+                .collect();
+            Encoded::json(&json!({
+                "exact": space.is_linear(),
+                "mean": encode(shape, &m.mean),
+                "total_variance": m.variances.iter().sum::<f64>(),
+                "modes": modes,
+            }))
+        })
+        .await??;
+    Ok(body.into_response())
+}
