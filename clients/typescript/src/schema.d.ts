@@ -862,16 +862,18 @@ export interface components {
             /** @description Cursor of the next page; null on the last. */
             next: string | null;
         };
-        /** @description Exactly one of weights (n, summing to 1) or coordinates (n - 1, B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON only; errors name points[i].weights). In request bodies an optional field given as null means the field is absent. */
+        /** @description Exactly one of weights (n, summing to 1), coordinates (n - 1, B0 as zero) or modes (coefficients in standard deviations along the principal modes of getModes, as scalismo's and menpo's models take them: the point whose weights are the mean's 1/n each plus c_k times each mode's; for a linear space the object is mean + sum c_k sd_k direction_k; fewer coefficients than modes leave the rest at 0), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON only; errors name points[i].weights). In request bodies an optional field given as null means the field is absent. */
         SynthesizeRequest: {
             weights?: number[] | null;
             coordinates?: number[] | null;
+            modes?: number[] | null;
             points?: components["schemas"]["SynthesisPoint"][] | null;
         };
-        /** @description Exactly one of weights or coordinates. */
+        /** @description Exactly one of weights, coordinates or modes. */
         SynthesisPoint: {
             weights?: number[] | null;
             coordinates?: number[] | null;
+            modes?: number[] | null;
         };
         SynthesisBatch: {
             /** @description One per point, in order. */

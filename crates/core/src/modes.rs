@@ -24,9 +24,33 @@ pub struct Modes {
     /// sign makes the entry of largest magnitude positive, so that the modes
     /// are the same from run to run.
     pub directions: Vec<Vec<f64>>,
+    /// The barycentric weights one standard deviation along each mode adds
+    /// to the mean's (1/n each): sum_i w_ki B_i = sd_k direction_k, and the
+    /// w_k sum to 0 (the right singular vectors over sqrt(n - 1)).
+    pub weights: Vec<Vec<f64>>,
 }
 
 impl Modes {
+    /// The barycentric weights of mean + sum_k c_k sd_k direction_k, as
+    /// scalismo's and menpo's models take coefficients in standard
+    /// deviations: for a linear space that object is the synthesis at these
+    /// weights; for a non-linear one the synthesis at them is the space's
+    /// point the coefficients name. `None` if more coefficients are given
+    /// than there are modes (fewer leave the rest at 0).
+    pub fn weights_at(&self, coefficients: &[f64]) -> Option<Vec<f64>> {
+        if coefficients.len() > self.weights.len() {
+            return None;
+        }
+        let n = self.weights.first().map_or(0, Vec::len);
+        let mut w = vec![1.0 / n as f64; n];
+        for (c, wk) in coefficients.iter().zip(&self.weights) {
+            for (x, y) in w.iter_mut().zip(wk) {
+                *x += c * y;
+            }
+        }
+        Some(w)
+    }
+
     /// Each mode's share of the total variance.
     pub fn fractions(&self) -> Vec<f64> {
         let total: f64 = self.variances.iter().sum();
@@ -51,14 +75,16 @@ pub(crate) fn principal_modes(bases: &[Vec<f64>]) -> Modes {
         *m /= n as f64;
     }
     let centred = DMatrix::from_fn(d, n, |r, c| bases[c][r] - mean[r]);
-    let svd = centred.svd(true, false);
+    let svd = centred.svd(true, true);
     let u = svd.u.expect("asked for U");
+    let v_t = svd.v_t.expect("asked for V");
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
     let largest = order.first().map_or(0.0, |&i| svd.singular_values[i]);
     let floor = largest * (n.max(d) as f64) * f64::EPSILON;
     let mut variances = Vec::new();
     let mut directions = Vec::new();
+    let mut weights = Vec::new();
     for i in order {
         let s = svd.singular_values[i];
         if s <= floor || s == 0.0 || n < 2 {
@@ -69,9 +95,10 @@ pub(crate) fn principal_modes(bases: &[Vec<f64>]) -> Modes {
             .iter()
             .copied()
             .fold(0.0f64, |p, x| if x.abs() > p.abs() { x } else { p });
-        if peak < 0.0 {
-            dir.iter_mut().for_each(|x| *x = -*x);
-        }
+        let sign = if peak < 0.0 { -1.0 } else { 1.0 };
+        dir.iter_mut().for_each(|x| *x *= sign);
+        let scale = sign / ((n - 1) as f64).sqrt();
+        weights.push(v_t.row(i).iter().map(|v| v * scale).collect());
         variances.push(s * s / (n - 1) as f64);
         directions.push(dir);
     }
@@ -79,6 +106,7 @@ pub(crate) fn principal_modes(bases: &[Vec<f64>]) -> Modes {
         mean,
         variances,
         directions,
+        weights,
     }
 }
 
@@ -107,5 +135,27 @@ mod tests {
         assert!((m.directions[0][0] - 1.0).abs() < 1e-14);
         assert!((m.directions[1][1] - 1.0).abs() < 1e-14);
         assert_eq!(m.fractions().iter().sum::<f64>(), 1.0);
+        // Weights: one sd along the first mode from the mean is the point
+        // whose weights are the mean's plus that mode's, and they sum to 1.
+        let bases = [
+            [0.0, 0.0, 5.0],
+            [4.0, 0.0, 5.0],
+            [4.0, 2.0, 5.0],
+            [0.0, 2.0, 5.0],
+        ];
+        let w = m.weights_at(&[1.0, -0.5]).unwrap();
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        let at: Vec<f64> = (0..3)
+            .map(|j| bases.iter().zip(&w).map(|(b, w)| w * b[j]).sum())
+            .collect();
+        let sd: Vec<f64> = m.variances.iter().map(|v| v.sqrt()).collect();
+        let want: Vec<f64> = (0..3)
+            .map(|j| m.mean[j] + sd[0] * m.directions[0][j] - 0.5 * sd[1] * m.directions[1][j])
+            .collect();
+        assert!(
+            at.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-13),
+            "{at:?} {want:?}"
+        );
+        assert!(m.weights_at(&[0.0; 3]).is_none());
     }
 }

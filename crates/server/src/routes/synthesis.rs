@@ -25,6 +25,7 @@ use crate::routes::{accept, fixed_format, space_in_format, Encoded, Rendition};
 pub struct SynthesizeBody {
     weights: Option<Vec<f64>>,
     coordinates: Option<Vec<f64>>,
+    modes: Option<Vec<f64>>,
     points: Option<Vec<Point>>,
 }
 
@@ -34,6 +35,7 @@ pub struct SynthesizeBody {
 pub struct Point {
     weights: Option<Vec<f64>>,
     coordinates: Option<Vec<f64>>,
+    modes: Option<Vec<f64>>,
 }
 
 /// Most points in one batch synthesis. Memory is bounded apart from this
@@ -41,12 +43,15 @@ pub struct Point {
 /// not fit (413).
 pub const MAX_POINTS: usize = 4096;
 
-/// The weights of a point given by `weights` or by `coordinates`, checked;
-/// fields named under `at` (`points[i]`) in a batch.
+/// The weights of a point given by `weights`, by `coordinates` or by
+/// `modes` coefficients (in standard deviations along the space's principal
+/// modes, which [`modes_ready`] has computed), checked; fields named under
+/// `at` (`points[i]`) in a batch.
 fn point_weights(
     space: &morphspace_core::space::Space,
     weights: Option<Vec<f64>>,
     coordinates: Option<Vec<f64>>,
+    modes: Option<Vec<f64>>,
     at: Option<&str>,
 ) -> ApiResult<Vec<f64>> {
     let field = |name: &str| match at {
@@ -57,19 +62,35 @@ fn point_weights(
         Some(at) => ApiError::from(e.within(at)),
         None => ApiError::from(e),
     };
-    match (weights, coordinates) {
-        (Some(w), None) => {
+    match (weights, coordinates, modes) {
+        (Some(w), None, None) => {
             bounded(&w, &field("weights"))?;
             space.check_weights(&w).map_err(placed)?;
             Ok(w)
         }
-        (None, Some(c)) => {
+        (None, Some(c), None) => {
             bounded(&c, &field("coordinates"))?;
             space.weights_from_coordinates(&c).map_err(placed)
         }
+        (None, None, Some(c)) => {
+            bounded(&c, &field("modes"))?;
+            let modes = space.modes()?;
+            let w = modes.weights_at(&c).ok_or_else(|| {
+                ApiError::invalid(
+                    field("modes"),
+                    format!(
+                        "the space has {} modes; {} coefficients given",
+                        modes.variances.len(),
+                        c.len()
+                    ),
+                )
+            })?;
+            bounded(&w, &field("modes"))?;
+            Ok(w)
+        }
         _ => Err(ApiError::invalid(
             field("weights"),
-            "give exactly one of `weights` or `coordinates`",
+            "give exactly one of `weights`, `coordinates` or `modes`",
         )),
     }
 }
@@ -108,6 +129,7 @@ async fn synthesize_points(
             &space,
             p.weights,
             p.coordinates,
+            p.modes,
             Some(&format!("points[{i}]")),
         )?);
     }
@@ -167,8 +189,12 @@ pub async fn synthesize(
         RENDITIONS,
     )
     .await?;
+    let by_modes = body.modes.is_some() || body.points.iter().flatten().any(|p| p.modes.is_some());
+    if by_modes {
+        modes_ready(&state, &space).await?;
+    }
     if let Some(points) = body.points {
-        if body.weights.is_some() || body.coordinates.is_some() {
+        if body.weights.is_some() || body.coordinates.is_some() || body.modes.is_some() {
             return Err(ApiError::invalid(
                 "points",
                 "give `points` or one point's `weights` or `coordinates`, not both",
@@ -183,7 +209,7 @@ pub async fn synthesize(
         return synthesize_points(&state, space, points).await;
     }
     let from_coordinates = body.coordinates.is_some();
-    let weights = point_weights(&space, body.weights, body.coordinates, None)?;
+    let weights = point_weights(&space, body.weights, body.coordinates, body.modes, None)?;
     let cost = space.base_count() * space.shape().len();
     // The object as f64, a scratch copy, and its JSON text (up to 24 bytes
     // a value).
@@ -226,6 +252,23 @@ pub async fn synthesize(
         state.metrics.morphs("synthesis", morph_calls);
     }
     Ok(body.into_response())
+}
+
+/// Computes the space's principal modes in the compute pool where they are
+/// not kept yet (a thin SVD of the bases), so that `point_weights` reads
+/// them without computing on the runtime.
+async fn modes_ready(
+    state: &crate::state::AppState,
+    space: &std::sync::Arc<morphspace_core::space::Space>,
+) -> ApiResult<()> {
+    let space = space.clone();
+    let (n, size) = (space.base_count(), space.shape().len());
+    state
+        .compute
+        .run(Cost::new(size * n * n, size * n * 16), move |_| {
+            space.modes().map(|_| ()).map_err(ApiError::from)
+        })
+        .await?
 }
 
 /// Largest |weight| or |coordinate| accepted. Points a million times the

@@ -258,3 +258,88 @@ async fn principal_modes_are_numpys_svd_of_the_centred_bases() {
     );
     app.stop().await;
 }
+
+#[tokio::test]
+async fn synthesis_by_mode_coefficients_is_the_mean_plus_the_modes_in_standard_deviations() {
+    let app = spawn_app(0).await;
+    let bases = random_bases(21, 4, 5);
+    let space = app.create_space(vector_space(&bases)).await;
+    let id = space["id"].as_str().unwrap();
+    let (_, m) = app
+        .get("/v1/spaces/{id}/modes", &format!("/v1/spaces/{id}/modes"))
+        .await;
+    let mean = floats(&m["mean"]["values"]);
+    let modes = m["modes"].as_array().unwrap();
+    let c = [1.5, -0.5, 0.25];
+    let want: Vec<f64> = (0..mean.len())
+        .map(|j| {
+            mean[j]
+                + modes
+                    .iter()
+                    .zip(c)
+                    .map(|(mode, c)| {
+                        c * mode["sd"].as_f64().unwrap() * floats(&mode["direction"]["values"])[j]
+                    })
+                    .sum::<f64>()
+        })
+        .collect();
+    let path = format!("/v1/spaces/{id}/synthesize");
+    let template = "/v1/spaces/{id}/synthesize";
+    let (s, one) = app.post(template, &path, &json!({ "modes": c })).await;
+    assert_eq!(s, 200, "{one}");
+    let got = floats(&one["object"]["values"]);
+    assert!(
+        got.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-12),
+        "{got:?} vs {want:?}"
+    );
+    assert!((floats(&one["weights"]).iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    // In a batch, and with fewer coefficients than modes (the rest 0).
+    let (_, batch) = app
+        .post(
+            template,
+            &path,
+            &json!({ "points": [{ "modes": c }, { "modes": [] }] }),
+        )
+        .await;
+    assert_eq!(batch["objects"][0]["object"], one["object"]);
+    let at_mean = floats(&batch["objects"][1]["object"]["values"]);
+    assert!(at_mean
+        .iter()
+        .zip(&mean)
+        .all(|(a, b)| (a - b).abs() < 1e-14));
+    // More coefficients than modes, or modes beside weights: 422 naming them.
+    for (body, field) in [
+        (json!({ "modes": [0, 0, 0, 0] }), "modes"),
+        (
+            json!({ "points": [{ "modes": [0, 0, 0, 0] }] }),
+            "points[0].modes",
+        ),
+        (json!({ "modes": [0], "weights": [1, 0, 0, 0] }), "weights"),
+    ] {
+        let (s, p) = app.post(template, &path, &body).await;
+        assert_eq!(
+            (s.as_u16(), p["field"].as_str().unwrap()),
+            (422, field),
+            "{p}"
+        );
+    }
+    // A non-linear space: the point the coefficients name is the synthesis
+    // at the weights answered.
+    let arap = app
+        .create_space(json!({ "kind": "polygon", "morph": "arap", "bases": [
+            {"points": [[0, 0], [1, 0], [1, 1], [0, 1]]},
+            {"points": [[0, 0], [2, 0], [1.5, 1.5], [0, 0.5]]},
+            {"points": [[0, 0], [1, 0.5], [0.5, 1.5], [-0.5, 1]]}] }))
+        .await;
+    let id = arap["id"].as_str().unwrap();
+    let path = format!("/v1/spaces/{id}/synthesize");
+    let (s, by_modes) = app
+        .post(template, &path, &json!({ "modes": [0.7, -0.2] }))
+        .await;
+    assert_eq!(s, 200, "{by_modes}");
+    let (_, by_weights) = app
+        .post(template, &path, &json!({ "weights": by_modes["weights"] }))
+        .await;
+    assert_eq!(by_modes["object"], by_weights["object"]);
+    app.stop().await;
+}

@@ -22,15 +22,17 @@ T = TypeVar("T", bound="SynthesisPoint")
 
 @_attrs_define
 class SynthesisPoint:
-    """ Exactly one of weights or coordinates.
+    """ Exactly one of weights, coordinates or modes.
 
         Attributes:
             weights (list[float] | None | Unset):
             coordinates (list[float] | None | Unset):
+            modes (list[float] | None | Unset):
      """
 
     weights: list[float] | None | Unset = UNSET
     coordinates: list[float] | None | Unset = UNSET
+    modes: list[float] | None | Unset = UNSET
 
 
 
@@ -57,6 +59,16 @@ class SynthesisPoint:
         else:
             coordinates = self.coordinates
 
+        modes: list[float] | None | Unset
+        if isinstance(self.modes, Unset):
+            modes = UNSET
+        elif isinstance(self.modes, list):
+            modes = self.modes
+
+
+        else:
+            modes = self.modes
+
 
         field_dict: dict[str, Any] = {}
 
@@ -66,6 +78,8 @@ class SynthesisPoint:
             field_dict["weights"] = weights
         if coordinates is not UNSET:
             field_dict["coordinates"] = coordinates
+        if modes is not UNSET:
+            field_dict["modes"] = modes
 
         return field_dict
 
@@ -110,9 +124,28 @@ class SynthesisPoint:
         coordinates = _parse_coordinates(d.pop("coordinates", UNSET))
 
 
+        def _parse_modes(data: object) -> list[float] | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                modes_type_0 = cast(list[float], data)
+
+                return modes_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[float] | None | Unset, data)
+
+        modes = _parse_modes(d.pop("modes", UNSET))
+
+
         synthesis_point = cls(
             weights=weights,
             coordinates=coordinates,
+            modes=modes,
         )
 
         return synthesis_point

@@ -24,18 +24,23 @@ T = TypeVar("T", bound="SynthesizeRequest")
 
 @_attrs_define
 class SynthesizeRequest:
-    """ Exactly one of weights (n, summing to 1) or coordinates (n - 1, B0 as zero), or points, a batch of 1 to 4096 such
-    points answered as SynthesisBatch (JSON only; errors name points[i].weights). In request bodies an optional field
-    given as null means the field is absent.
+    """ Exactly one of weights (n, summing to 1), coordinates (n - 1, B0 as zero) or modes (coefficients in standard
+    deviations along the principal modes of getModes, as scalismo's and menpo's models take them: the point whose
+    weights are the mean's 1/n each plus c_k times each mode's; for a linear space the object is mean + sum c_k sd_k
+    direction_k; fewer coefficients than modes leave the rest at 0), or points, a batch of 1 to 4096 such points
+    answered as SynthesisBatch (JSON only; errors name points[i].weights). In request bodies an optional field given as
+    null means the field is absent.
 
         Attributes:
             weights (list[float] | None | Unset):
             coordinates (list[float] | None | Unset):
+            modes (list[float] | None | Unset):
             points (list[SynthesisPoint] | None | Unset):
      """
 
     weights: list[float] | None | Unset = UNSET
     coordinates: list[float] | None | Unset = UNSET
+    modes: list[float] | None | Unset = UNSET
     points: list[SynthesisPoint] | None | Unset = UNSET
 
 
@@ -64,6 +69,16 @@ class SynthesizeRequest:
         else:
             coordinates = self.coordinates
 
+        modes: list[float] | None | Unset
+        if isinstance(self.modes, Unset):
+            modes = UNSET
+        elif isinstance(self.modes, list):
+            modes = self.modes
+
+
+        else:
+            modes = self.modes
+
         points: list[dict[str, Any]] | None | Unset
         if isinstance(self.points, Unset):
             points = UNSET
@@ -86,6 +101,8 @@ class SynthesizeRequest:
             field_dict["weights"] = weights
         if coordinates is not UNSET:
             field_dict["coordinates"] = coordinates
+        if modes is not UNSET:
+            field_dict["modes"] = modes
         if points is not UNSET:
             field_dict["points"] = points
 
@@ -133,6 +150,24 @@ class SynthesizeRequest:
         coordinates = _parse_coordinates(d.pop("coordinates", UNSET))
 
 
+        def _parse_modes(data: object) -> list[float] | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                modes_type_0 = cast(list[float], data)
+
+                return modes_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[float] | None | Unset, data)
+
+        modes = _parse_modes(d.pop("modes", UNSET))
+
+
         def _parse_points(data: object) -> list[SynthesisPoint] | None | Unset:
             if data is None:
                 return data
@@ -161,6 +196,7 @@ class SynthesizeRequest:
         synthesize_request = cls(
             weights=weights,
             coordinates=coordinates,
+            modes=modes,
             points=points,
         )
 

@@ -144,10 +144,14 @@ def sync_detailed(
 
     Args:
         id (str):
-        body (SynthesizeRequest): Exactly one of weights (n, summing to 1) or coordinates (n - 1,
-            B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON
-            only; errors name points[i].weights). In request bodies an optional field given as null
-            means the field is absent.
+        body (SynthesizeRequest): Exactly one of weights (n, summing to 1), coordinates (n - 1, B0
+            as zero) or modes (coefficients in standard deviations along the principal modes of
+            getModes, as scalismo's and menpo's models take them: the point whose weights are the
+            mean's 1/n each plus c_k times each mode's; for a linear space the object is mean + sum
+            c_k sd_k direction_k; fewer coefficients than modes leave the rest at 0), or points, a
+            batch of 1 to 4096 such points answered as SynthesisBatch (JSON only; errors name
+            points[i].weights). In request bodies an optional field given as null means the field is
+            absent.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -183,10 +187,14 @@ def sync(
 
     Args:
         id (str):
-        body (SynthesizeRequest): Exactly one of weights (n, summing to 1) or coordinates (n - 1,
-            B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON
-            only; errors name points[i].weights). In request bodies an optional field given as null
-            means the field is absent.
+        body (SynthesizeRequest): Exactly one of weights (n, summing to 1), coordinates (n - 1, B0
+            as zero) or modes (coefficients in standard deviations along the principal modes of
+            getModes, as scalismo's and menpo's models take them: the point whose weights are the
+            mean's 1/n each plus c_k times each mode's; for a linear space the object is mean + sum
+            c_k sd_k direction_k; fewer coefficients than modes leave the rest at 0), or points, a
+            batch of 1 to 4096 such points answered as SynthesisBatch (JSON only; errors name
+            points[i].weights). In request bodies an optional field given as null means the field is
+            absent.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -217,10 +225,14 @@ async def asyncio_detailed(
 
     Args:
         id (str):
-        body (SynthesizeRequest): Exactly one of weights (n, summing to 1) or coordinates (n - 1,
-            B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON
-            only; errors name points[i].weights). In request bodies an optional field given as null
-            means the field is absent.
+        body (SynthesizeRequest): Exactly one of weights (n, summing to 1), coordinates (n - 1, B0
+            as zero) or modes (coefficients in standard deviations along the principal modes of
+            getModes, as scalismo's and menpo's models take them: the point whose weights are the
+            mean's 1/n each plus c_k times each mode's; for a linear space the object is mean + sum
+            c_k sd_k direction_k; fewer coefficients than modes leave the rest at 0), or points, a
+            batch of 1 to 4096 such points answered as SynthesisBatch (JSON only; errors name
+            points[i].weights). In request bodies an optional field given as null means the field is
+            absent.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -256,10 +268,14 @@ async def asyncio(
 
     Args:
         id (str):
-        body (SynthesizeRequest): Exactly one of weights (n, summing to 1) or coordinates (n - 1,
-            B0 as zero), or points, a batch of 1 to 4096 such points answered as SynthesisBatch (JSON
-            only; errors name points[i].weights). In request bodies an optional field given as null
-            means the field is absent.
+        body (SynthesizeRequest): Exactly one of weights (n, summing to 1), coordinates (n - 1, B0
+            as zero) or modes (coefficients in standard deviations along the principal modes of
+            getModes, as scalismo's and menpo's models take them: the point whose weights are the
+            mean's 1/n each plus c_k times each mode's; for a linear space the object is mean + sum
+            c_k sd_k direction_k; fewer coefficients than modes leave the rest at 0), or points, a
+            batch of 1 to 4096 such points answered as SynthesisBatch (JSON only; errors name
+            points[i].weights). In request bodies an optional field given as null means the field is
+            absent.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
