@@ -87,7 +87,7 @@ pub(crate) fn principal_modes(bases: &[Vec<f64>]) -> Modes {
     let mut weights = Vec::new();
     for i in order {
         let s = svd.singular_values[i];
-        if s <= floor || s == 0.0 || n < 2 {
+        if n < 2 || s <= floor {
             continue;
         }
         let mut dir: Vec<f64> = u.column(i).iter().copied().collect();

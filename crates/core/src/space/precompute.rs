@@ -172,11 +172,8 @@ impl Space {
     /// cached: the thin SVD of the centred d x n matrix of bases. Modes whose
     /// singular value is below n d eps of the largest are dropped as
     /// rounding (at most n - 1 remain).
-    pub fn modes(&self) -> Result<&crate::modes::Modes> {
-        if let Some(m) = self.modes.get() {
-            return Ok(m);
-        }
-        let modes = crate::modes::principal_modes(self.bases());
-        Ok(self.modes.get_or_init(|| modes))
+    pub fn modes(&self) -> &crate::modes::Modes {
+        self.modes
+            .get_or_init(|| crate::modes::principal_modes(self.bases()))
     }
 }

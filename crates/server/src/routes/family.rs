@@ -100,7 +100,7 @@ pub async fn modes(
     let body = state
         .compute
         .run(cost, move |_| -> ApiResult<_> {
-            let m = space.modes()?;
+            let m = space.modes();
             let shape = space.shape();
             let mut cumulative = 0.0;
             let modes: Vec<Value> = m

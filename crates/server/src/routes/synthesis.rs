@@ -74,7 +74,7 @@ fn point_weights(
         }
         (None, None, Some(c)) => {
             bounded(&c, &field("modes"))?;
-            let modes = space.modes()?;
+            let modes = space.modes();
             let w = modes.weights_at(&c).ok_or_else(|| {
                 ApiError::invalid(
                     field("modes"),
@@ -266,9 +266,9 @@ async fn modes_ready(
     state
         .compute
         .run(Cost::new(size * n * n, size * n * 16), move |_| {
-            space.modes().map(|_| ()).map_err(ApiError::from)
+            space.modes();
         })
-        .await?
+        .await
 }
 
 /// Largest |weight| or |coordinate| accepted. Points a million times the
