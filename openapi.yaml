@@ -974,6 +974,10 @@ components:
       type: string
       enum: [linear]
       description: "The morph of vector and image spaces: the weighted sum (the seed's linear morph, 5.13)."
+    ImageMorph:
+      type: string
+      enum: [linear, warp, warp_tps]
+      description: "linear (the weighted sum of pixels, and of landmarks if any); warp (landmarked images: the landmarks interpolated, both images warped onto them piecewise affinely over the first base's Delaunay triangulation of the landmarks and the image's corners and edge midpoints, then cross-dissolved; past t in [0, 1] the landmarks extrapolate, a caricature, and the dissolve weight is clamped to [0, 1]); warp_tps (the same with a thin-plate-spline warp, evaluated every 8 pixels and bilinear between). The warps need at least 3 landmarks on every base."
     Distance:
       type: string
       enum: [l2, l1]
@@ -1107,12 +1111,19 @@ components:
           type: array
           items: { type: number }
           description: width x height x channels values, row-major, channels interleaved, nominally 0..1.
+        landmarks: { $ref: '#/components/schemas/Landmarks' }
+    Landmarks:
+      type: array
+      maxItems: 4096
+      items: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
+      description: "Points [x, y] in pixel units: the image spans [0, width] x [0, height], y down, and pixel (i, j) has its centre at (i + 0.5, j + 0.5). Every image of a space has the same number, in the same order. The warp morphs move them; other morphs interpolate them as values, and distances count them like pixels. A synthesised image carries its landmarks, which may lie outside the image when extrapolated; an object sent in must have them inside."
     PngImage:
       type: object
       additionalProperties: false
       required: [png]
       properties:
         png: { type: string, description: 'Base64 PNG; grey is 1 channel, RGB 3, with alpha 4.' }
+        landmarks: { $ref: '#/components/schemas/Landmarks' }
     PolygonObject:
       type: object
       additionalProperties: false
@@ -1183,7 +1194,7 @@ components:
       properties:
         name: { type: [string, 'null'], maxLength: 200 }
         kind: { type: string, const: image }
-        morph: { anyOf: [{ $ref: '#/components/schemas/LinearMorph' }, { type: 'null' }], default: linear }
+        morph: { anyOf: [{ $ref: '#/components/schemas/ImageMorph' }, { type: 'null' }], default: linear }
         distance: { anyOf: [{ $ref: '#/components/schemas/Distance' }, { type: 'null' }], default: l2 }
         align: { anyOf: [{ $ref: '#/components/schemas/NoAlign' }, { type: 'null' }], default: none }
         bases:
@@ -1325,7 +1336,7 @@ components:
       required: [kind, a, b, t]
       properties:
         kind: { type: string, const: image }
-        morph: { anyOf: [{ $ref: '#/components/schemas/LinearMorph' }, { type: 'null' }], default: linear }
+        morph: { anyOf: [{ $ref: '#/components/schemas/ImageMorph' }, { type: 'null' }], default: linear }
         a: 
           oneOf:
             - $ref: '#/components/schemas/ImageObject'

@@ -654,6 +654,11 @@ export interface components {
          */
         LinearMorph: "linear";
         /**
+         * @description linear (the weighted sum of pixels, and of landmarks if any); warp (landmarked images: the landmarks interpolated, both images warped onto them piecewise affinely over the first base's Delaunay triangulation of the landmarks and the image's corners and edge midpoints, then cross-dissolved; past t in [0, 1] the landmarks extrapolate, a caricature, and the dissolve weight is clamped to [0, 1]); warp_tps (the same with a thin-plate-spline warp, evaluated every 8 pixels and bilinear between). The warps need at least 3 landmarks on every base.
+         * @enum {string}
+         */
+        ImageMorph: "linear" | "warp" | "warp_tps";
+        /**
          * @description l2 (Euclidean) or l1, between objects as vectors of their values.
          * @enum {string}
          */
@@ -756,10 +761,14 @@ export interface components {
             channels: 1 | 3 | 4;
             /** @description width x height x channels values, row-major, channels interleaved, nominally 0..1. */
             pixels: number[];
+            landmarks?: components["schemas"]["Landmarks"];
         };
+        /** @description Points [x, y] in pixel units: the image spans [0, width] x [0, height], y down, and pixel (i, j) has its centre at (i + 0.5, j + 0.5). Every image of a space has the same number, in the same order. The warp morphs move them; other morphs interpolate them as values, and distances count them like pixels. A synthesised image carries its landmarks, which may lie outside the image when extrapolated; an object sent in must have them inside. */
+        Landmarks: number[][];
         PngImage: {
             /** @description Base64 PNG; grey is 1 channel, RGB 3, with alpha 4. */
             png: string;
+            landmarks?: components["schemas"]["Landmarks"];
         };
         PolygonObject: {
             points: number[][];
@@ -800,7 +809,7 @@ export interface components {
             /** @constant */
             kind: "image";
             /** @default linear */
-            morph?: components["schemas"]["LinearMorph"] | null;
+            morph?: components["schemas"]["ImageMorph"] | null;
             /** @default l2 */
             distance?: components["schemas"]["Distance"] | null;
             /** @default none */
@@ -901,7 +910,7 @@ export interface components {
             /** @constant */
             kind: "image";
             /** @default linear */
-            morph?: components["schemas"]["LinearMorph"] | null;
+            morph?: components["schemas"]["ImageMorph"] | null;
             a: components["schemas"]["ImageObject"] | components["schemas"]["PngImage"];
             b: components["schemas"]["ImageObject"] | components["schemas"]["PngImage"];
             t: number;

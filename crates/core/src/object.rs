@@ -13,6 +13,10 @@ use crate::error::{CoreError, Result};
 /// door instead of turning into infinities deep inside an analysis.
 pub const MAX_ABS_VALUE: f64 = 1e150;
 
+/// The most landmarks an image carries: the `warp` morph's triangulation and
+/// thin-plate systems grow with them, and face templates use 68 to 189.
+pub const MAX_LANDMARKS: usize = 4096;
+
 crate::named_enum! {
     /// The four kinds of object.
     #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -33,11 +37,16 @@ crate::named_enum! {
 pub enum Shape {
     /// `len` numbers.
     Vector { len: usize },
-    /// `width * height * channels` numbers, nominally in 0..1.
+    /// `width * height * channels` numbers, nominally in 0..1, followed by
+    /// `2 * landmarks` numbers: the landmarks' x and y in pixel units, where
+    /// the image spans [0, width] x [0, height] and pixel (i, j) has its
+    /// centre at (i + 0.5, j + 0.5). Landmarks are what the `warp` morph
+    /// moves; other morphs treat them as values like the pixels.
     Image {
         width: usize,
         height: usize,
         channels: usize,
+        landmarks: usize,
     },
     /// `points` 2-D points, x and y interleaved; the last point connects to
     /// the first.
@@ -71,9 +80,32 @@ impl Shape {
                 width,
                 height,
                 channels,
-            } => width * height * channels,
+                landmarks,
+            } => width * height * channels + 2 * landmarks,
             Shape::Polygon { points } => 2 * points,
             Shape::Mesh { dim, vertices, .. } => dim * vertices,
+        }
+    }
+
+    /// For an image, `(width, height, channels)` and the number of pixel
+    /// values, which come before any landmarks; `None` for other shapes.
+    pub fn pixels(&self) -> Option<((usize, usize, usize), usize)> {
+        match self {
+            Shape::Image {
+                width,
+                height,
+                channels,
+                ..
+            } => Some(((*width, *height, *channels), width * height * channels)),
+            _ => None,
+        }
+    }
+
+    /// The number of landmarks (0 for any shape but a landmarked image).
+    pub fn landmarks(&self) -> usize {
+        match self {
+            Shape::Image { landmarks, .. } => *landmarks,
+            _ => 0,
         }
     }
 
@@ -97,7 +129,14 @@ impl Shape {
                 width,
                 height,
                 channels,
+                landmarks,
             } => {
+                if *landmarks > MAX_LANDMARKS {
+                    return Err(CoreError::invalid(
+                        "landmarks",
+                        format!("at most {MAX_LANDMARKS} landmarks, got {landmarks}"),
+                    ));
+                }
                 if *width == 0 || *height == 0 {
                     return Err(CoreError::invalid(
                         if *width == 0 { "width" } else { "height" },
@@ -180,14 +219,27 @@ impl Shape {
         match (self, other) {
             (
                 Shape::Image {
+                    landmarks, ..
+                },
+                Shape::Image {
+                    landmarks: l2, ..
+                },
+            ) if self.pixels() == other.pixels() && landmarks != l2 => Some((
+                "landmarks".into(),
+                format!("expected {landmarks} landmarks, got {l2}; every image of a space has the same landmarks in the same order"),
+            )),
+            (
+                Shape::Image {
                     width,
                     height,
                     channels,
+                    ..
                 },
                 Shape::Image {
                     width: w2,
                     height: h2,
                     channels: c2,
+                    ..
                 },
             ) if (width, height, channels) != (w2, h2, c2) => Some((
                 // The first dimension that differs, so that an RGB PNG on a
@@ -269,14 +321,43 @@ impl Object {
 
     /// An image object, row-major with interleaved channels.
     pub fn image(width: usize, height: usize, channels: usize, pixels: Vec<f64>) -> Result<Self> {
-        Object::new(
-            Shape::Image {
-                width,
-                height,
-                channels,
-            },
-            pixels,
-        )
+        Object::image_with_landmarks(width, height, channels, pixels, &[])
+    }
+
+    /// An image object with landmarks in pixel units (see [`Shape::Image`]).
+    pub fn image_with_landmarks(
+        width: usize,
+        height: usize,
+        channels: usize,
+        mut pixels: Vec<f64>,
+        landmarks: &[[f64; 2]],
+    ) -> Result<Self> {
+        let shape = Shape::Image {
+            width,
+            height,
+            channels,
+            landmarks: landmarks.len(),
+        };
+        shape.validate()?;
+        // The pixel count is checked before the landmarks join the values,
+        // so that a short pixel array is reported at `pixels`.
+        if pixels.len() != width * height * channels {
+            return Err(CoreError::invalid(
+                "pixels",
+                format!(
+                    "expected {} numbers, got {}",
+                    width * height * channels,
+                    pixels.len()
+                ),
+            ));
+        }
+        pixels.extend(landmarks.iter().flatten());
+        Object::new(shape, pixels)
+    }
+
+    /// The landmarks of an image, as points (empty for other kinds).
+    pub fn landmarks(&self) -> Vec<[f64; 2]> {
+        landmarks_of(&self.shape, &self.values)
     }
 
     /// A closed polygon from its points.
@@ -356,14 +437,9 @@ pub fn check_values(shape: &Shape, values: &[f64]) -> Result<()> {
         .iter()
         .position(|v| !v.is_finite() || v.abs() > MAX_ABS_VALUE)
     {
-        let field = match shape.kind() {
-            Kind::Vector => format!("values[{i}]"),
-            Kind::Image => format!("pixels[{i}]"),
-            Kind::Polygon => format!("points[{}][{}]", i / 2, i % 2),
-            Kind::Mesh => match shape {
-                Shape::Mesh { dim, .. } => format!("vertices[{}][{}]", i / dim, i % dim),
-                _ => unreachable!("mesh kind has mesh shape"),
-            },
+        let field = match shape.pixels() {
+            Some((_, p)) if i >= p => format!("landmarks[{}][{}]", (i - p) / 2, (i - p) % 2),
+            _ => field_of(shape, i),
         };
         let reason = if values[i].is_finite() {
             format!(
@@ -375,7 +451,41 @@ pub fn check_values(shape: &Shape, values: &[f64]) -> Result<()> {
         };
         return Err(CoreError::invalid(field, reason));
     }
+    if let Some(((w, h, _), p)) = shape.pixels() {
+        for (j, l) in values[p..].chunks_exact(2).enumerate() {
+            if !(0.0..=w as f64).contains(&l[0]) || !(0.0..=h as f64).contains(&l[1]) {
+                return Err(CoreError::invalid(
+                    format!("landmarks[{j}]"),
+                    format!(
+                        "({}, {}) lies outside the {w}x{h} image (landmarks are in pixel units, in [0, {w}] x [0, {h}])",
+                        l[0], l[1]
+                    ),
+                ));
+            }
+        }
+    }
     Ok(())
+}
+
+/// The landmarks of flat image values of `shape`, as points.
+pub fn landmarks_of(shape: &Shape, values: &[f64]) -> Vec<[f64; 2]> {
+    match shape.pixels() {
+        Some((_, p)) => values[p..].chunks_exact(2).map(|l| [l[0], l[1]]).collect(),
+        None => Vec::new(),
+    }
+}
+
+/// The field path of flat value `i` of `shape` (not a landmark).
+fn field_of(shape: &Shape, i: usize) -> String {
+    match shape.kind() {
+        Kind::Vector => format!("values[{i}]"),
+        Kind::Image => format!("pixels[{i}]"),
+        Kind::Polygon => format!("points[{}][{}]", i / 2, i % 2),
+        Kind::Mesh => match shape {
+            Shape::Mesh { dim, .. } => format!("vertices[{}][{}]", i / dim, i % dim),
+            _ => unreachable!("mesh kind has mesh shape"),
+        },
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Example spaces drawn by code, registered by `serve --demo` so that a new
 //! user sees working spaces at once: polygon shapes with `arap`, procedural
-//! images, and a mesh family (a height field) that exports to glTF.
+//! images, landmarked cartoon faces with `warp`, and a mesh family (a height
+//! field) that exports to glTF.
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -88,6 +89,120 @@ pub fn image_space() -> Value {
     json!({ "name": "demo: images (linear)", "kind": "image", "bases": [base(disc), base(band), base(ring)] })
 }
 
+/// Side of the demo faces.
+pub const FACE_SIDE: usize = 64;
+
+/// What tells the demo faces apart, in pixel units of a `FACE_SIDE` image.
+struct Face {
+    centre: [f64; 2],
+    radii: [f64; 2],
+    eye_gap: f64,
+    eye_y: f64,
+    eye_r: f64,
+    mouth_y: f64,
+    mouth_half: f64,
+    smile: f64,
+    skin: [f64; 3],
+}
+
+impl Face {
+    /// The landmarks, in a fixed order: 8 points round the outline from
+    /// the right, the eyes' centres, the nose's tip, the mouth's corners and
+    /// its middle.
+    fn landmarks(&self) -> Vec<[f64; 2]> {
+        let [cx, cy] = self.centre;
+        let mut v: Vec<[f64; 2]> = (0..8)
+            .map(|k| {
+                let a = 2.0 * PI * k as f64 / 8.0;
+                [cx + self.radii[0] * a.cos(), cy + self.radii[1] * a.sin()]
+            })
+            .collect();
+        v.push([cx - self.eye_gap / 2.0, self.eye_y]);
+        v.push([cx + self.eye_gap / 2.0, self.eye_y]);
+        v.push([cx, 0.5 * (self.eye_y + self.mouth_y)]);
+        v.push([cx - self.mouth_half, self.mouth_y]);
+        v.push([cx + self.mouth_half, self.mouth_y]);
+        v.push([cx, self.mouth_y + self.smile]);
+        v
+    }
+
+    /// The colour at pixel position (x, y).
+    fn colour(&self, x: f64, y: f64) -> [f64; 3] {
+        let [cx, cy] = self.centre;
+        let eye = |ex: f64| (x - ex).hypot(y - self.eye_y) < self.eye_r;
+        if eye(cx - self.eye_gap / 2.0) || eye(cx + self.eye_gap / 2.0) {
+            return [0.12, 0.1, 0.1];
+        }
+        let nose = [cx, 0.5 * (self.eye_y + self.mouth_y)];
+        if (x - nose[0]).hypot(y - nose[1]) < 1.6 {
+            return [0.55, 0.3, 0.25];
+        }
+        // The mouth: a parabola through the corners and the middle, 2 px thick.
+        let u = (x - cx) / self.mouth_half;
+        if u.abs() <= 1.0 && (y - (self.mouth_y + self.smile * (1.0 - u * u))).abs() < 1.2 {
+            return [0.75, 0.15, 0.2];
+        }
+        let (dx, dy) = ((x - cx) / self.radii[0], (y - cy) / self.radii[1]);
+        if dx * dx + dy * dy < 1.0 {
+            return self.skin;
+        }
+        [0.82, 0.86, 0.9]
+    }
+
+    fn object(&self) -> Value {
+        let n = FACE_SIDE;
+        let mut pixels = Vec::with_capacity(n * n * 3);
+        for j in 0..n {
+            for i in 0..n {
+                pixels.extend_from_slice(&self.colour(i as f64 + 0.5, j as f64 + 0.5));
+            }
+        }
+        json!({ "width": n, "height": n, "channels": 3, "pixels": pixels, "landmarks": self.landmarks() })
+    }
+}
+
+/// Three cartoon faces with 14 landmarks each, for `warp`: the average face
+/// is their equal-weight point, and weights past the simplex caricature them.
+pub fn face_space() -> Value {
+    let faces = [
+        Face {
+            centre: [32.0, 33.0],
+            radii: [20.0, 25.0],
+            eye_gap: 16.0,
+            eye_y: 26.0,
+            eye_r: 2.6,
+            mouth_y: 44.0,
+            mouth_half: 8.0,
+            smile: 4.0,
+            skin: [0.96, 0.8, 0.66],
+        },
+        Face {
+            centre: [32.0, 32.0],
+            radii: [25.0, 22.0],
+            eye_gap: 22.0,
+            eye_y: 27.0,
+            eye_r: 3.2,
+            mouth_y: 42.0,
+            mouth_half: 11.0,
+            smile: 1.0,
+            skin: [0.72, 0.52, 0.38],
+        },
+        Face {
+            centre: [31.0, 34.0],
+            radii: [17.0, 26.0],
+            eye_gap: 12.0,
+            eye_y: 24.0,
+            eye_r: 2.2,
+            mouth_y: 47.0,
+            mouth_half: 5.0,
+            smile: 2.5,
+            skin: [0.9, 0.72, 0.62],
+        },
+    ];
+    let bases: Vec<Value> = faces.iter().map(Face::object).collect();
+    json!({ "name": "demo: faces (warp)", "kind": "image", "morph": "warp", "bases": bases })
+}
+
 /// Vertices per side of the demo height fields.
 pub const MESH_SIDE: usize = 16;
 
@@ -136,7 +251,7 @@ pub fn mesh_space() -> Value {
 
 /// Every demo space.
 pub fn spaces() -> Vec<Value> {
-    vec![polygon_space(), image_space(), mesh_space()]
+    vec![polygon_space(), image_space(), face_space(), mesh_space()]
 }
 
 /// Registers the demo spaces that are not there yet (by name, in the open

@@ -12,14 +12,18 @@ export function draw(el, kind, object) {
   el.textContent = JSON.stringify(object.values.map((v) => +v.toFixed(4)));
 }
 
-function drawImage(el, { width, height, channels, pixels }) {
+function drawImage(el, { width, height, channels, pixels, landmarks }) {
   let c = el.querySelector('canvas.pixels');
   if (!c) {
     el.replaceChildren();
+    const box = document.createElement('div');
+    box.className = 'image-box';
     c = document.createElement('canvas');
     c.className = 'pixels';
-    el.append(c);
+    box.append(c);
+    el.append(box);
   }
+  drawLandmarks(c.parentElement, width, height, landmarks || []);
   c.width = width;
   c.height = height;
   const ctx = c.getContext('2d');
@@ -31,6 +35,32 @@ function drawImage(el, { width, height, channels, pixels }) {
     d.set([r, g, b, channels === 4 ? p[3] : 255], 4 * i);
   }
   ctx.putImageData(img, 0, 0);
+}
+
+// Landmarks (the `warp` morphs' points) as dots over the image, in the
+// image's pixel units; an extrapolated landmark may lie outside it.
+function drawLandmarks(box, width, height, landmarks) {
+  let svg = box.querySelector('svg.landmarks');
+  if (!landmarks.length) {
+    if (svg) svg.remove();
+    return;
+  }
+  if (!svg) {
+    svg = document.createElementNS(SVG, 'svg');
+    svg.setAttribute('class', 'landmarks');
+    svg.setAttribute('role', 'img');
+    box.append(svg);
+  }
+  svg.setAttribute('aria-label', `${landmarks.length} landmarks`);
+  svg.setAttribute('viewBox', `0 0 ${width} ${height}`);
+  const r = String(Math.max(width, height) / 90);
+  svg.replaceChildren(...landmarks.map(([x, y]) => {
+    const dot = document.createElementNS(SVG, 'circle');
+    dot.setAttribute('cx', String(x));
+    dot.setAttribute('cy', String(y));
+    dot.setAttribute('r', r);
+    return dot;
+  }));
 }
 
 function bounds(points) {

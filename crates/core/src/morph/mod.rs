@@ -3,10 +3,12 @@
 mod arap;
 mod intrinsic;
 mod linear;
+mod warp;
 
 pub use arap::{triangulate, Arap, ArapFactor, ArapPolygon};
 pub use intrinsic::Intrinsic;
 pub use linear::Linear;
+pub use warp::{Warp, WarpField, TPS_GRID};
 
 use std::fmt::Debug;
 
@@ -50,6 +52,15 @@ pub trait Morph: Send + Sync + Debug {
     /// ready morph.
     fn prepare(&self, _shape: &Shape, _reference: &[f64]) -> Result<Prepared> {
         Ok(Prepared::Itself)
+    }
+
+    /// Checks one object the prepared morph will morph (each base of a
+    /// space, A and B of a single morph) beyond its shape: the landmarked
+    /// warp refuses landmarks that fold its triangulation over. Errors name
+    /// the field within the object (`landmarks[3]`). The default accepts
+    /// every object of the shape.
+    fn check_object(&self, _shape: &Shape, _values: &[f64]) -> Result<()> {
+        Ok(())
     }
 
     /// Seconds one evaluation m(a, b, t) takes for objects of `values`
@@ -112,9 +123,11 @@ pub fn by_name(name: &str) -> Option<std::sync::Arc<dyn Morph>> {
         "linear" => Some(std::sync::Arc::new(Linear)),
         "arap" => Some(std::sync::Arc::new(Arap::new())),
         "intrinsic" => Some(std::sync::Arc::new(Intrinsic)),
+        "warp" => Some(std::sync::Arc::new(Warp::affine())),
+        "warp_tps" => Some(std::sync::Arc::new(Warp::thin_plate())),
         _ => None,
     }
 }
 
 /// Names of all morphs this build knows, for error messages and the API.
-pub const NAMES: &[&str] = &["linear", "arap", "intrinsic"];
+pub const NAMES: &[&str] = &["linear", "arap", "intrinsic", "warp", "warp_tps"];

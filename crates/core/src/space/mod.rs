@@ -77,6 +77,11 @@ impl Space {
             }
         }
         let morph = crate::morph::prepare(morph, &shape, bases[0].values())?;
+        for (i, b) in bases.iter().enumerate().skip(1) {
+            morph
+                .check_object(&shape, b.values())
+                .map_err(|e| e.within(&format!("bases[{i}]")))?;
+        }
         let bases = bases.into_iter().map(Object::into_values).collect();
         Ok(Space {
             shape,

@@ -62,8 +62,17 @@ fn decode_unchecked(
             Object::vector(numbers(take(&mut obj, "values", field)?, &at("values"))?).map_err(core)
         }
         Kind::Image => {
+            // Landmarks, in either form, follow the pixels.
+            let landmarks = match obj.get("landmarks") {
+                Some(_) => {
+                    let (_, flat) =
+                        points(take(&mut obj, "landmarks", field)?, &at("landmarks"), &[2])?;
+                    flat.chunks_exact(2).map(|l| [l[0], l[1]]).collect()
+                }
+                None => Vec::new(),
+            };
             if let Some(png) = obj.get("png") {
-                only(&obj, &["png"], field)?;
+                only(&obj, &["png", "landmarks"], field)?;
                 let b64 = text_of(png)
                     .ok_or_else(|| ApiError::invalid(at("png"), "expected a base64 string"))?;
                 let bytes = base64::engine::general_purpose::STANDARD
@@ -72,14 +81,25 @@ fn decode_unchecked(
                 let values = super::png::header_values(&bytes)
                     .map_err(|r| ApiError::invalid(at("png"), r))?;
                 within(values, max_values, &at("png"))?;
-                return super::png::decode(&bytes).map_err(|r| ApiError::invalid(at("png"), r));
+                let image =
+                    super::png::decode(&bytes).map_err(|r| ApiError::invalid(at("png"), r))?;
+                if landmarks.is_empty() {
+                    return Ok(image);
+                }
+                let ((w, h, c), _) = image.shape().pixels().expect("a PNG decodes to an image");
+                return Object::image_with_landmarks(w, h, c, image.into_values(), &landmarks)
+                    .map_err(core);
             }
-            only(&obj, &["width", "height", "channels", "pixels"], field)?;
+            only(
+                &obj,
+                &["width", "height", "channels", "pixels", "landmarks"],
+                field,
+            )?;
             let width = count(req(&obj, "width", field)?, &at("width"))?;
             let height = count(req(&obj, "height", field)?, &at("height"))?;
             let channels = count(req(&obj, "channels", field)?, &at("channels"))?;
             let pixels = numbers(take(&mut obj, "pixels", field)?, &at("pixels"))?;
-            Object::image(width, height, channels, pixels).map_err(core)
+            Object::image_with_landmarks(width, height, channels, pixels, &landmarks).map_err(core)
         }
         Kind::Polygon => {
             only(&obj, &["points"], field)?;
@@ -139,7 +159,21 @@ pub fn encode(shape: &Shape, values: &[f64]) -> Value {
             width,
             height,
             channels,
+            landmarks: 0,
         } => json!({ "width": width, "height": height, "channels": channels, "pixels": values }),
+        Shape::Image {
+            width,
+            height,
+            channels,
+            ..
+        } => {
+            let p = width * height * channels;
+            json!({
+                "width": width, "height": height, "channels": channels,
+                "pixels": &values[..p],
+                "landmarks": values[p..].chunks(2).collect::<Vec<_>>(),
+            })
+        }
         Shape::Polygon { .. } => json!({ "points": values.chunks(2).collect::<Vec<_>>() }),
         Shape::Mesh { dim, faces, .. } => json!({
             "vertices": values.chunks(*dim).collect::<Vec<_>>(),
@@ -313,7 +347,10 @@ pub fn shape_to_json(shape: &Shape) -> Value {
             width,
             height,
             channels,
-        } => json!({ "width": width, "height": height, "channels": channels }),
+            landmarks,
+        } => {
+            json!({ "width": width, "height": height, "channels": channels, "landmarks": landmarks })
+        }
         Shape::Polygon { points } => json!({ "points": points }),
         Shape::Mesh {
             dim,
@@ -332,6 +369,8 @@ pub fn shape_from_json(kind: Kind, v: &Value) -> Option<Shape> {
             width: n("width")?,
             height: n("height")?,
             channels: n("channels")?,
+            // Absent in shapes stored before images had landmarks.
+            landmarks: n("landmarks").unwrap_or(0),
         },
         Kind::Polygon => Shape::Polygon {
             points: n("points")?,

@@ -43,15 +43,14 @@ pub fn header_values(bytes: &[u8]) -> Result<usize, String> {
     Ok(w.saturating_mul(h).saturating_mul(channels))
 }
 
-/// Width, height and channels of an image shape.
-fn dims(shape: &Shape) -> Result<(u32, u32, usize), String> {
-    match shape {
-        Shape::Image {
-            width,
-            height,
-            channels,
-        } => Ok((*width as u32, *height as u32, *channels)),
-        _ => Err("only image spaces have a PNG form".into()),
+/// Width, height and channels of an image shape, and its pixel value count
+/// (a PNG holds the pixels; landmarks, which follow them, are not drawn).
+fn dims(shape: &Shape) -> Result<(u32, u32, usize, usize), String> {
+    match shape.pixels() {
+        Some(((width, height, channels), pixels)) => {
+            Ok((width as u32, height as u32, channels, pixels))
+        }
+        None => Err("only image spaces have a PNG form".into()),
     }
 }
 
@@ -67,8 +66,8 @@ fn to_bytes(values: &[f64]) -> Vec<u8> {
 
 /// Encodes flat values of an image shape as an 8-bit PNG.
 pub fn encode(shape: &Shape, values: &[f64]) -> Result<Vec<u8>, String> {
-    let (w, h, channels) = dims(shape)?;
-    let bytes = to_bytes(values);
+    let (w, h, channels, pixels) = dims(shape)?;
+    let bytes = to_bytes(&values[..pixels]);
     let img = match channels {
         1 => image::GrayImage::from_raw(w, h, bytes).map(DynamicImage::ImageLuma8),
         3 => image::RgbImage::from_raw(w, h, bytes).map(DynamicImage::ImageRgb8),
@@ -89,7 +88,7 @@ pub fn encode_animation(
     frames: &[Vec<f64>],
     times: &[f64],
 ) -> Result<Vec<u8>, String> {
-    let (w, h, channels) = dims(shape)?;
+    let (w, h, channels, pixels) = dims(shape)?;
     let mut out = Vec::new();
     {
         let mut enc = ::png::Encoder::new(&mut out, w, h);
@@ -113,7 +112,7 @@ pub fn encode_animation(
                 .set_frame_delay(ms, 1000)
                 .map_err(|e| e.to_string())?;
             writer
-                .write_image_data(&to_bytes(f))
+                .write_image_data(&to_bytes(&f[..pixels]))
                 .map_err(|e| e.to_string())?;
         }
         writer.finish().map_err(|e| e.to_string())?;

@@ -66,7 +66,22 @@ pub async fn morph(State(state): AppS, ApiJson(body): ApiJson<MorphBody>) -> Api
             }
             // The morph is readied for A as a space readies it for its first
             // base: the polygon `arap` triangulates A.
-            let morph = morphspace_core::morph::prepare(morph, a.shape(), a.values())?;
+            // Its errors name the space's first base, which here is `a`.
+            let morph = morphspace_core::morph::prepare(morph, a.shape(), a.values()).map_err(
+                |e| match e {
+                    morphspace_core::CoreError::Invalid { field, reason } => {
+                        let field = match field.strip_prefix("bases[0]") {
+                            Some(rest) => format!("a{rest}"),
+                            None => field,
+                        };
+                        morphspace_core::CoreError::Invalid { field, reason }
+                    }
+                    other => other,
+                },
+            )?;
+            morph
+                .check_object(b.shape(), b.values())
+                .map_err(|e| e.within("b"))?;
             let out = morph.morph(a.shape(), a.values(), b.values(), t)?;
             finite_result(&out, "t")?;
             Encoded::json(&json!({ "object": encode(a.shape(), &out) }))

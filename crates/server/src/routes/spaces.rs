@@ -57,7 +57,7 @@ fn declared_values(v: &ObjectJson) -> usize {
             .and_then(|h| crate::codec::png::header_values(&h).ok())
             .unwrap_or(0);
     }
-    ["values", "pixels", "points", "vertices"]
+    ["values", "pixels", "landmarks", "points", "vertices"]
         .iter()
         .map(|k| match v.get(k) {
             Some(Field::Array { flat, .. }) => flat.len(),

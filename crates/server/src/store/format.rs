@@ -37,6 +37,8 @@ struct ShapeDoc {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     channels: Option<usize>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    landmarks: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     points: Option<usize>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     dim: Option<usize>,
@@ -66,6 +68,7 @@ pub fn shape_to_doc(shape: &Shape) -> String {
         width: None,
         height: None,
         channels: None,
+        landmarks: None,
         points: None,
         dim: None,
         vertices: None,
@@ -77,10 +80,14 @@ pub fn shape_to_doc(shape: &Shape) -> String {
             width,
             height,
             channels,
+            landmarks,
         } => {
             d.width = Some(*width);
             d.height = Some(*height);
             d.channels = Some(*channels);
+            // Written only when there are landmarks, so that the documents of
+            // images without stay as they were.
+            d.landmarks = (*landmarks > 0).then_some(*landmarks);
         }
         Shape::Polygon { points } => d.points = Some(*points),
         Shape::Mesh {
@@ -110,6 +117,7 @@ pub fn shape_from_doc(kind: Kind, doc: &str) -> Result<Shape, StoreError> {
             width: need(d.width, "width")?,
             height: need(d.height, "height")?,
             channels: need(d.channels, "channels")?,
+            landmarks: d.landmarks.unwrap_or(0),
         },
         Kind::Polygon => Shape::Polygon {
             points: need(d.points, "points")?,
@@ -379,6 +387,13 @@ mod tests {
                 width: 2,
                 height: 3,
                 channels: 4,
+                landmarks: 0,
+            },
+            Shape::Image {
+                width: 2,
+                height: 3,
+                channels: 1,
+                landmarks: 5,
             },
             Shape::Polygon { points: 5 },
             Shape::Mesh {

@@ -20,6 +20,22 @@ use serde_json::Value;
 pub use records::*;
 pub use signals::Signal;
 
+/// Closes a pool so that no connection outlives the call. sqlx's `close`
+/// closes the idle connections and waits for the checked-out ones, but a
+/// connection on its way back when it starts (its return task awaiting the
+/// ping that tests it) is queued as idle after `close` has looked, and stays
+/// open until the last clone of the pool is dropped: with SQLite, its file
+/// handles stay open past shutdown (the storage-fault test caught one under
+/// load). So first wait, up to 5 s, until every connection is idle; at
+/// shutdown nothing checks one out any more.
+pub(crate) async fn close_pool<DB: sqlx::Database>(pool: &sqlx::Pool<DB>) {
+    let deadline = tokio::time::Instant::now() + Duration::from_secs(5);
+    while pool.size() as usize > pool.num_idle() && tokio::time::Instant::now() < deadline {
+        tokio::time::sleep(Duration::from_millis(2)).await;
+    }
+    pool.close().await;
+}
+
 use crate::problem::Problem;
 
 /// Why a store call failed.

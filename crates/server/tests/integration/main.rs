@@ -25,5 +25,6 @@ mod soak;
 mod spaces;
 mod storage_faults;
 mod tenants;
+mod warp;
 mod web;
 mod webhooks;

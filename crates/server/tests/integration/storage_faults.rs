@@ -91,7 +91,26 @@ impl Mount {
                         .collect()
                 })
                 .unwrap_or_default();
-            panic!("the service left files open on the aborted mount: {open:?}");
+            // Which threads are left says whose handle it is: a live
+            // `sqlx-sqlite-worker` is a connection not closed.
+            let threads: Vec<String> = std::fs::read_dir("/proc/self/task")
+                .map(|d| {
+                    d.filter_map(|e| {
+                        let task = e.ok()?.path();
+                        let read =
+                            |f: &str| std::fs::read_to_string(task.join(f)).unwrap_or_default();
+                        Some(format!(
+                            "{} (wchan {}, syscall {})",
+                            read("comm").trim(),
+                            read("wchan").trim(),
+                            read("syscall").trim()
+                        ))
+                    })
+                    .filter(|n| n.starts_with("sqlx"))
+                    .collect()
+                })
+                .unwrap_or_default();
+            panic!("the service left files open on the aborted mount: {open:?}; sqlx threads: {threads:?}");
         }
         run("e2fsck", &["-p"], &self.image.path().join("fs.img"));
         assert!(self.mount(), "mount again");

@@ -27,6 +27,7 @@ from .frame import Frame
 from .gauss_newton_analysis import GaussNewtonAnalysis
 from .gauss_newton_options import GaussNewtonOptions
 from .health import Health
+from .image_morph import ImageMorph
 from .image_object import ImageObject
 from .image_object_channels import ImageObjectChannels
 from .interpolation import Interpolation
@@ -112,6 +113,7 @@ __all__ = (
     "GaussNewtonAnalysis",
     "GaussNewtonOptions",
     "Health",
+    "ImageMorph",
     "ImageObject",
     "ImageObjectChannels",
     "Interpolation",

@@ -10,8 +10,8 @@ from ..types import UNSET, Unset
 
 from ..models.distance import check_distance
 from ..models.distance import Distance
-from ..models.linear_morph import check_linear_morph
-from ..models.linear_morph import LinearMorph
+from ..models.image_morph import check_image_morph
+from ..models.image_morph import ImageMorph
 from ..models.no_align import check_no_align
 from ..models.no_align import NoAlign
 from ..types import UNSET, Unset
@@ -37,7 +37,7 @@ class CreateImageSpace:
             kind (Literal['image']):
             bases (list[ImageObject | PngImage]):
             name (None | str | Unset):
-            morph (LinearMorph | None | Unset):  Default: 'linear'.
+            morph (ImageMorph | None | Unset):  Default: 'linear'.
             distance (Distance | None | Unset):  Default: 'l2'.
             align (NoAlign | None | Unset):  Default: 'none'.
      """
@@ -45,7 +45,7 @@ class CreateImageSpace:
     kind: Literal['image']
     bases: list[ImageObject | PngImage]
     name: None | str | Unset = UNSET
-    morph: LinearMorph | None | Unset = 'linear'
+    morph: ImageMorph | None | Unset = 'linear'
     distance: Distance | None | Unset = 'l2'
     align: NoAlign | None | Unset = 'none'
 
@@ -166,7 +166,7 @@ class CreateImageSpace:
         name = _parse_name(d.pop("name", UNSET))
 
 
-        def _parse_morph(data: object) -> LinearMorph | None | Unset:
+        def _parse_morph(data: object) -> ImageMorph | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -174,14 +174,14 @@ class CreateImageSpace:
             try:
                 if not isinstance(data, str):
                     raise TypeError()
-                morph_type_0 = check_linear_morph(data)
+                morph_type_0 = check_image_morph(data)
 
 
 
                 return morph_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(LinearMorph | None | Unset, data)
+            return cast(ImageMorph | None | Unset, data)
 
         morph = _parse_morph(d.pop("morph", UNSET))
 

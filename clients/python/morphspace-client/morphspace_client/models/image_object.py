@@ -10,6 +10,7 @@ from ..types import UNSET, Unset
 
 from ..models.image_object_channels import check_image_object_channels
 from ..models.image_object_channels import ImageObjectChannels
+from ..types import UNSET, Unset
 from typing import cast
 
 
@@ -29,12 +30,18 @@ class ImageObject:
             height (int):
             channels (ImageObjectChannels):
             pixels (list[float]): width x height x channels values, row-major, channels interleaved, nominally 0..1.
+            landmarks (list[list[float]] | Unset): Points [x, y] in pixel units: the image spans [0, width] x [0, height], y
+                down, and pixel (i, j) has its centre at (i + 0.5, j + 0.5). Every image of a space has the same number, in the
+                same order. The warp morphs move them; other morphs interpolate them as values, and distances count them like
+                pixels. A synthesised image carries its landmarks, which may lie outside the image when extrapolated; an object
+                sent in must have them inside.
      """
 
     width: int
     height: int
     channels: ImageObjectChannels
     pixels: list[float]
+    landmarks: list[list[float]] | Unset = UNSET
 
 
 
@@ -51,6 +58,17 @@ class ImageObject:
 
 
 
+        landmarks: list[list[float]] | Unset = UNSET
+        if not isinstance(self.landmarks, Unset):
+            landmarks = []
+            for componentsschemas_landmarks_item_data in self.landmarks:
+                componentsschemas_landmarks_item = componentsschemas_landmarks_item_data
+
+
+                landmarks.append(componentsschemas_landmarks_item)
+
+
+
 
         field_dict: dict[str, Any] = {}
 
@@ -60,6 +78,8 @@ class ImageObject:
             "channels": channels,
             "pixels": pixels,
         })
+        if landmarks is not UNSET:
+            field_dict["landmarks"] = landmarks
 
         return field_dict
 
@@ -80,11 +100,22 @@ class ImageObject:
         pixels = cast(list[float], d.pop("pixels"))
 
 
+        _landmarks = d.pop("landmarks", UNSET)
+        landmarks: list[list[float]] | Unset = UNSET
+        if _landmarks is not UNSET:
+            landmarks = []
+            for componentsschemas_landmarks_item_data in _landmarks:
+                componentsschemas_landmarks_item = cast(list[float], componentsschemas_landmarks_item_data)
+
+                landmarks.append(componentsschemas_landmarks_item)
+
+
         image_object = cls(
             width=width,
             height=height,
             channels=channels,
             pixels=pixels,
+            landmarks=landmarks,
         )
 
         return image_object

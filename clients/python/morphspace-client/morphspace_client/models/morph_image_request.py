@@ -8,8 +8,8 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
-from ..models.linear_morph import check_linear_morph
-from ..models.linear_morph import LinearMorph
+from ..models.image_morph import check_image_morph
+from ..models.image_morph import ImageMorph
 from ..types import UNSET, Unset
 from typing import cast
 from typing import Literal, cast
@@ -34,14 +34,14 @@ class MorphImageRequest:
             a (ImageObject | PngImage):
             b (ImageObject | PngImage):
             t (float):
-            morph (LinearMorph | None | Unset):  Default: 'linear'.
+            morph (ImageMorph | None | Unset):  Default: 'linear'.
      """
 
     kind: Literal['image']
     a: ImageObject | PngImage
     b: ImageObject | PngImage
     t: float
-    morph: LinearMorph | None | Unset = 'linear'
+    morph: ImageMorph | None | Unset = 'linear'
 
 
 
@@ -147,7 +147,7 @@ class MorphImageRequest:
 
         t = d.pop("t")
 
-        def _parse_morph(data: object) -> LinearMorph | None | Unset:
+        def _parse_morph(data: object) -> ImageMorph | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -155,14 +155,14 @@ class MorphImageRequest:
             try:
                 if not isinstance(data, str):
                     raise TypeError()
-                morph_type_0 = check_linear_morph(data)
+                morph_type_0 = check_image_morph(data)
 
 
 
                 return morph_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(LinearMorph | None | Unset, data)
+            return cast(ImageMorph | None | Unset, data)
 
         morph = _parse_morph(d.pop("morph", UNSET))
 

@@ -146,8 +146,8 @@ async fn close(store: &PgStore) {
     {
         tokio::time::sleep(Duration::from_millis(5)).await;
     }
-    store.relaxed.close().await;
-    store.pool.close().await
+    super::close_pool(&store.relaxed).await;
+    super::close_pool(&store.pool).await
 }
 
 /// Queues `signal` for `NOTIFY`; it comes back through `LISTEN`, here as on

@@ -114,8 +114,8 @@ async fn close(store: &SqliteStore) {
         task.abort();
         let _ = task.await;
     }
-    store.relaxed.close().await;
-    store.pool.close().await
+    super::close_pool(&store.relaxed).await;
+    super::close_pool(&store.pool).await
 }
 
 /// One process: the signal is delivered here and now.
