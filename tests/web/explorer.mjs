@@ -6,7 +6,7 @@
 //
 // usage: node explorer.mjs <base-url> <screenshot-dir>
 import { chromium } from 'playwright-core';
-import { writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
 const [base, outDir] = process.argv.slice(2);
@@ -24,6 +24,11 @@ const page = await browser.newPage({ viewport: { width: 1300, height: 1000 } });
 const external = [];
 // A blob: URL of this origin (Redoc's search worker) is made here, not fetched.
 page.on('request', (r) => { if (!r.url().startsWith(base) && !r.url().startsWith(`blob:${base}/`)) external.push(r.url()); });
+// Batch syntheses (the mosaic's), by space.
+const batches = [];
+page.on('request', (r) => {
+  if (r.method() === 'POST' && /\/synthesize$/.test(r.url()) && (r.postData() || '').includes('"points"')) batches.push(r.url());
+});
 const consoleErrors = [];
 page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
 page.on('pageerror', (e) => consoleErrors.push(String(e)));
@@ -33,6 +38,9 @@ try {
   await page.waitForSelector('#spaces li');
   const names = await page.locator('#spaces li .name').allTextContents();
   check(names.some((n) => n.startsWith('demo: images')), `the demo spaces are listed: ${names.join(' | ')}`);
+  // The first look: a space is open at once, and "no spaces" is not shown.
+  await page.waitForFunction(() => document.querySelector('#view').dataset.weights);
+  check(await page.locator('#empty').isHidden() && await page.locator('#space').isVisible(), 'the first space opens by itself');
 
   // The image space: drag the picker, compare screenshots of the view.
   await page.locator('#spaces li', { hasText: 'demo: images' }).click();
@@ -40,6 +48,46 @@ try {
   await page.waitForFunction(() => document.querySelector('#view').dataset.weights);
   const quality = await page.locator('#quality').textContent();
   check(/basis quality/.test(quality), `basis quality shown: ${quality}`);
+  const listed = (await (await page.request.get(base + '/v1/spaces')).json()).results;
+  const imageSpace = listed.find((s) => s.name.startsWith('demo: images'));
+  // The bases, the mosaic (one batch request) and the spectrum.
+  await page.waitForFunction(() => document.querySelectorAll('#mosaic .tile').length > 0);
+  await page.waitForFunction(() => document.querySelectorAll('#bases .tile').length === 3);
+  const tiles = page.locator('#mosaic .tile');
+  const mine = batches.filter((u) => u.includes(imageSpace.id));
+  check(await tiles.count() === 15 && mine.length === 1, `the mosaic has 15 tiles from one batch request (${await tiles.count()}, ${mine.length})`);
+  await tiles.nth(7).hover();
+  const title = await tiles.nth(7).getAttribute('title');
+  check(await page.locator('#mosaic-weights').textContent() === title, `hovering a tile shows its weights: ${title}`);
+  const tileWeights = JSON.parse(await tiles.nth(7).getAttribute('data-weights'));
+  await tiles.nth(7).click();
+  await page.waitForFunction((w) => {
+    const v = document.querySelector('#view').dataset.weights;
+    return v && JSON.parse(v).every((x, i) => Math.abs(x - w[i]) < 1e-9);
+  }, tileWeights);
+  check(true, `clicking a tile picks its weights ${tileWeights.map((x) => x.toFixed(2))}`);
+  const bars = await page.locator('#spectrum rect.bar').count();
+  check(bars === imageSpace.dimension, `the spectrum has n - 1 = ${imageSpace.dimension} bars (${bars})`);
+  await page.locator('#extrapolate').check();
+  await page.waitForFunction(() => document.querySelectorAll('#mosaic .tile').length === 21);
+  check(batches.filter((u) => u.includes(imageSpace.id)).length === 2, 'extrapolation redraws the mosaic with 21 tiles, by one more batch');
+  await page.locator('#mosaic').screenshot({ path: join(outDir, 'mosaic.png') });
+  // The picker moves with the arrow keys.
+  const wKey = await page.locator('#view').getAttribute('data-weights');
+  await page.locator('#picker').focus();
+  await page.keyboard.press('ArrowLeft');
+  await page.waitForFunction((w) => document.querySelector('#view').dataset.weights !== w, wKey);
+  check(true, 'the arrow keys move the picker');
+  // The URL carries the space and the weights, and survives a reload.
+  await page.waitForTimeout(300);
+  const hash = await page.evaluate(() => location.hash);
+  const hashWeights = new URLSearchParams(hash.slice(1)).get('w').split(',').map(Number);
+  await page.reload();
+  await page.waitForFunction(() => document.querySelector('#view').dataset.weights);
+  const reloaded = JSON.parse(await page.locator('#view').getAttribute('data-weights'));
+  check(hash.includes(`space=${imageSpace.id}`) && (await page.locator('#space-name').textContent()).startsWith('demo: images')
+    && reloaded.every((x, i) => Math.abs(x - hashWeights[i]) < 1e-9), `the URL state survives a reload: ${hash}`);
+  await page.waitForSelector('#view canvas.pixels');
   const view = page.locator('#view');
   const before = await view.screenshot({ path: join(outDir, 'before.png') });
   const box = await page.locator('#picker').boundingBox();
@@ -93,6 +141,9 @@ try {
   const jsonFile = join(outDir, 'target.json');
   writeFileSync(jsonFile, JSON.stringify(made.object));
   await page.evaluate(() => {
+    window.points = [];
+    new MutationObserver(() => window.points.push(document.querySelectorAll('#convergence circle.point').length))
+      .observe(document.querySelector('#convergence'), { childList: true });
     window.jobTexts = [];
     new MutationObserver(() => window.jobTexts.push(document.querySelector('#job').textContent))
       .observe(document.querySelector('#job'), { childList: true, characterData: true, subtree: true });
@@ -105,6 +156,10 @@ try {
     `the arap analysis went through the SSE states to success: ${texts.at(-1)}`);
   check(polyFound.every((w, i) => Math.abs(w - [0.25, 0.45, 0.3][i]) < 1e-4), `arap weights found: ${polyFound.map((w) => w.toFixed(6))}`);
   await page.waitForSelector('#approx svg.polygon');
+  const points = await page.evaluate(() => window.points);
+  // This job ends within one SSE read (21 morphs), so its progress and its
+  // end may be drawn at once: the chart holds both.
+  check(points.length >= 1 && points.at(-1) >= 2, `the convergence chart drew the job's progress and its end: ${points.join(',')}`);
   await page.screenshot({ path: join(outDir, 'polygon-analysis.png') });
 
   // Polygons draw as SVG, meshes in the mesh viewer, and both react to the picker.
@@ -120,6 +175,30 @@ try {
   }
   const webgl = await page.evaluate(() => !!document.querySelector('#view canvas.mesh')._view.gl);
   console.log(`# mesh viewer: ${webgl ? 'WebGL' : 'Canvas 2D fallback'}`);
+
+  // The warp faces: landmarks drawn over the image.
+  await page.locator('#spaces li', { hasText: 'demo: faces' }).click();
+  await page.waitForSelector('#view svg.landmarks circle');
+  check(await page.locator('#view svg.landmarks circle').count() === 14, 'the 14 landmarks are drawn over the face');
+
+  // Accessible: axe-core (evaluated in the page, not a script tag, which
+  // the CSP refuses) reports no serious or critical violation, and the
+  // layout works at 1280x800 and at a phone's 390 px.
+  await page.evaluate(readFileSync(new URL('./node_modules/axe-core/axe.min.js', import.meta.url), 'utf8'));
+  const axe = await page.evaluate(async () => {
+    const r = await window.axe.run(document, { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa', 'wcag21aa'] } });
+    return r.violations.filter((v) => ['serious', 'critical'].includes(v.impact))
+      .map((v) => `${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
+  });
+  check(axe.length === 0, `axe-core: no serious or critical violation (${axe.join(' | ')})`);
+  for (const [w, h] of [[1280, 800], [390, 844]]) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.waitForTimeout(300);
+    const wide = await page.evaluate(() => document.documentElement.scrollWidth);
+    await page.screenshot({ path: join(outDir, `explorer-${w}.png`), fullPage: true });
+    check(wide <= w + 1, `at ${w} px nothing overflows sideways (${wide} px wide); screenshot explorer-${w}.png`);
+  }
+  await page.setViewportSize({ width: 1300, height: 1000 });
 
   // The API reference: Redoc renders every operation of the served spec
   // from the vendored bundle (a CSP violation would be a console error).

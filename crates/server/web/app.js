@@ -2,7 +2,7 @@
 // an object to analyse it and watch the job, play curves through keyframes.
 // Everything goes through the public REST API.
 
-import { draw } from '/ui/viewer.js';
+import { draw, thumb } from '/ui/viewer.js';
 
 const $ = (id) => document.getElementById(id);
 const SVG = 'http://www.w3.org/2000/svg';
@@ -17,6 +17,7 @@ const state = {
   inflight: false,
   queued: false,
   playing: false,
+  trace: [],
 };
 
 // ---- the API ----------------------------------------------------------------
@@ -86,6 +87,28 @@ async function loadSpaces() {
     if (state.space && state.space.id === s.id) li.classList.add('selected');
     return li;
   }));
+  // The first look: the space the URL names, else the first, open at once;
+  // the "no spaces" text only when there are none.
+  $('empty').hidden = state.spaces.length > 0;
+  if (!state.space && state.spaces.length) {
+    const h = readHash();
+    const pick = state.spaces.find((x) => x.id === h.id) || state.spaces[0];
+    await selectSpace(pick.id, pick.id === h.id ? h.weights : null);
+  }
+}
+
+// ---- the URL: #space=<id>&w=<w0>,<w1>,... --------------------------------------
+
+function readHash() {
+  const h = new URLSearchParams(location.hash.slice(1));
+  const w = h.get('w');
+  return { id: h.get('space'), weights: w ? w.split(',').map(Number) : null };
+}
+
+function writeHash() {
+  if (!state.space || !state.weights) return;
+  const w = state.weights.map((x) => +x.toFixed(5)).join(',');
+  history.replaceState(null, '', `#space=${state.space.id}&w=${w}`);
 }
 
 async function loadJobs() {
@@ -102,7 +125,7 @@ async function loadJobs() {
 
 // ---- a space ----------------------------------------------------------------
 
-async function selectSpace(id) {
+async function selectSpace(id, weights) {
   const s = await api('GET', `/v1/spaces/${id}`);
   state.space = s;
   state.found = null;
@@ -121,9 +144,150 @@ async function selectSpace(id) {
   $('downloads').replaceChildren();
   buildPicker(s.base_count);
   drawKeys();
-  const w = Array(s.base_count).fill(0);
+  drawSpectrum(s);
+  $('convergence').hidden = true;
+  let w = Array(s.base_count).fill(0);
   if (s.base_count >= 3) w.fill(1 / 3, 0, 3); else w.fill(1 / s.base_count);
+  if (weights && weights.length === s.base_count && weights.every(Number.isFinite)) w = weights;
   setWeights(w);
+  loadBases(s).catch(showError);
+  drawMosaic(s).catch(showError);
+}
+
+/** Weights that are base i's alone. */
+function unit(n, i) {
+  const w = Array(n).fill(0);
+  w[i] = 1;
+  return w;
+}
+
+// ---- the bases, the mosaic, the spectrum ---------------------------------------
+
+/** A thumbnail of every base (at most 32); clicking one jumps to its weights. */
+async function loadBases(s) {
+  const box = $('bases');
+  box.replaceChildren();
+  for (let i = 0; i < Math.min(s.base_count, 32); i++) {
+    const b = await api('GET', `/v1/spaces/${s.id}/bases/${i}`);
+    if (state.space !== s) return;
+    const button = document.createElement('button');
+    button.className = 'tile';
+    button.dataset.base = String(i);
+    button.setAttribute('aria-label', `base B${i}: jump to its weights`);
+    const v = document.createElement('span');
+    v.className = 'thumb';
+    const label = document.createElement('span');
+    label.className = 'small';
+    label.textContent = `B${i}`;
+    button.append(v, label);
+    thumb(v, s.kind, b.object || b);
+    button.onclick = () => setWeights(unit(s.base_count, i));
+    box.append(button);
+  }
+}
+
+/** The points of the mosaic: a triangular grid over B0..B2 (the seed's
+ * Figure 5.1), or over a larger triangle reaching weights -0.5..1.5 when
+ * extrapolating; a row of points for two bases. Other weights are 0. */
+function mosaicPoints(n, extrapolate) {
+  const rows = extrapolate ? 5 : 4;
+  const [lo, hi] = extrapolate ? [-0.5, 1.5] : [0, 1];
+  const pts = [];
+  if (n === 2) {
+    for (let c = 0; c <= rows; c++) {
+      const t = lo + (hi - lo) * c / rows;
+      pts.push({ row: 0, col: c, weights: [1 - t, t] });
+    }
+    return pts;
+  }
+  // Corners of the (larger) triangle in weights: (hi, lo', lo') with lo' so
+  // that each corner's weights sum to 1.
+  const off = (1 - hi) / 2;
+  const corner = [[hi, off, off], [off, hi, off], [off, off, hi]];
+  for (let r = 0; r <= rows; r++) {
+    for (let c = 0; c <= r; c++) {
+      const g = [1 - r / rows, (r - c) / rows, c / rows];
+      const w = Array(n).fill(0);
+      for (let k = 0; k < 3; k++) w[k] = g[0] * corner[0][k] + g[1] * corner[1][k] + g[2] * corner[2][k];
+      pts.push({ row: r, col: c, weights: w });
+    }
+  }
+  return pts;
+}
+
+/** The mosaic, made by one batch synthesis. */
+async function drawMosaic(s) {
+  const box = $('mosaic');
+  box.replaceChildren();
+  const pts = mosaicPoints(s.base_count, $('extrapolate').checked);
+  const r = await api('POST', `/v1/spaces/${s.id}/synthesize`, { points: pts.map((p) => ({ weights: p.weights })) });
+  if (state.space !== s) return;
+  const rows = Math.max(...pts.map((p) => p.row)) + 1;
+  const caption = document.createElement('div');
+  caption.className = 'mono small';
+  caption.id = 'mosaic-weights';
+  caption.textContent = 'hover a tile for its weights; click it to pick it';
+  const grid = document.createElement('div');
+  grid.className = 'mosaic-grid';
+  for (let row = 0; row < rows; row++) {
+    const line = document.createElement('div');
+    line.className = 'mosaic-row';
+    pts.forEach((p, i) => {
+      if (p.row !== row) return;
+      const text = `weights [${p.weights.map((x) => x.toFixed(2)).join(', ')}]`;
+      const button = document.createElement('button');
+      button.className = 'tile';
+      button.title = text;
+      button.setAttribute('aria-label', `pick ${text}`);
+      button.dataset.weights = JSON.stringify(p.weights);
+      const v = document.createElement('span');
+      v.className = 'thumb';
+      button.append(v);
+      thumb(v, s.kind, r.objects[i].object);
+      const show = () => { caption.textContent = text; };
+      button.onmouseenter = show;
+      button.onfocus = show;
+      button.onclick = () => setWeights(p.weights.slice());
+      line.append(button);
+    });
+    grid.append(line);
+  }
+  box.append(grid, caption);
+}
+
+/** The singular values of M as bars on a log scale, with the ratio. */
+function drawSpectrum(s) {
+  const svg = $('spectrum');
+  svg.replaceChildren();
+  const sv = s.quality.singular_values;
+  const note = $('spectrum-note');
+  if (!sv.length) { note.textContent = ''; return; }
+  const top = Math.max(...sv);
+  const floor = Math.min(top * 1e-6, ...sv.filter((x) => x > 0)) / 2;
+  const lg = (x) => Math.log10(Math.max(x, floor));
+  const [x0, y0, w, h] = [44, 10, 266, 130];
+  const y = (v) => y0 + h * (lg(top) - lg(v)) / (lg(top) - lg(floor) || 1);
+  svg.append(el('line', { class: 'axis', x1: x0, y1: y0, x2: x0, y2: y0 + h }));
+  svg.append(el('line', { class: 'axis', x1: x0, y1: y0 + h, x2: x0 + w, y2: y0 + h }));
+  for (let e = Math.ceil(lg(floor)); e <= Math.floor(lg(top)); e++) {
+    const t = el('text', { class: 'tick', x: x0 - 4, y: y(10 ** e) + 4, 'text-anchor': 'end' });
+    t.textContent = `1e${e}`;
+    svg.append(t);
+  }
+  const bw = w / sv.length;
+  sv.forEach((v, i) => {
+    const bar = el('rect', { class: 'bar', x: x0 + i * bw + bw * 0.15, y: y(v), width: bw * 0.7, height: Math.max(0.5, y0 + h - y(v)) });
+    const title = el('title', {});
+    title.textContent = `sigma_${i + 1} = ${v.toExponential(3)}`;
+    bar.append(title);
+    svg.append(bar);
+  });
+  const label = el('text', { class: 'tick', x: x0 + w / 2, y: y0 + h + 22, 'text-anchor': 'middle' });
+  label.textContent = `${sv.length} singular values of M; ratio ${s.quality.condition_ratio.toExponential(2)}`;
+  svg.append(label);
+  note.textContent = s.quality.condition_ratio < 1e-3
+    ? 'A small ratio: some bases are nearly combinations of others, so analysis cannot tell some weights apart and a small change of an object moves its coordinates far (seed 5.32).'
+    : 'The ratio of the smallest to the largest singular value; near 1 the bases are well spread and analysis is well conditioned, near 0 some weights cannot be told apart (seed 5.32).';
 }
 
 // The triangle's corners B0, B1, B2 in picker coordinates.
@@ -163,6 +327,7 @@ function buildPicker(n) {
       svg.append(t);
     });
     svg.append(el('path', { class: 'curve', id: 'curve' }));
+    svg.append(el('path', { class: 'path', id: 'path' }));
     svg.append(el('g', { id: 'keymarks' }));
     svg.append(el('circle', { class: 'found', id: 'found', r: 9, cx: -999, cy: -999 }));
     svg.append(el('circle', { class: 'dot', id: 'dot', r: 7, 'data-testid': 'dot' }));
@@ -177,6 +342,17 @@ function buildPicker(n) {
     svg.onpointerdown = (e) => { dragging = true; svg.setPointerCapture(e.pointerId); move(e); };
     svg.onpointermove = (e) => { if (dragging) move(e); };
     svg.onpointerup = () => { dragging = false; };
+    // The arrow keys move the point, 8 picker units a press (2 with shift).
+    svg.onkeydown = (e) => {
+      const d = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] }[e.key];
+      if (!d) return;
+      e.preventDefault();
+      const step = e.shiftKey ? 2 : 8;
+      const [x, y] = pointOf(normalisedCorner(state.weights));
+      const l = barycentric([x + d[0] * step, y + d[1] * step]);
+      const rest = 1 - sliderWeights().reduce((a, b) => a + b, 0);
+      setWeights([...l.map((v) => v * rest), ...sliderWeights()]);
+    };
   } else {
     svg.hidden = true;
   }
@@ -228,6 +404,8 @@ function setWeights(w) {
     input.nextElementSibling.textContent = w[i].toFixed(2);
   });
   $('weights').textContent = `weights [${w.map((x) => x.toFixed(3)).join(', ')}]`;
+  $('picker').setAttribute('aria-valuetext', $('weights').textContent);
+  writeHash();
   requestSynthesis();
 }
 
@@ -282,9 +460,20 @@ async function analyse(file) {
   $('job').textContent = `job ${job.id.slice(0, 8)}: ${job.status}`;
   $('job').dataset.status = job.status;
   let last = job;
+  state.trace = [];
   await events(`/v1/jobs/${job.id}/events`, (name, j) => {
     last = j;
     const p = j.progress;
+    if (p && p.best_distance != null && p.evaluations) {
+      state.trace.push({ x: p.evaluations.morph, y: p.best_distance, phase: p.phase || j.method, w: p.best_weights });
+      drawConvergence();
+    }
+    // The end: the result is the curve's last point.
+    if (j.result && j.result.evaluations) {
+      const phase = state.trace.length ? state.trace.at(-1).phase : j.result.method;
+      state.trace.push({ x: j.result.evaluations.morph, y: j.result.distance, phase, w: j.result.weights });
+      drawConvergence();
+    }
     const extra = p && p.best_distance != null ? ` · ${p.phase || ''} best ${p.best_distance.toExponential(3)} after ${p.evaluations.morph} morphs` : '';
     $('job').textContent = `job ${j.id.slice(0, 8)}: ${j.status}${extra}`;
     $('job').dataset.status = j.status;
@@ -306,6 +495,49 @@ async function analyse(file) {
   draw($('original'), s.kind, original.object);
   const approx = await api('POST', `/v1/spaces/${s.id}/synthesize`, { weights: r.weights });
   draw($('approx'), s.kind, approx.object);
+}
+
+const PHASE_COLOURS = ['#08519c', '#a13d00', '#1b6e2f', '#6a3d9a', '#7a5200'];
+
+/** The best distance against morph evaluations, log scale, one colour per
+ * phase; and the path of the best weights in the picker. */
+function drawConvergence() {
+  const svg = $('convergence');
+  svg.hidden = false;
+  svg.replaceChildren();
+  const pts = state.trace.filter((p) => p.y > 0 && Number.isFinite(p.y));
+  if (!pts.length) return;
+  const [x0, y0, w, h] = [44, 10, 266, 120];
+  const xmax = Math.max(1, ...pts.map((p) => p.x));
+  const lo = Math.log10(Math.min(...pts.map((p) => p.y)));
+  const hi = Math.log10(Math.max(...pts.map((p) => p.y)));
+  const span = hi - lo || 1;
+  const px = (p) => [x0 + w * p.x / xmax, y0 + h * (hi - Math.log10(p.y)) / span];
+  svg.append(el('line', { class: 'axis', x1: x0, y1: y0, x2: x0, y2: y0 + h }));
+  svg.append(el('line', { class: 'axis', x1: x0, y1: y0 + h, x2: x0 + w, y2: y0 + h }));
+  for (const [v, yy] of [[hi, y0 + 4], [lo, y0 + h]]) {
+    const t = el('text', { class: 'tick', x: x0 - 4, y: yy, 'text-anchor': 'end' });
+    t.textContent = (10 ** v).toExponential(0);
+    svg.append(t);
+  }
+  const xl = el('text', { class: 'tick', x: x0 + w / 2, y: y0 + h + 18, 'text-anchor': 'middle' });
+  xl.textContent = `morph evaluations (to ${xmax}); best distance, log scale`;
+  svg.append(xl);
+  const phases = [...new Set(pts.map((p) => p.phase))];
+  phases.forEach((ph, k) => {
+    const mine = pts.filter((p) => p.phase === ph);
+    const colour = PHASE_COLOURS[k % PHASE_COLOURS.length];
+    svg.append(el('polyline', { class: 'trace', stroke: colour, points: mine.map((p) => px(p).join(',')).join(' ') }));
+    mine.forEach((p) => { const [cx, cy] = px(p); svg.append(el('circle', { class: 'point', cx, cy, r: 2.2, fill: colour })); });
+    const t = el('text', { class: 'tick', x: x0 + w, y: y0 + 10 + 12 * k, 'text-anchor': 'end', fill: colour });
+    t.textContent = ph;
+    svg.append(t);
+  });
+  const path = $('path');
+  if (path) {
+    const ws = state.trace.filter((p) => p.w && p.w.length >= 3).map((p) => pointOf(normalisedCorner(p.w)));
+    path.setAttribute('d', ws.length ? `M${ws.map((p) => p.join(',')).join('L')}` : '');
+  }
 }
 
 function showFound(w) {
@@ -404,9 +636,15 @@ function wire() {
   $('add-key').onclick = () => { state.keyframes.push(state.weights.slice()); drawKeys(); };
   $('clear-keys').onclick = () => { state.keyframes = []; drawKeys(); if ($('curve')) $('curve').setAttribute('d', ''); };
   $('play').onclick = () => play().catch((e) => { state.playing = false; showError(e); });
+  $('extrapolate').onchange = () => { if (state.space) drawMosaic(state.space).catch(showError); };
+  window.onhashchange = () => {
+    const h = readHash();
+    if (h.id && (!state.space || h.id !== state.space.id)) selectSpace(h.id, h.weights).catch(showError);
+  };
 }
 
 function refresh() {
+  state.space = null;
   loadSpaces().catch(showError);
   loadJobs().catch(showError);
 }

@@ -12,6 +12,44 @@ export function draw(el, kind, object) {
   el.textContent = JSON.stringify(object.values.map((v) => +v.toFixed(4)));
 }
 
+/** A small picture of `object` for tiles and thumbnails: images and polygons
+ * as in `draw`, meshes as an SVG silhouette (a WebGL context per tile would
+ * run out of contexts), vectors as a sparkline. */
+export function thumb(el, kind, object) {
+  if (kind === 'image') return drawImage(el, object);
+  if (kind === 'polygon') return drawPolygon(el, object.points);
+  if (kind === 'mesh') return drawSilhouette(el, object);
+  return drawSparkline(el, object.values);
+}
+
+function drawSilhouette(el, { vertices, faces }) {
+  // 3-D meshes seen along z (x right, y up); 2-D ones as they are.
+  const pts = vertices.map((v) => [v[0], v[1]]);
+  const [x, y, w, h] = bounds(pts);
+  const svg = document.createElementNS(SVG, 'svg');
+  svg.setAttribute('class', 'silhouette');
+  svg.setAttribute('viewBox', `${x} ${-(y + h)} ${w} ${h}`);
+  const path = faces.map((f) => `M${f.map((i) => `${pts[i][0]},${-pts[i][1]}`).join('L')}Z`).join('');
+  const shape = document.createElementNS(SVG, 'path');
+  shape.setAttribute('d', path);
+  svg.append(shape);
+  el.replaceChildren(svg);
+}
+
+function drawSparkline(el, values) {
+  const pts = values.slice(0, 256).map((v, i) => [i, v]);
+  const [x, y, w, h] = bounds(pts);
+  const svg = document.createElementNS(SVG, 'svg');
+  svg.setAttribute('class', 'sparkline');
+  svg.setAttribute('viewBox', `${x} ${-(y + h)} ${w} ${h}`);
+  svg.setAttribute('preserveAspectRatio', 'none');
+  const line = document.createElementNS(SVG, 'polyline');
+  line.setAttribute('points', pts.map(([i, v]) => `${i},${-v}`).join(' '));
+  line.setAttribute('vector-effect', 'non-scaling-stroke');
+  svg.append(line);
+  el.replaceChildren(svg);
+}
+
 function drawImage(el, { width, height, channels, pixels, landmarks }) {
   let c = el.querySelector('canvas.pixels');
   if (!c) {

@@ -112,8 +112,11 @@ async fn the_explorer_works_in_chromium() {
         c.demo = true;
     })
     .await;
-    let shots = app.dir.path().join("shots");
+    // Kept after the run, in the workspace's target directory, for a look.
+    let shots =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/explorer-shots");
     std::fs::create_dir_all(&shots).unwrap();
+    eprintln!("screenshots in {}", shots.display());
     let url = app.url.clone();
     let out = tokio::task::spawn_blocking(move || {
         Command::new("node")
