@@ -161,6 +161,21 @@ try {
   // end may be drawn at once: the chart holds both.
   check(points.length >= 1 && points.at(-1) >= 2, `the convergence chart drew the job's progress and its end: ${points.join(',')}`);
   await page.screenshot({ path: join(outDir, 'polygon-analysis.png') });
+  // A longer job, submitted by another client (annealing for 4 s, cooling slowly, progress
+  // every 0.5 s), followed from the job list: its chart gains points while
+  // it runs.
+  const slow = await (await page.request.post(`${base}/v1/spaces/${poly.id}/analyses`, {
+    data: { object: made.object, method: 'annealing', options: { max_seconds: 4, cooling: 0.99999, tolerance: 1e-300, refine: false } },
+  })).json();
+  await page.waitForSelector(`#jobs li[data-id="${slow.id}"]`, { timeout: 10000 });
+  await page.evaluate(() => { window.points = []; delete document.querySelector('#job').dataset.weights; });
+  await page.locator(`#jobs li[data-id="${slow.id}"]`).click();
+  await page.waitForFunction(() => document.querySelector('#job').dataset.weights, null, { timeout: 60000 });
+  const grown = await page.evaluate(() => window.points);
+  const slowEnd = await (await page.request.get(`${base}/v1/jobs/${slow.id}`)).json();
+  check(new Set(grown).size >= 3 && grown.at(-1) > grown[0],
+    `the convergence chart gained points while annealing ran: ${grown.join(',')} (${slowEnd.status}, ${slowEnd.result && slowEnd.result.evaluations.morph} morphs)`);
+  await page.locator('#convergence').screenshot({ path: join(outDir, 'convergence.png') });
 
   // Polygons draw as SVG, meshes in the mesh viewer, and both react to the picker.
   for (const [name, selector] of [['demo: polygon', '#view svg.polygon'], ['demo: height', '#view canvas.mesh']]) {

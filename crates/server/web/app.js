@@ -115,10 +115,21 @@ async function loadJobs() {
   const page = await api('GET', '/v1/jobs?limit=10');
   $('jobs').replaceChildren(...page.results.reverse().map((j) => {
     const li = document.createElement('li');
+    li.dataset.id = j.id;
+    li.tabIndex = 0;
+    li.onkeydown = (e) => { if (e.key === 'Enter') li.onclick(); };
     li.innerHTML = `<span class="status-${j.status}"></span><span class="sub"></span>`;
     li.firstChild.textContent = `${j.method}: ${j.status}`;
     li.lastChild.textContent = `${j.id.slice(0, 8)} · ${j.result ? `distance ${j.result.distance.toExponential(2)}` : ''}`;
-    li.onclick = () => { if (j.result) showFound(j.result.weights); };
+    // A running job of the open space is followed live; an ended one shows
+    // its found point.
+    li.onclick = async () => {
+      const now = await api('GET', `/v1/jobs/${j.id}`).catch(() => j);
+      if (['enqueued', 'processing'].includes(now.status) && state.space && now.space_id === state.space.id) {
+        delete $('job').dataset.weights;
+        follow(now).catch(showError);
+      } else if (now.result) showFound(now.result.weights);
+    };
     return li;
   }));
 }
@@ -145,7 +156,7 @@ async function selectSpace(id, weights) {
   buildPicker(s.base_count);
   drawKeys();
   drawSpectrum(s);
-  $('convergence').hidden = true;
+  $('convergence').setAttribute('hidden', '');
   let w = Array(s.base_count).fill(0);
   if (s.base_count >= 3) w.fill(1 / 3, 0, 3); else w.fill(1 / s.base_count);
   if (weights && weights.length === s.base_count && weights.every(Number.isFinite)) w = weights;
@@ -318,7 +329,7 @@ function buildPicker(n) {
   sliders.replaceChildren();
   const extra = n >= 3 ? n - 3 : n - 1;
   if (n >= 3) {
-    svg.hidden = false;
+    svg.removeAttribute('hidden');
     svg.append(el('polygon', { class: 'tri', points: CORNERS.map((p) => p.join(',')).join(' ') }));
     const offs = [[-8, -8], [-40, 22], [10, 22]];
     CORNERS.forEach((p, i) => {
@@ -354,7 +365,7 @@ function buildPicker(n) {
       setWeights([...l.map((v) => v * rest), ...sliderWeights()]);
     };
   } else {
-    svg.hidden = true;
+    svg.setAttribute('hidden', '');
   }
   for (let k = 0; k < extra; k++) {
     const i = n >= 3 ? k + 3 : k + 1;
@@ -454,6 +465,20 @@ async function analyse(file) {
   delete $('job').dataset.weights;
   $('compare').hidden = true;
   const job = await api('POST', `/v1/spaces/${s.id}/analyses`, { object, method: $('method').value });
+  const last = await follow(job);
+  if (last.status !== 'succeeded') return;
+  const r = last.result;
+  // The original beside the approximation.
+  $('compare').hidden = false;
+  const original = await api('POST', '/v1/morph', { kind: s.kind, a: object, b: object, t: 0 });
+  draw($('original'), s.kind, original.object);
+  const approx = await api('POST', `/v1/spaces/${s.id}/synthesize`, { weights: r.weights });
+  draw($('approx'), s.kind, approx.object);
+}
+
+/** Follows a job's events to its end: its state in the analysis pane and
+ * its convergence chart; returns the job as it ended. */
+async function follow(job) {
   const bar = $('job-progress');
   bar.hidden = false;
   bar.removeAttribute('value');
@@ -483,18 +508,13 @@ async function analyse(file) {
   loadJobs().catch(showError);
   if (last.status !== 'succeeded') {
     $('job').textContent = `job ${last.id.slice(0, 8)}: ${last.status}${last.error ? ` · ${last.error.detail}` : ''}`;
-    return;
+    return last;
   }
   const r = last.result;
   $('job').textContent = `job ${last.id.slice(0, 8)}: succeeded · ${r.method} · distance ${r.distance.toExponential(3)} · ${r.evaluations.morph} morphs`;
   $('job').dataset.weights = JSON.stringify(r.weights);
   showFound(r.weights);
-  // The original beside the approximation.
-  $('compare').hidden = false;
-  const original = await api('POST', '/v1/morph', { kind: s.kind, a: object, b: object, t: 0 });
-  draw($('original'), s.kind, original.object);
-  const approx = await api('POST', `/v1/spaces/${s.id}/synthesize`, { weights: r.weights });
-  draw($('approx'), s.kind, approx.object);
+  return last;
 }
 
 const PHASE_COLOURS = ['#08519c', '#a13d00', '#1b6e2f', '#6a3d9a', '#7a5200'];
@@ -503,7 +523,7 @@ const PHASE_COLOURS = ['#08519c', '#a13d00', '#1b6e2f', '#6a3d9a', '#7a5200'];
  * phase; and the path of the best weights in the picker. */
 function drawConvergence() {
   const svg = $('convergence');
-  svg.hidden = false;
+  svg.removeAttribute('hidden');
   svg.replaceChildren();
   const pts = state.trace.filter((p) => p.y > 0 && Number.isFinite(p.y));
   if (!pts.length) return;
@@ -651,4 +671,6 @@ function refresh() {
 
 wire();
 refresh();
+// Jobs submitted elsewhere (other clients, queue consumers) appear too.
+setInterval(() => { if (!document.hidden) loadJobs().catch(() => {}); }, 2000);
 document.body.dataset.ready = 'true';

@@ -378,6 +378,29 @@ struct Side<'a> {
 }
 
 impl Image {
+    /// [`Image::sample_into`] for `C` channels known at compile time.
+    #[inline(always)]
+    fn sample<const C: usize>(
+        &self,
+        pixels: &[f64],
+        x: f64,
+        y: f64,
+        weight: f64,
+        acc: &mut [f64; C],
+    ) {
+        let (u, fu, u1) = axis(x, self.w);
+        let (v, fv, v1) = axis(y, self.h);
+        let (r0, r1) = (v * self.w, v1 * self.w);
+        let (p00, p01, p10, p11) = ((r0 + u) * C, (r0 + u1) * C, (r1 + u) * C, (r1 + u1) * C);
+        let (a, b) = (&pixels[p00..p00 + C], &pixels[p01..p01 + C]);
+        let (cc, d) = (&pixels[p10..p10 + C], &pixels[p11..p11 + C]);
+        for ch in 0..C {
+            let top = a[ch] + fu * (b[ch] - a[ch]);
+            let bottom = cc[ch] + fu * (d[ch] - cc[ch]);
+            acc[ch] += weight * (top + fv * (bottom - top));
+        }
+    }
+
     /// Bilinear sample of `pixels` at (x, y) in pixel units (centres at
     /// half-integers), the border clamped, channel `ch`, for all channels at
     /// once into `acc`, scaled by `weight`.
@@ -434,7 +457,19 @@ fn affine_map(d: [[f64; 2]; 3], s: [[f64; 2]; 3]) -> [f64; 6] {
     ]
 }
 
-/// The piecewise-affine warp and dissolve into `out` (pixels only).
+/// One destination triangle: its counter-clockwise vertices, the pixel rows
+/// it spans, and per live side its map back into that side (`None`: the
+/// identity).
+struct Placed {
+    d: [[f64; 2]; 3],
+    rows: (usize, usize),
+    maps: [Option<[f64; 6]>; 2],
+}
+
+/// The piecewise-affine warp and dissolve into `out` (pixels only), row by
+/// row: each row's spans of the triangles that cross it are filled left to
+/// right, so that the output is written, and the sources read, in memory
+/// order (a triangle-by-triangle walk jumped a row's stride at every span).
 fn affine(
     image: &Image,
     triangles: &[[u32; 3]],
@@ -442,10 +477,9 @@ fn affine(
     sides: &[Side; 2],
     out: &mut [f64],
 ) {
-    let Image { w, h, c } = *image;
-    let mut covered = vec![false; w * h];
-    let mut acc = vec![0.0; c];
+    let Image { h, c, .. } = *image;
     let live: Vec<&Side> = sides.iter().filter(|s| s.weight != 0.0).collect();
+    let mut placed: Vec<Placed> = Vec::with_capacity(triangles.len());
     for &tri in triangles {
         let d = tri.map(|v| pt[v as usize]);
         let area = orient(d[0], d[1], d[2]);
@@ -454,66 +488,134 @@ fn affine(
         }
         // Counter-clockwise, so that inside is where every edge function is
         // non-negative.
-        let d = if area > 0.0 { d } else { [d[0], d[2], d[1]] };
-        let maps: Vec<(Option<[f64; 6]>, &Side)> = live
-            .iter()
-            .map(|side| {
-                let s = tri.map(|v| side.controls[v as usize]);
-                let s = if area > 0.0 { s } else { [s[0], s[2], s[1]] };
-                ((s != d).then(|| affine_map(d, s)), *side)
-            })
-            .collect();
+        let flip = |x: [[f64; 2]; 3]| if area > 0.0 { x } else { [x[0], x[2], x[1]] };
+        let d = flip(d);
+        let mut maps = [None; 2];
+        for (m, side) in maps.iter_mut().zip(&live) {
+            let s = flip(tri.map(|v| side.controls[v as usize]));
+            *m = (s != d).then(|| affine_map(d, s));
+        }
         let ymin = d.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
         let ymax = d.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
-        let (y0, y1) = (pixel_from(ymin, h), pixel_to(ymax, h));
-        for y in y0..y1 {
-            let yc = y as f64 + 0.5;
-            let Some((x0, x1)) = span(d, yc, w) else {
+        let rows = (pixel_from(ymin, h), pixel_to(ymax, h));
+        if rows.0 < rows.1 {
+            placed.push(Placed { d, rows, maps });
+        }
+    }
+    placed.sort_by_key(|p| p.rows.0);
+    match c {
+        1 => rows_of::<1>(image, &placed, &live, out),
+        3 => rows_of::<3>(image, &placed, &live, out),
+        _ => rows_of::<4>(image, &placed, &live, out),
+    }
+}
+
+fn rows_of<const C: usize>(image: &Image, placed: &[Placed], live: &[&Side], out: &mut [f64]) {
+    let (w, h) = (image.w, image.h);
+    let mut covered = vec![false; w];
+    let mut active: Vec<usize> = Vec::new();
+    let mut next = 0;
+    for y in 0..h {
+        while next < placed.len() && placed[next].rows.0 <= y {
+            active.push(next);
+            next += 1;
+        }
+        active.retain(|&t| placed[t].rows.1 > y);
+        covered.fill(false);
+        let yc = y as f64 + 0.5;
+        let row = &mut out[y * w * C..(y + 1) * w * C];
+        for &t in &active {
+            let p = &placed[t];
+            let Some((x0, x1)) = span(p.d, yc, w) else {
                 continue;
             };
+            fill_span::<C>(image, p, live, y, yc, x0, x1, &mut covered, row);
+        }
+        // Pixels no triangle covers (a fold-over): the dissolve in place.
+        for x in (0..w).filter(|&x| !covered[x]) {
+            let at = (y * w + x) * C;
+            let mut acc = [0.0; C];
+            for side in live {
+                for (o, v) in acc.iter_mut().zip(&side.pixels[at..at + C]) {
+                    *o += side.weight * v;
+                }
+            }
+            row[x * C..(x + 1) * C].copy_from_slice(&acc);
+        }
+    }
+}
+
+/// Fills the pixels x0..x1 of row y that no earlier triangle covered.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn fill_span<const C: usize>(
+    image: &Image,
+    p: &Placed,
+    live: &[&Side],
+    y: usize,
+    yc: f64,
+    x0: usize,
+    x1: usize,
+    covered: &mut [bool],
+    row: &mut [f64],
+) {
+    let w = image.w;
+    let base = y * w * C;
+    // The source positions at x0's centre, and their steps along the row.
+    let start = |m: &[f64; 6]| {
+        let xc = x0 as f64 + 0.5;
+        [
+            m[0] * xc + m[1] * yc + m[2],
+            m[3] * xc + m[4] * yc + m[5],
+            m[0],
+            m[3],
+        ]
+    };
+    match (live, p.maps) {
+        // One image, its own landmarks: the pixels themselves, bit for bit.
+        ([side], [None, _]) => {
             for x in x0..x1 {
-                let idx = y * w + x;
-                if covered[idx] {
+                if !covered[x] {
+                    covered[x] = true;
+                    row[x * C..(x + 1) * C]
+                        .copy_from_slice(&side.pixels[base + x * C..base + (x + 1) * C]);
+                }
+            }
+        }
+        _ => {
+            let pos: [Option<[f64; 4]>; 2] =
+                [p.maps[0].as_ref().map(start), p.maps[1].as_ref().map(start)];
+            for (k, x) in (x0..x1).enumerate() {
+                if covered[x] {
                     continue;
                 }
-                covered[idx] = true;
-                let xc = x as f64 + 0.5;
-                let px = &mut out[idx * c..(idx + 1) * c];
-                if let [(None, side)] = maps[..] {
-                    // The identity, weight 1: the pixel itself, bit for bit.
-                    px.copy_from_slice(&side.pixels[idx * c..(idx + 1) * c]);
-                    continue;
-                }
-                acc.fill(0.0);
-                for (map, side) in &maps {
-                    match map {
+                covered[x] = true;
+                let mut acc = [0.0; C];
+                for (side, q) in live.iter().zip(pos) {
+                    match q {
                         None => {
-                            for (o, v) in acc.iter_mut().zip(&side.pixels[idx * c..]) {
+                            for (o, v) in acc
+                                .iter_mut()
+                                .zip(&side.pixels[base + x * C..base + (x + 1) * C])
+                            {
                                 *o += side.weight * v;
                             }
                         }
-                        Some(m) => image.sample_into(
-                            side.pixels,
-                            m[0] * xc + m[1] * yc + m[2],
-                            m[3] * xc + m[4] * yc + m[5],
-                            side.weight,
-                            &mut acc,
-                        ),
+                        Some([sx, sy, dx, dy]) => {
+                            let f = k as f64;
+                            image.sample::<C>(
+                                side.pixels,
+                                sx + f * dx,
+                                sy + f * dy,
+                                side.weight,
+                                &mut acc,
+                            );
+                        }
                     }
                 }
-                px.copy_from_slice(&acc);
+                row[x * C..(x + 1) * C].copy_from_slice(&acc);
             }
         }
-    }
-    // Pixels no triangle covers (a fold-over): the dissolve in place.
-    for (idx, _) in covered.iter().enumerate().filter(|(_, c)| !**c) {
-        acc.fill(0.0);
-        for side in &live {
-            for (o, v) in acc.iter_mut().zip(&side.pixels[idx * c..]) {
-                *o += side.weight * v;
-            }
-        }
-        out[idx * c..(idx + 1) * c].copy_from_slice(&acc);
     }
 }
 
