@@ -378,6 +378,34 @@ struct Side<'a> {
 }
 
 impl Image {
+    /// The bilinear sample at (x, y) of `C` channels: inside the image
+    /// without clamping or wide conversions (the common case), else
+    /// through [`Image::sample`].
+    #[inline(always)]
+    fn texel<const C: usize>(&self, pixels: &[f64], x: f64, y: f64) -> [f64; C] {
+        let (u, v) = (x - 0.5, y - 0.5);
+        if u >= 0.0 && v >= 0.0 && u < (self.w - 1) as f64 && v < (self.h - 1) as f64 {
+            // Non-negative and below the size, so truncation is the floor
+            // and i32 holds it (an image side is at most 2^31).
+            let (i, j) = (u as i32, v as i32);
+            let (fu, fv) = (u - i as f64, v - j as f64);
+            let p = (j as usize * self.w + i as usize) * C;
+            let q = p + self.w * C;
+            let (top, bottom) = (&pixels[p..p + 2 * C], &pixels[q..q + 2 * C]);
+            let mut out = [0.0; C];
+            for ch in 0..C {
+                let t = top[ch] + fu * (top[C + ch] - top[ch]);
+                let b = bottom[ch] + fu * (bottom[C + ch] - bottom[ch]);
+                out[ch] = t + fv * (b - t);
+            }
+            out
+        } else {
+            let mut out = [0.0; C];
+            self.sample::<C>(pixels, x, y, 1.0, &mut out);
+            out
+        }
+    }
+
     /// [`Image::sample_into`] for `C` channels known at compile time.
     #[inline(always)]
     fn sample<const C: usize>(
@@ -572,6 +600,28 @@ fn fill_span<const C: usize>(
         ]
     };
     match (live, p.maps) {
+        // Every in-between: both images mapped. The positions step along the
+        // row (the rounding this adds is below 1e-10 px over a row).
+        ([a, b], [Some(ma), Some(mb)]) => {
+            let [mut ax, mut ay, adx, ady] = start(&ma);
+            let [mut bx, mut by, bdx, bdy] = start(&mb);
+            let (wa, wb) = (a.weight, b.weight);
+            for x in x0..x1 {
+                if !covered[x] {
+                    covered[x] = true;
+                    let pa = image.texel::<C>(a.pixels, ax, ay);
+                    let pb = image.texel::<C>(b.pixels, bx, by);
+                    let o = &mut row[x * C..(x + 1) * C];
+                    for ch in 0..C {
+                        o[ch] = wa * pa[ch] + wb * pb[ch];
+                    }
+                }
+                ax += adx;
+                ay += ady;
+                bx += bdx;
+                by += bdy;
+            }
+        }
         // One image, its own landmarks: the pixels themselves, bit for bit.
         ([side], [None, _]) => {
             for x in x0..x1 {
