@@ -996,8 +996,8 @@ components:
       description: "none, or pca: each polygon or mesh base moved to its centroid and principal axes (seed 5.6)."
     MeshMorph:
       type: string
-      enum: [linear, arap]
-      description: "linear; arap (as-rigid-as-possible over the triangles)."
+      enum: [linear, arap, intrinsic]
+      description: "linear; arap (as-rigid-as-possible over the triangles); intrinsic (3-D meshes: arap's rotations with each face's metric on its log-Euclidean geodesic, S(t) = S^t, so that a face's volume factor changes geometrically and twists do not swell)."
     Interpolation:
       type: string
       enum: [linear, catmull_rom]

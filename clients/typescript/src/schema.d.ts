@@ -679,10 +679,10 @@ export interface components {
          */
         Align: "none" | "pca";
         /**
-         * @description linear; arap (as-rigid-as-possible over the triangles).
+         * @description linear; arap (as-rigid-as-possible over the triangles); intrinsic (3-D meshes: arap's rotations with each face's metric on its log-Euclidean geodesic, S(t) = S^t, so that a face's volume factor changes geometrically and twists do not swell).
          * @enum {string}
          */
-        MeshMorph: "linear" | "arap";
+        MeshMorph: "linear" | "arap" | "intrinsic";
         /**
          * @description linear, or catmull_rom: cubic Hermite with chord tangents.
          * @enum {string}

@@ -99,6 +99,44 @@ fn arap(c: &mut Criterion) {
     }
 }
 
+/// The 3-D `intrinsic` (arap with the geodesic stretch) beside `arap` on the
+/// 10 082-face mesh, in the same run: a cached call (a new t) and a new
+/// target (the factor cached; the decompositions, and for `intrinsic` the
+/// stretch's eigen-decompositions, made again).
+fn intrinsic(c: &mut Criterion) {
+    let (a, b) = meshes(72, 3);
+    let mut g = c.benchmark_group("intrinsic_vs_arap_3d_10082f");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    for name in ["arap", "intrinsic"] {
+        let m = morphspace_core::morph::prepare(
+            morphspace_core::morph::by_name(name).unwrap(),
+            a.shape(),
+            a.values(),
+        )
+        .unwrap();
+        m.morph(a.shape(), a.values(), &b, 0.5).unwrap();
+        let mut t = 0.0;
+        g.bench_function(format!("{name}_cached_call"), |bench| {
+            bench.iter(|| {
+                t += 0.001;
+                m.morph(a.shape(), a.values(), &b, black_box(0.3 + t))
+                    .unwrap()
+            })
+        });
+        let mut k = 0u64;
+        g.bench_function(format!("{name}_new_target"), |bench| {
+            bench.iter(|| {
+                k += 1;
+                let bk: Vec<f64> = b.iter().map(|x| x * (1.0 + 1e-6 * k as f64)).collect();
+                m.morph(a.shape(), a.values(), &bk, 0.37).unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
 /// The polygon triangulation `arap` polygons are registered with, at 1k,
 /// 10k and 100k points of a wavy disc: O(n log n) since the inside is marked
 /// by one walk over the faces (a point-in-polygon test per face made 100k
@@ -121,5 +159,5 @@ fn triangulation(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, arap, triangulation);
+criterion_group!(benches, arap, intrinsic, triangulation);
 criterion_main!(benches);

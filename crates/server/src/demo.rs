@@ -1,7 +1,7 @@
 //! Example spaces drawn by code, registered by `serve --demo` so that a new
 //! user sees working spaces at once: polygon shapes with `arap`, procedural
-//! images, landmarked cartoon faces with `warp`, and a mesh family (a height
-//! field) that exports to glTF.
+//! images, landmarked cartoon faces with `warp`, a mesh family (a height
+//! field) that exports to glTF, and a twisted and bent bar with `intrinsic`.
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -249,9 +249,101 @@ pub fn mesh_space() -> Value {
     json!({ "name": "demo: height fields (linear mesh)", "kind": "mesh", "bases": bases })
 }
 
+/// Rings along the demo bar.
+const BAR_RINGS: usize = 17;
+
+/// A closed bar of square cross-section (0.5 x 0.5) and length 2 along y,
+/// glTF's up axis: `BAR_RINGS` rings of 8 vertices (corners and edge
+/// midpoints) and a fan at each end, faces outward; `place` moves each
+/// vertex (x, y, z) of the straight bar.
+fn bar(place: impl Fn([f64; 3]) -> [f64; 3]) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let h = 0.25;
+    let ring = [
+        [h, 0.0],
+        [h, h],
+        [0.0, h],
+        [-h, h],
+        [-h, 0.0],
+        [-h, -h],
+        [0.0, -h],
+        [h, -h],
+    ];
+    let mut v = Vec::new();
+    for r in 0..BAR_RINGS {
+        let y = -1.0 + 2.0 * r as f64 / (BAR_RINGS - 1) as f64;
+        v.extend(ring.iter().map(|&[x, z]| [x, y, z]));
+    }
+    let (bottom, top) = (v.len(), v.len() + 1);
+    v.push([0.0, -1.0, 0.0]);
+    v.push([0.0, 1.0, 0.0]);
+    let mut f = Vec::new();
+    for r in 0..BAR_RINGS - 1 {
+        for i in 0..8 {
+            let (a, b) = (r * 8 + i, r * 8 + (i + 1) % 8);
+            f.push([a, b + 8, b]);
+            f.push([a, a + 8, b + 8]);
+        }
+    }
+    let last = (BAR_RINGS - 1) * 8;
+    for i in 0..8 {
+        f.push([bottom, i, (i + 1) % 8]);
+        f.push([top, last + (i + 1) % 8, last + i]);
+    }
+    // Outward: a positive signed volume (flipped if the winding says not).
+    let vol: f64 = f
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| v[i]);
+            a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0])
+        })
+        .sum();
+    if vol < 0.0 {
+        for t in &mut f {
+            t.swap(1, 2);
+        }
+    }
+    (v.into_iter().map(place).collect(), f)
+}
+
+/// A straight bar, the bar twisted a quarter turn end to end, and the bar
+/// bent through 60 degrees, with `intrinsic`: in between, a twist keeps the
+/// bar's volume, where `arap` swells it.
+pub fn bar_space() -> Value {
+    let twist = |p: [f64; 3]| {
+        let a = 0.25 * PI * (p[1] + 1.0);
+        [
+            p[0] * a.cos() - p[2] * a.sin(),
+            p[1],
+            p[0] * a.sin() + p[2] * a.cos(),
+        ]
+    };
+    let bend = |p: [f64; 3]| {
+        let beta = PI / 3.0;
+        let r = 2.0 / beta;
+        let phi = beta * (p[1] + 1.0) / 2.0;
+        [
+            r - (r - p[0]) * phi.cos(),
+            -1.0 + (r - p[0]) * phi.sin(),
+            p[2],
+        ]
+    };
+    let bases: Vec<Value> = [bar(|p| p), bar(twist), bar(bend)]
+        .iter()
+        .map(|(v, f)| json!({ "vertices": v, "faces": f }))
+        .collect();
+    json!({ "name": "demo: twisted bar (intrinsic)", "kind": "mesh", "morph": "intrinsic", "bases": bases })
+}
+
 /// Every demo space.
 pub fn spaces() -> Vec<Value> {
-    vec![polygon_space(), image_space(), face_space(), mesh_space()]
+    vec![
+        polygon_space(),
+        image_space(),
+        face_space(),
+        mesh_space(),
+        bar_space(),
+    ]
 }
 
 /// Registers the demo spaces that are not there yet (by name, in the open

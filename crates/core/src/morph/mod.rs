@@ -5,8 +5,8 @@ mod intrinsic;
 mod linear;
 mod warp;
 
-pub use arap::{triangulate, Arap, ArapFactor, ArapPolygon};
-pub use intrinsic::Intrinsic;
+pub use arap::{triangulate, Arap, ArapFactor, ArapPolygon, Stretch};
+pub use intrinsic::{Intrinsic, IntrinsicMesh};
 pub use linear::Linear;
 pub use warp::{Warp, WarpField, TPS_GRID};
 

@@ -11,6 +11,7 @@ mod contract;
 mod cutoff;
 mod family;
 mod hostile;
+mod intrinsic;
 mod jobs;
 mod limits;
 mod memory;

@@ -1,8 +1,8 @@
 from typing import Literal
 
-MeshMorph = Literal['arap', 'linear']
+MeshMorph = Literal['arap', 'intrinsic', 'linear']
 
-MESH_MORPH_VALUES: set[MeshMorph] = { 'arap', 'linear',  }
+MESH_MORPH_VALUES: set[MeshMorph] = { 'arap', 'intrinsic', 'linear',  }
 
 def check_mesh_morph(value: str) -> MeshMorph:
     if value in MESH_MORPH_VALUES:

@@ -51,9 +51,26 @@ pub struct ArapFactor {
     last: Mutex<Option<Arc<Decomposition>>>,
 }
 
+/// How each face's stretch S goes from I at t = 0 to S at t = 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Stretch {
+    /// (1 - t) I + t S, as Alexa et al. 2000: `arap`.
+    #[default]
+    Linear,
+    /// S^t = exp(t log S): the geodesic of the face's metric S^2 (its first
+    /// fundamental form) in the log-Euclidean sense, so that each face's
+    /// volume factor det S(t) = (det S)^t changes geometrically: the 3-D
+    /// `intrinsic`. The linear blend's det((I + S) / 2) >= sqrt(det S) is
+    /// what inflates a twisted shape.
+    Geodesic,
+}
+
 /// Per-face polar decompositions A = R S of one (source, target) pair.
 struct Decomposition {
     target: Vec<f64>,
+    /// 3-D, for [`Stretch::Geodesic`]: per face the logarithms of S's
+    /// eigenvalues and its eigenvectors (row-major), made on first use.
+    log: std::sync::OnceLock<Vec<[f64; 12]>>,
     /// 2-D: [theta, unused...] (unwrapped, shifted); 3-D: [axis x, y, z, angle]
     /// of R, angle in [0, pi] (the short way from I).
     rot: Vec<[f64; 4]>,
@@ -122,15 +139,21 @@ impl ArapFactor {
         }
     }
 
-    /// m(source, target, t) into `out`.
-    pub(super) fn morph_into(&self, target: &[f64], t: f64, out: &mut [f64]) -> Result<()> {
+    /// m(source, target, t) into `out`, the stretch interpolated by `stretch`.
+    pub(super) fn morph_with(
+        &self,
+        target: &[f64],
+        t: f64,
+        stretch: Stretch,
+        out: &mut [f64],
+    ) -> Result<()> {
         let dim = self.dim;
         let n = self.n_unknown;
         let dec = self.decomposition(target);
         let mut rhs = if dim == 2 {
             self.rhs_2d(&dec, t)
         } else {
-            self.rhs_3d(&dec, t)
+            self.rhs_3d(&dec, t, stretch)
         };
         if n > 0 {
             self.llt
@@ -245,6 +268,7 @@ impl ArapFactor {
         let shift = 2.0 * PI * (mean / (2.0 * PI)).round();
         Decomposition {
             target: target.to_vec(),
+            log: std::sync::OnceLock::new(),
             rot: theta.iter().map(|th| [th - shift, 0.0, 0.0, 0.0]).collect(),
             sym: sym
                 .iter()
@@ -397,6 +421,7 @@ impl ArapFactor {
         }
         Decomposition {
             target: target.to_vec(),
+            log: std::sync::OnceLock::new(),
             rot,
             sym,
         }
@@ -404,7 +429,37 @@ impl ArapFactor {
 
     /// 3-D: A(t) = slerp(I, R, t) ((1 - t) I + t S), the slerp by Rodrigues'
     /// formula about R's axis.
-    fn rhs_3d(&self, dec: &Decomposition, t: f64) -> Vec<f64> {
+    fn rhs_3d(&self, dec: &Decomposition, t: f64, stretch: Stretch) -> Vec<f64> {
+        let logs = (stretch == Stretch::Geodesic).then(|| {
+            dec.log.get_or_init(|| {
+                dec.sym
+                    .iter()
+                    .map(|&[s11, s12, s13, s22, s23, s33]| {
+                        let e = nalgebra::SymmetricEigen::new(Matrix3::new(
+                            s11, s12, s13, s12, s22, s23, s13, s23, s33,
+                        ));
+                        let v = e.eigenvectors;
+                        // S is positive semi-definite; a flat face's zero
+                        // stretch stays (nearly) zero.
+                        let l = e.eigenvalues.map(|x| x.max(1e-12).ln());
+                        [
+                            l[0],
+                            l[1],
+                            l[2],
+                            v[(0, 0)],
+                            v[(0, 1)],
+                            v[(0, 2)],
+                            v[(1, 0)],
+                            v[(1, 1)],
+                            v[(1, 2)],
+                            v[(2, 0)],
+                            v[(2, 1)],
+                            v[(2, 2)],
+                        ]
+                    })
+                    .collect()
+            })
+        });
         self.parallel_rhs(3, |range, rhs| {
             for i in range {
                 let [x, y, z, angle] = dec.rot[i];
@@ -415,13 +470,30 @@ impl ArapFactor {
                     [y * x * c1 + z * sn, cs + y * y * c1, y * z * c1 - x * sn],
                     [z * x * c1 - y * sn, z * y * c1 + x * sn, cs + z * z * c1],
                 ];
-                let [s11, s12, s13, s22, s23, s33] = dec.sym[i];
-                let u = 1.0 - t;
-                let m = [
-                    [u + t * s11, t * s12, t * s13],
-                    [t * s12, u + t * s22, t * s23],
-                    [t * s13, t * s23, u + t * s33],
-                ];
+                let m = match logs {
+                    None => {
+                        let [s11, s12, s13, s22, s23, s33] = dec.sym[i];
+                        let u = 1.0 - t;
+                        [
+                            [u + t * s11, t * s12, t * s13],
+                            [t * s12, u + t * s22, t * s23],
+                            [t * s13, t * s23, u + t * s33],
+                        ]
+                    }
+                    Some(logs) => {
+                        // V diag(exp(t log lambda)) V^T.
+                        let e = &logs[i];
+                        let d = [(t * e[0]).exp(), (t * e[1]).exp(), (t * e[2]).exp()];
+                        let v = |r: usize, c: usize| e[3 + 3 * r + c];
+                        let mut m = [[0.0; 3]; 3];
+                        for (r, row) in m.iter_mut().enumerate() {
+                            for (c, x) in row.iter_mut().enumerate() {
+                                *x = (0..3).map(|k| v(r, k) * d[k] * v(c, k)).sum();
+                            }
+                        }
+                        m
+                    }
+                };
                 let mut at = [[0.0; 3]; 3];
                 for (row, rrow) in at.iter_mut().zip(&r) {
                     for (c, v) in row.iter_mut().enumerate() {

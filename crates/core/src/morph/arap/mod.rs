@@ -26,7 +26,7 @@ mod walk;
 
 use std::sync::{Arc, Mutex};
 
-pub use factor::ArapFactor;
+pub use factor::{ArapFactor, Stretch};
 pub use triangulate::triangulate;
 
 use super::{Morph, Prepared};
@@ -40,6 +40,8 @@ const CACHE_CAPACITY: usize = 64;
 #[derive(Debug, Default)]
 pub struct Arap {
     cache: Mutex<Vec<Arc<ArapFactor>>>,
+    /// How the per-face stretch is interpolated (`arap`: linearly).
+    stretch: Stretch,
     /// Factors built since this instance was made: a cached analysis builds
     /// one per base its chains start from, not one per evaluation.
     built: std::sync::atomic::AtomicU64,
@@ -73,6 +75,15 @@ impl Arap {
     /// A new morph with an empty factor cache.
     pub fn new() -> Self {
         Arap::default()
+    }
+
+    /// The same machinery with the stretch interpolated by `stretch` (the
+    /// 3-D `intrinsic` uses [`Stretch::Geodesic`]).
+    pub fn with_stretch(stretch: Stretch) -> Self {
+        Arap {
+            stretch,
+            ..Arap::default()
+        }
     }
 
     /// Factors this instance has built (cache misses).
@@ -138,7 +149,7 @@ impl Morph for Arap {
         t: f64,
         out: &mut [f64],
     ) -> Result<()> {
-        self.factor(shape, a)?.morph_into(b, t, out)
+        self.factor(shape, a)?.morph_with(b, t, self.stretch, out)
     }
 }
 
