@@ -49,18 +49,6 @@ async fn sampled(app: &TestApp, id: &str, drawn: &Value) -> Value {
     v["object"].clone()
 }
 
-async fn morph(app: &TestApp, morph: &str, a: &Value, b: &Value, t: f64) -> Value {
-    let (s, v) = app
-        .post(
-            "/v1/morph",
-            "/v1/morph",
-            &json!({ "kind": "polygon", "morph": morph, "a": a, "b": b, "t": t }),
-        )
-        .await;
-    assert_eq!(s, 200, "{v}");
-    v["object"].clone()
-}
-
 #[tokio::test]
 async fn property_checks_hold_for_linear_and_are_recomputed_from_their_evidence() {
     let app = spawn_app(0).await;
@@ -135,11 +123,13 @@ async fn property_checks_hold_for_linear_and_are_recomputed_from_their_evidence(
         q["z"].as_f64().unwrap(),
     );
     let (ax, ay) = (
-        morph(&app, "intrinsic", &a, &b, x).await,
-        morph(&app, "intrinsic", &a, &b, y).await,
+        app.morph("polygon", "intrinsic", &a, &b, x).await,
+        app.morph("polygon", "intrinsic", &a, &b, y).await,
     );
-    let lhs = morph(&app, "intrinsic", &ax, &ay, z).await;
-    let rhs = morph(&app, "intrinsic", &a, &b, x + z * (y - x)).await;
+    let lhs = app.morph("polygon", "intrinsic", &ax, &ay, z).await;
+    let rhs = app
+        .morph("polygon", "intrinsic", &a, &b, x + z * (y - x))
+        .await;
     let residual = l2(&flat(&lhs), &flat(&rhs)) / scale;
     let reported = p["linearity"]["largest_residual"].as_f64().unwrap();
     assert!(residual > 1e-6, "{residual}");

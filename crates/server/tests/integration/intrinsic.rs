@@ -5,7 +5,7 @@
 use morphspace_server::demo;
 use serde_json::{json, Value};
 
-use crate::common::{floats, spawn_app, TestApp};
+use crate::common::{floats, spawn_app};
 
 fn vertices(object: &Value) -> Vec<[f64; 3]> {
     object["vertices"]
@@ -33,18 +33,6 @@ fn volume(v: &[[f64; 3]], faces: &Value) -> f64 {
         .sum()
 }
 
-async fn morph(app: &TestApp, name: &str, a: &Value, b: &Value, t: f64) -> Value {
-    let (s, v) = app
-        .post(
-            "/v1/morph",
-            "/v1/morph",
-            &json!({"kind": "mesh", "morph": name, "a": a, "b": b, "t": t}),
-        )
-        .await;
-    assert_eq!(s, 200, "{v}");
-    v["object"].clone()
-}
-
 #[tokio::test]
 async fn a_twisted_bar_keeps_its_volume_halfway_and_its_ends() {
     let app = spawn_app(0).await;
@@ -70,8 +58,8 @@ async fn a_twisted_bar_keeps_its_volume_halfway_and_its_ends() {
         })
         .collect();
     let v0 = volume(&half, faces);
-    let mid = morph(&app, "intrinsic", straight, twisted, 0.5).await;
-    let arap = morph(&app, "arap", straight, twisted, 0.5).await;
+    let mid = app.morph("mesh", "intrinsic", straight, twisted, 0.5).await;
+    let arap = app.morph("mesh", "arap", straight, twisted, 0.5).await;
     let (vi, va) = (
         volume(&vertices(&mid), faces) / v0 - 1.0,
         volume(&vertices(&arap), faces) / v0 - 1.0,
@@ -82,7 +70,7 @@ async fn a_twisted_bar_keeps_its_volume_halfway_and_its_ends() {
         "intrinsic {vi:+.4}, arap {va:+.4}"
     );
     for (t, want) in [(0.0, straight), (1.0, twisted)] {
-        let end = morph(&app, "intrinsic", straight, twisted, t).await;
+        let end = app.morph("mesh", "intrinsic", straight, twisted, t).await;
         assert_eq!(vertices(&end), vertices(want), "t = {t}");
     }
     // 2-D meshes are refused, naming the morph.

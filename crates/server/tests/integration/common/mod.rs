@@ -238,6 +238,14 @@ impl TestApp {
         (status, body)
     }
 
+    /// One `/v1/morph` of `kind` by `morph`, asserting 200; the object.
+    pub async fn morph(&self, kind: &str, morph: &str, a: &Value, b: &Value, t: f64) -> Value {
+        let body = json!({ "kind": kind, "morph": morph, "a": a, "b": b, "t": t });
+        let (s, v) = self.post("/v1/morph", "/v1/morph", &body).await;
+        assert_eq!(s, StatusCode::OK, "{v}");
+        v["object"].clone()
+    }
+
     /// Registers a space and returns its JSON (asserting 201).
     pub async fn create_space(&self, body: Value) -> Value {
         let (s, v) = self.post("/v1/spaces", "/v1/spaces", &body).await;
