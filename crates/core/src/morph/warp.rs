@@ -93,11 +93,7 @@ impl Warp {
     /// (a space's B0) is `reference`: its triangles, from the reference's
     /// landmarks.
     pub fn prepared(field: WarpField, shape: &Shape, reference: &[f64]) -> Result<Warp> {
-        let name = Warp {
-            field,
-            triangles: Arc::from(Vec::new()),
-        }
-        .name();
+        let name = field.name();
         let (w, h, c, k) = image_of(shape, name)?;
         if k < 3 {
             return Err(CoreError::invalid(
@@ -105,15 +101,13 @@ impl Warp {
                 format!("`{name}` needs at least 3 landmarks on every image, got {k}"),
             ));
         }
+        // `delaunay` refuses repeats and degenerate triangles and orients
+        // the rest counter-clockwise: the reference passes `check_object`.
         let pts = controls(w, h, w * h * c, reference);
-        let warp = Warp {
+        Ok(Warp {
             field,
             triangles: Arc::from(delaunay(&pts, k, w, h)?),
-        };
-        // The reference must pass its own check (distinct points).
-        warp.check_object(shape, reference)
-            .map_err(|e| e.within("bases[0]"))?;
-        Ok(warp)
+        })
     }
 
     /// The triangles over the control points (landmarks first, then the
@@ -211,12 +205,19 @@ fn first_landmark(tri: [u32; 3], k: usize) -> usize {
         .unwrap_or(0)
 }
 
-impl Morph for Warp {
-    fn name(&self) -> &'static str {
-        match self.field {
+impl WarpField {
+    /// The API name of the morph with this field.
+    pub fn name(self) -> &'static str {
+        match self {
             WarpField::Affine => "warp",
             WarpField::ThinPlate => "warp_tps",
         }
+    }
+}
+
+impl Morph for Warp {
+    fn name(&self) -> &'static str {
+        self.field.name()
     }
 
     /// Measured (`cargo bench -p morphspace-core --bench core -- warp`):
@@ -380,7 +381,7 @@ struct Side<'a> {
 impl Image {
     /// The bilinear sample at (x, y) of `C` channels: inside the image
     /// without clamping or wide conversions (the common case), else
-    /// through [`Image::sample`].
+    /// through [`Image::sample_into`].
     #[inline(always)]
     fn texel<const C: usize>(&self, pixels: &[f64], x: f64, y: f64) -> [f64; C] {
         let (u, v) = (x - 0.5, y - 0.5);
@@ -401,31 +402,8 @@ impl Image {
             out
         } else {
             let mut out = [0.0; C];
-            self.sample::<C>(pixels, x, y, 1.0, &mut out);
+            self.sample_into(pixels, x, y, 1.0, &mut out);
             out
-        }
-    }
-
-    /// [`Image::sample_into`] for `C` channels known at compile time.
-    #[inline(always)]
-    fn sample<const C: usize>(
-        &self,
-        pixels: &[f64],
-        x: f64,
-        y: f64,
-        weight: f64,
-        acc: &mut [f64; C],
-    ) {
-        let (u, fu, u1) = axis(x, self.w);
-        let (v, fv, v1) = axis(y, self.h);
-        let (r0, r1) = (v * self.w, v1 * self.w);
-        let (p00, p01, p10, p11) = ((r0 + u) * C, (r0 + u1) * C, (r1 + u) * C, (r1 + u1) * C);
-        let (a, b) = (&pixels[p00..p00 + C], &pixels[p01..p01 + C]);
-        let (cc, d) = (&pixels[p10..p10 + C], &pixels[p11..p11 + C]);
-        for ch in 0..C {
-            let top = a[ch] + fu * (b[ch] - a[ch]);
-            let bottom = cc[ch] + fu * (d[ch] - cc[ch]);
-            acc[ch] += weight * (top + fv * (bottom - top));
         }
     }
 
@@ -444,6 +422,14 @@ impl Image {
             let bottom = pixels[p10 + ch] + fu * (pixels[p11 + ch] - pixels[p10 + ch]);
             *o += weight * (top + fv * (bottom - top));
         }
+    }
+}
+
+/// acc += weight * pixel, channel by channel (`pixel` may run on).
+#[inline]
+fn add_weighted(acc: &mut [f64], weight: f64, pixel: &[f64]) {
+    for (o, v) in acc.iter_mut().zip(pixel) {
+        *o += weight * v;
     }
 }
 
@@ -564,9 +550,7 @@ fn rows_of<const C: usize>(image: &Image, placed: &[Placed], live: &[&Side], out
             let at = (y * w + x) * C;
             let mut acc = [0.0; C];
             for side in live {
-                for (o, v) in acc.iter_mut().zip(&side.pixels[at..at + C]) {
-                    *o += side.weight * v;
-                }
+                add_weighted(&mut acc, side.weight, &side.pixels[at..at + C]);
             }
             row[x * C..(x + 1) * C].copy_from_slice(&acc);
         }
@@ -643,17 +627,14 @@ fn fill_span<const C: usize>(
                 let mut acc = [0.0; C];
                 for (side, q) in live.iter().zip(pos) {
                     match q {
-                        None => {
-                            for (o, v) in acc
-                                .iter_mut()
-                                .zip(&side.pixels[base + x * C..base + (x + 1) * C])
-                            {
-                                *o += side.weight * v;
-                            }
-                        }
+                        None => add_weighted(
+                            &mut acc,
+                            side.weight,
+                            &side.pixels[base + x * C..base + (x + 1) * C],
+                        ),
                         Some([sx, sy, dx, dy]) => {
                             let f = k as f64;
-                            image.sample::<C>(
+                            image.sample_into(
                                 side.pixels,
                                 sx + f * dx,
                                 sy + f * dy,
@@ -852,11 +833,7 @@ fn thin_plate(image: &Image, pt: &[[f64; 2]], sides: &[Side; 2], out: &mut [f64]
             acc.fill(0.0);
             for (map, side) in &maps {
                 match map {
-                    None => {
-                        for (o, v) in acc.iter_mut().zip(&side.pixels[idx * c..]) {
-                            *o += side.weight * v;
-                        }
-                    }
+                    None => add_weighted(&mut acc, side.weight, &side.pixels[idx * c..]),
                     Some(m) => {
                         let [sx, sy] = m.at(x, y);
                         image.sample_into(side.pixels, sx, sy, side.weight, &mut acc);

@@ -159,20 +159,14 @@ pub fn encode(shape: &Shape, values: &[f64]) -> Value {
             width,
             height,
             channels,
-            landmarks: 0,
-        } => json!({ "width": width, "height": height, "channels": channels, "pixels": values }),
-        Shape::Image {
-            width,
-            height,
-            channels,
-            ..
+            landmarks,
         } => {
             let p = width * height * channels;
-            json!({
-                "width": width, "height": height, "channels": channels,
-                "pixels": &values[..p],
-                "landmarks": values[p..].chunks(2).collect::<Vec<_>>(),
-            })
+            let mut v = json!({ "width": width, "height": height, "channels": channels, "pixels": &values[..p] });
+            if *landmarks > 0 {
+                v["landmarks"] = json!(morphspace_core::object::landmarks_of(shape, values));
+            }
+            v
         }
         Shape::Polygon { .. } => json!({ "points": values.chunks(2).collect::<Vec<_>>() }),
         Shape::Mesh { dim, faces, .. } => json!({

@@ -94,13 +94,7 @@ async fn property_checks_hold_for_linear_and_are_recomputed_from_their_evidence(
         .create_space(json!({ "kind": "polygon", "morph": "intrinsic", "bases": bases }))
         .await;
     let id = space["id"].as_str().unwrap();
-    let (s, p) = app
-        .get(
-            "/v1/spaces/{id}/properties",
-            &format!("/v1/spaces/{id}/properties"),
-        )
-        .await;
-    assert_eq!(s, 200, "{p}");
+    let p = app.properties(id).await;
     assert_eq!(p["identity"]["holds"], true, "{p}");
     assert_eq!(
         (p["linearity"]["holds"].clone(), p["neat"].clone()),

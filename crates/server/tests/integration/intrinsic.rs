@@ -89,13 +89,7 @@ async fn a_twisted_bar_keeps_its_volume_halfway_and_its_ends() {
     );
     // What the property check finds, with its identity holding.
     let id = space["id"].as_str().unwrap();
-    let (s, p) = app
-        .get(
-            "/v1/spaces/{id}/properties",
-            &format!("/v1/spaces/{id}/properties"),
-        )
-        .await;
-    assert_eq!(s, 200, "{p}");
+    let p = app.properties(id).await;
     assert_eq!(p["identity"]["holds"], true, "{p}");
     assert_eq!(
         (p["linearity"]["holds"].clone(), p["neat"].clone()),

@@ -246,6 +246,18 @@ impl TestApp {
         v["object"].clone()
     }
 
+    /// The property check of space `id` (asserting 200).
+    pub async fn properties(&self, id: &str) -> Value {
+        let (s, p) = self
+            .get(
+                "/v1/spaces/{id}/properties",
+                &format!("/v1/spaces/{id}/properties"),
+            )
+            .await;
+        assert_eq!(s, StatusCode::OK, "{p}");
+        p
+    }
+
     /// Registers a space and returns its JSON (asserting 201).
     pub async fn create_space(&self, body: Value) -> Value {
         let (s, v) = self.post("/v1/spaces", "/v1/spaces", &body).await;
