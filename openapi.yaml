@@ -977,7 +977,7 @@ components:
     ImageMorph:
       type: string
       enum: [linear, warp, warp_tps]
-      description: "linear (the weighted sum of pixels, and of landmarks if any); warp (landmarked images: the landmarks interpolated, both images warped onto them piecewise affinely over the first base's Delaunay triangulation of the landmarks and the image's corners and edge midpoints, then cross-dissolved; past t in [0, 1] the landmarks extrapolate, a caricature, and the dissolve weight is clamped to [0, 1]); warp_tps (the same with a thin-plate-spline warp, evaluated every 8 pixels and bilinear between). The warps need at least 3 landmarks on every base."
+      description: "linear (the weighted sum of pixels, and of landmarks if any); warp (landmarked images: the landmarks interpolated, both images warped onto them piecewise affinely over the first base's Delaunay triangulation of the landmarks and the image's corners and edge midpoints, then cross-dissolved; past t in [0, 1] the landmarks extrapolate, a caricature, and the dissolve weight is clamped to [0, 1]); warp_tps (the same with a thin-plate-spline warp, evaluated every 8 pixels and bilinear between). The warps need at least 3 landmarks on every base; warp_tps takes at most 512 (its system is dense)."
     Distance:
       type: string
       enum: [l2, l1]

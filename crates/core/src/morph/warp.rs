@@ -38,6 +38,9 @@ use super::{Morph, Prepared};
 use crate::error::{CoreError, Result};
 use crate::object::Shape;
 
+/// The most landmarks `warp_tps` takes (face templates use 68 to 189).
+pub const MAX_TPS_LANDMARKS: usize = 512;
+
 /// The largest grid step, in pixels, at which the thin-plate map is
 /// evaluated exactly (see the module comment).
 pub const TPS_GRID: usize = 8;
@@ -99,6 +102,15 @@ impl Warp {
             return Err(CoreError::invalid(
                 "bases[0].landmarks",
                 format!("`{name}` needs at least 3 landmarks on every image, got {k}"),
+            ));
+        }
+        // The thin-plate system is dense, (k + 11)^2 numbers solved in
+        // (k + 11)^3 steps per morph, and every grid node sums k kernels:
+        // 4096 landmarks would be 135 MB and minutes a morph.
+        if field == WarpField::ThinPlate && k > MAX_TPS_LANDMARKS {
+            return Err(CoreError::invalid(
+                "bases[0].landmarks",
+                format!("`{name}` takes at most {MAX_TPS_LANDMARKS} landmarks, got {k}; `warp` takes more"),
             ));
         }
         // `delaunay` refuses repeats and degenerate triangles and orients
@@ -1077,6 +1089,21 @@ mod tests {
     fn bad_landmarks_are_named() {
         let flat = |x: f64, _| x * 0.01;
         let a = image(32, 32, flat, &[[8.0, 8.0], [24.0, 8.0], [16.0, 24.0]]);
+        // Too many for the thin-plate spline's dense system.
+        let many: Vec<[f64; 2]> = (0..=MAX_TPS_LANDMARKS)
+            .map(|i| [1.0 + (i % 60) as f64 * 0.5, 1.0 + (i / 60) as f64 * 0.5])
+            .collect();
+        let dense = image(32, 32, flat, &many);
+        let e = Warp::thin_plate()
+            .prepare(dense.shape(), dense.values())
+            .unwrap_err();
+        assert!(
+            matches!(&e, CoreError::Invalid { field, reason } if field == "bases[0].landmarks" && reason.contains("at most 512")),
+            "{e}"
+        );
+        assert!(Warp::affine()
+            .prepare(dense.shape(), dense.values())
+            .is_ok());
         // Too few.
         let two = image(32, 32, flat, &[[8.0, 8.0], [24.0, 8.0]]);
         let e = Warp::affine()
