@@ -3,7 +3,8 @@
 //! the same pair (one pass over the pixels, the floor a gather cannot beat)
 //! in the same run. The goal is under 5 ms a `warp` morph on one core.
 //!
-//! `cargo bench -p morphspace-core --bench warp`
+//! `cargo bench -p morphspace-core --bench warp`; the example `warp_timing`
+//! alternates the two, for a steadier figure on a shared machine.
 
 use std::f64::consts::TAU;
 use std::hint::black_box;
@@ -18,7 +19,7 @@ const LANDMARKS: usize = 80;
 
 /// A textured RGB image whose 80 landmarks lie on two rings (a face's
 /// outline and features, roughly), moved by `shift` and scaled by `scale`.
-fn image(shift: [f64; 2], scale: f64, phase: f64) -> Object {
+pub fn image(shift: [f64; 2], scale: f64, phase: f64) -> Object {
     let mut px = Vec::with_capacity(SIDE * SIDE * 3);
     for y in 0..SIDE {
         for x in 0..SIDE {

@@ -487,9 +487,13 @@ fn affine_map(d: [[f64; 2]; 3], s: [[f64; 2]; 3]) -> [f64; 6] {
 /// it spans, and per live side its map back into that side (`None`: the
 /// identity).
 struct Placed {
-    d: [[f64; 2]; 3],
+    edges: Edges,
     rows: (usize, usize),
     maps: [Option<[f64; 6]>; 2],
+    /// Per live side: whether every source position lies inside the image
+    /// far enough for all four bilinear taps (see [`interior_steps`]), so
+    /// that its spans need no per-span bounds.
+    inside: [bool; 2],
 }
 
 /// The piecewise-affine warp and dissolve into `out` (pixels only), row by
@@ -506,9 +510,14 @@ fn affine(
     let Image { h, c, .. } = *image;
     let live: Vec<&Side> = sides.iter().filter(|s| s.weight != 0.0).collect();
     let mut placed: Vec<Placed> = Vec::with_capacity(triangles.len());
+    // The reference triangles are counter-clockwise: a warp that keeps them
+    // so is a tiling of the frame (which never moves), and its spans on a
+    // row overlap only in an end pixel on a shared edge.
+    let mut folded = false;
     for &tri in triangles {
         let d = tri.map(|v| pt[v as usize]);
         let area = orient(d[0], d[1], d[2]);
+        folded |= area.is_nan() || area <= 0.0;
         if area == 0.0 || !area.is_finite() {
             continue;
         }
@@ -517,26 +526,45 @@ fn affine(
         let flip = |x: [[f64; 2]; 3]| if area > 0.0 { x } else { [x[0], x[2], x[1]] };
         let d = flip(d);
         let mut maps = [None; 2];
-        for (m, side) in maps.iter_mut().zip(&live) {
+        let mut inside = [false; 2];
+        for ((m, ins), side) in maps.iter_mut().zip(&mut inside).zip(&live) {
             let s = flip(tri.map(|v| side.controls[v as usize]));
             *m = (s != d).then(|| affine_map(d, s));
+            // The sources of a triangle's pixel centres lie in its source
+            // triangle (give or take the edge slack, mapped): a margin of
+            // a thousandth of a pixel covers that.
+            let (wl, hl) = (image.w as f64 - 0.501, h as f64 - 0.501);
+            *ins = s
+                .iter()
+                .all(|p| p[0] >= 0.501 && p[0] <= wl && p[1] >= 0.501 && p[1] <= hl);
         }
         let ymin = d.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
         let ymax = d.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
         let rows = (pixel_from(ymin, h), pixel_to(ymax, h));
         if rows.0 < rows.1 {
-            placed.push(Placed { d, rows, maps });
+            placed.push(Placed {
+                edges: Edges::of(d),
+                rows,
+                maps,
+                inside,
+            });
         }
     }
     placed.sort_by_key(|p| p.rows.0);
     match c {
-        1 => rows_of::<1>(image, &placed, &live, out),
-        3 => rows_of::<3>(image, &placed, &live, out),
-        _ => rows_of::<4>(image, &placed, &live, out),
+        1 => rows_of::<1>(image, &placed, &live, folded, out),
+        3 => rows_of::<3>(image, &placed, &live, folded, out),
+        _ => rows_of::<4>(image, &placed, &live, folded, out),
     }
 }
 
-fn rows_of<const C: usize>(image: &Image, placed: &[Placed], live: &[&Side], out: &mut [f64]) {
+fn rows_of<const C: usize>(
+    image: &Image,
+    placed: &[Placed],
+    live: &[&Side],
+    folded: bool,
+    out: &mut [f64],
+) {
     let (w, h) = (image.w, image.h);
     let mut covered = vec![false; w];
     let mut active: Vec<usize> = Vec::new();
@@ -552,10 +580,19 @@ fn rows_of<const C: usize>(image: &Image, placed: &[Placed], live: &[&Side], out
         let row = &mut out[y * w * C..(y + 1) * w * C];
         for &t in &active {
             let p = &placed[t];
-            let Some((x0, x1)) = span(p.d, yc, w) else {
+            let Some((x0, x1)) = p.edges.span(yc, w) else {
                 continue;
             };
-            fill_span::<C>(image, p, live, y, yc, x0, x1, &mut covered, row);
+            let (x0, x1) = if folded {
+                (x0, x1)
+            } else {
+                // Only the ends can have been covered (see `folded`).
+                let x0 = x0 + usize::from(covered[x0]);
+                (x0, x1 - usize::from(x1 > x0 && covered[x1 - 1]))
+            };
+            if x0 < x1 {
+                fill_span::<C>(image, p, live, y, yc, x0, x1, folded, &mut covered, row);
+            }
         }
         // Pixels no triangle covers (a fold-over): the dissolve in place.
         for x in (0..w).filter(|&x| !covered[x]) {
@@ -580,6 +617,7 @@ fn fill_span<const C: usize>(
     yc: f64,
     x0: usize,
     x1: usize,
+    folded: bool,
     covered: &mut [bool],
     row: &mut [f64],
 ) {
@@ -602,16 +640,77 @@ fn fill_span<const C: usize>(
             let [mut ax, mut ay, adx, ady] = start(&ma);
             let [mut bx, mut by, bdx, bdy] = start(&mb);
             let (wa, wb) = (a.weight, b.weight);
-            for x in x0..x1 {
-                if !covered[x] {
-                    covered[x] = true;
-                    let pa = image.texel::<C>(a.pixels, ax, ay);
-                    let pb = image.texel::<C>(b.pixels, bx, by);
-                    let o = &mut row[x * C..(x + 1) * C];
-                    for ch in 0..C {
-                        o[ch] = wa * pa[ch] + wb * pb[ch];
+            // The steps whose four bilinear taps lie inside both images
+            // take the fixed-point loop; the span's ends (near the border)
+            // the clamped one.
+            let (w, h) = (image.w, image.h);
+            let (lo, hi) = if p.inside == [true, true] {
+                (0, x1 - x0)
+            } else {
+                interior_steps(
+                    &[(ax, adx, w), (ay, ady, h), (bx, bdx, w), (by, bdy, h)],
+                    x1 - x0,
+                )
+            };
+            let mut x = x0;
+            let clamped =
+                |covered: &mut [bool], row: &mut [f64], x: usize, [ax, ay, bx, by]: [f64; 4]| {
+                    if !covered[x] {
+                        covered[x] = true;
+                        let pa = image.texel::<C>(a.pixels, ax, ay);
+                        let pb = image.texel::<C>(b.pixels, bx, by);
+                        let o = &mut row[x * C..(x + 1) * C];
+                        for ch in 0..C {
+                            o[ch] = wa * pa[ch] + wb * pb[ch];
+                        }
                     }
+                };
+            while x < x0 + lo {
+                clamped(covered, row, x, [ax, ay, bx, by]);
+                ax += adx;
+                ay += ady;
+                bx += bdx;
+                by += bdy;
+                x += 1;
+            }
+            if hi > lo {
+                let end = x0 + hi;
+                let (mut fa, mut fb) = (Fixed::at(ax, ay), Fixed::at(bx, by));
+                let (da, db) = (Fixed::step(adx, ady), Fixed::step(bdx, bdy));
+                // Runs of pixels no earlier triangle covered, so that the
+                // inner loop has no test: all of it, unless the warp folds
+                // (rows_of trimmed an end pixel on a shared edge).
+                while x < end {
+                    let (free, run) = if folded {
+                        let free = covered[x..end].iter().position(|&c| !c).unwrap_or(end - x);
+                        let run = covered[x + free..end]
+                            .iter()
+                            .position(|&c| c)
+                            .unwrap_or(end - x - free);
+                        (free, run)
+                    } else {
+                        (0, end - x)
+                    };
+                    fa.skip(da, free);
+                    fb.skip(db, free);
+                    x += free;
+                    covered[x..x + run].fill(true);
+                    for o in row[x * C..(x + run) * C].chunks_exact_mut(C) {
+                        let pa = fa.texel::<C>(a.pixels, w);
+                        let pb = fb.texel::<C>(b.pixels, w);
+                        for ch in 0..C {
+                            o[ch] = wa * pa[ch] + wb * pb[ch];
+                        }
+                        fa.add(da);
+                        fb.add(db);
+                    }
+                    x += run;
                 }
+                let k = (hi - lo) as f64;
+                (ax, ay, bx, by) = (ax + k * adx, ay + k * ady, bx + k * bdx, by + k * bdy);
+            }
+            for x in x..x1 {
+                clamped(covered, row, x, [ax, ay, bx, by]);
                 ax += adx;
                 ay += ady;
                 bx += bdx;
@@ -662,13 +761,124 @@ fn fill_span<const C: usize>(
     }
 }
 
+/// Fractional bits of the fixed-point source positions.
+const FRAC: u32 = 32;
+
+/// A source position as fixed-point (u, v) = (x - 0.5, y - 0.5), so that
+/// along a span the taps' indices are shifts and their fractions one
+/// conversion each: no float-to-integer conversion, which Rust saturates
+/// (a compare and two moves each), in the inner loop.
+#[derive(Clone, Copy)]
+struct Fixed {
+    u: i64,
+    v: i64,
+}
+
+impl Fixed {
+    fn at(x: f64, y: f64) -> Fixed {
+        Fixed::step(x - 0.5, y - 0.5)
+    }
+
+    fn step(dx: f64, dy: f64) -> Fixed {
+        let one = (1u64 << FRAC) as f64;
+        Fixed {
+            u: floor(dx * one + 0.5) as i64,
+            v: floor(dy * one + 0.5) as i64,
+        }
+    }
+
+    #[inline(always)]
+    fn add(&mut self, d: Fixed) {
+        self.u += d.u;
+        self.v += d.v;
+    }
+
+    /// `k` steps of `d` at once, the same as `k` calls of [`Fixed::add`].
+    #[inline]
+    fn skip(&mut self, d: Fixed, k: usize) {
+        self.u += d.u * k as i64;
+        self.v += d.v * k as i64;
+    }
+
+    /// The bilinear sample of `C` channels at an interior position (see
+    /// [`interior_steps`]).
+    #[inline(always)]
+    fn texel<const C: usize>(self, pixels: &[f64], w: usize) -> [f64; C] {
+        let mask = (1i64 << FRAC) - 1;
+        let scale = 1.0 / (1u64 << FRAC) as f64;
+        let (i, j) = ((self.u >> FRAC) as usize, (self.v >> FRAC) as usize);
+        let (fu, fv) = (
+            (self.u & mask) as f64 * scale,
+            (self.v & mask) as f64 * scale,
+        );
+        let p = (j * w + i) * C;
+        let q = p + w * C;
+        let (top, bottom) = (&pixels[p..p + 2 * C], &pixels[q..q + 2 * C]);
+        let mut out = [0.0; C];
+        for ch in 0..C {
+            let t = top[ch] + fu * (top[C + ch] - top[ch]);
+            let b = bottom[ch] + fu * (bottom[C + ch] - bottom[ch]);
+            out[ch] = t + fv * (b - t);
+        }
+        out
+    }
+}
+
+/// The steps k in lo..hi (of 0..n) at which every position s + k d of
+/// `axes` (start, step, size) keeps its bilinear taps inside the image,
+/// u = x - 0.5 in [0, size - 1), with a margin for the stepping's
+/// rounding, fixed-point or not. Empty for images too large for
+/// [`Fixed`].
+fn interior_steps(axes: &[(f64, f64, usize)], n: usize) -> (usize, usize) {
+    let (mut lo, mut hi) = (0.0f64, n as f64);
+    for &(s, d, size) in axes {
+        if size >= 1 << 24 {
+            return (0, 0);
+        }
+        let margin = 1e-6 + n as f64 * 4.0 / (1u64 << FRAC) as f64;
+        let (a, b) = (0.5 + margin, size as f64 - 0.5 - margin);
+        if d == 0.0 {
+            if !(s >= a && s <= b) {
+                return (0, 0);
+            }
+            continue;
+        }
+        let (k0, k1) = ((a - s) / d, (b - s) / d);
+        let (k0, k1) = if d > 0.0 { (k0, k1) } else { (k1, k0) };
+        // k >= k0 and k <= k1.
+        lo = lo.max(-floor(-k0));
+        hi = hi.min(floor(k1) + 1.0);
+    }
+    if lo.is_nan() || hi.is_nan() || lo >= hi {
+        return (0, 0);
+    }
+    (lo as usize, (hi as usize).min(n))
+}
+
+/// The floor of `x` without a call: x86-64's baseline has no rounding
+/// instruction, so `f64::floor` is a libm call, and the spans take several
+/// per triangle and row. Exact: below 2^52 in magnitude the truncation is an
+/// integer within one of `x`; above, `x` is an integer (or not finite) already.
+#[inline]
+fn floor(x: f64) -> f64 {
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    let t = x as i64 as f64;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
 /// Slack for pixel centres on a shared edge, in pixels: rounding must not
 /// leave a seam between two triangles (the coverage mask stops doubles).
 const EDGE_SLACK: f64 = 1e-9;
 
 /// The first pixel row or column whose centre is at or past `v`.
 fn pixel_from(v: f64, n: usize) -> usize {
-    let i = (v - 0.5 - EDGE_SLACK).ceil();
+    let i = -floor(-(v - 0.5 - EDGE_SLACK));
     if i <= 0.0 {
         0
     } else {
@@ -678,7 +888,7 @@ fn pixel_from(v: f64, n: usize) -> usize {
 
 /// One past the last pixel row or column whose centre is at or before `v`.
 fn pixel_to(v: f64, n: usize) -> usize {
-    let i = (v - 0.5 + EDGE_SLACK).floor() + 1.0;
+    let i = floor(v - 0.5 + EDGE_SLACK) + 1.0;
     if i <= 0.0 {
         0
     } else {
@@ -686,29 +896,59 @@ fn pixel_to(v: f64, n: usize) -> usize {
     }
 }
 
-/// The pixel columns whose centres on row centre `yc` lie in the
-/// counter-clockwise triangle `d`, as a half-open range.
-fn span(d: [[f64; 2]; 3], yc: f64, w: usize) -> Option<(usize, usize)> {
-    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    for i in 0..3 {
-        let (p, q) = (d[i], d[(i + 1) % 3]);
-        // Inside: (q - p) x (X - p) >= 0, linear in X's x: a x + b >= 0.
-        let a = -(q[1] - p[1]);
-        let b = (q[0] - p[0]) * (yc - p[1]) + (q[1] - p[1]) * p[0];
-        let slack = EDGE_SLACK * (q[0] - p[0]).abs().max((q[1] - p[1]).abs());
-        if a > 0.0 {
-            lo = lo.max(-(b + slack) / a);
-        } else if a < 0.0 {
-            hi = hi.min(-(b + slack) / a);
-        } else if b + slack < 0.0 {
+/// A counter-clockwise triangle's edges as bounds on a row: inside is
+/// where (q - p) x (X - p) + slack >= 0 for every edge p -> q, which on row
+/// centre y is X >= slope y + offset (a left edge), X <= slope y + offset (a
+/// right edge) or, for a horizontal edge, slope y + offset >= 0. Computed once
+/// per triangle, so that a span takes three products and no division.
+struct Edges([(Bound, f64, f64); 3]);
+
+#[derive(Clone, Copy, PartialEq)]
+enum Bound {
+    Left,
+    Right,
+    Flat,
+}
+
+impl Edges {
+    fn of(d: [[f64; 2]; 3]) -> Edges {
+        Edges(std::array::from_fn(|i| {
+            let (p, q) = (d[i], d[(i + 1) % 3]);
+            // a X + (q0 - p0) y + c >= 0.
+            let a = -(q[1] - p[1]);
+            let slack = EDGE_SLACK * (q[0] - p[0]).abs().max((q[1] - p[1]).abs());
+            let c = -(q[0] - p[0]) * p[1] + (q[1] - p[1]) * p[0] + slack;
+            let e = q[0] - p[0];
+            if a > 0.0 {
+                (Bound::Left, -e / a, -c / a)
+            } else if a < 0.0 {
+                (Bound::Right, -e / a, -c / a)
+            } else {
+                (Bound::Flat, e, c)
+            }
+        }))
+    }
+
+    /// The pixel columns whose centres on row centre `yc` lie inside, as a
+    /// half-open range.
+    #[inline]
+    fn span(&self, yc: f64, w: usize) -> Option<(usize, usize)> {
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for &(side, slope, offset) in &self.0 {
+            let x = slope * yc + offset;
+            match side {
+                Bound::Left => lo = lo.max(x),
+                Bound::Right => hi = hi.min(x),
+                Bound::Flat if x < 0.0 => return None,
+                Bound::Flat => {}
+            }
+        }
+        if lo > hi {
             return None;
         }
+        let (x0, x1) = (pixel_from(lo, w), pixel_to(hi, w));
+        (x0 < x1).then_some((x0, x1))
     }
-    if lo > hi {
-        return None;
-    }
-    let (x0, x1) = (pixel_from(lo, w), pixel_to(hi, w));
-    (x0 < x1).then_some((x0, x1))
 }
 
 /// The thin-plate spline kernel r^2 log r, from the squared distance.
@@ -1083,6 +1323,173 @@ mod tests {
                 assert!((e[0] - q[0]).hypot(e[1] - q[1]) < 1e-9);
             }
         }
+    }
+
+    /// Every value a pixel of the piecewise-affine warp may take, computed
+    /// the slow way: each destination triangle that holds the pixel centre
+    /// (barycentric coordinates, a 1e-9 tolerance), mapped back by those
+    /// coordinates and sampled by the textbook clamped bilinear rule; the
+    /// dissolve in place where none does.
+    fn candidates(
+        shape: &Shape,
+        tris: &[[u32; 3]],
+        a: &[f64],
+        b: &[f64],
+        t: f64,
+    ) -> Vec<Vec<Vec<f64>>> {
+        let (w, h, c, _) = image_of(shape, "warp").unwrap();
+        let p = w * h * c;
+        let (ca, cb) = (controls(w, h, p, a), controls(w, h, p, b));
+        let pt: Vec<[f64; 2]> = ca
+            .iter()
+            .zip(&cb)
+            .map(|(x, y)| [(1.0 - t) * x[0] + t * y[0], (1.0 - t) * x[1] + t * y[1]])
+            .collect();
+        let s = t.clamp(0.0, 1.0);
+        let bilinear = |px: &[f64], x: f64, y: f64, ch: usize| {
+            let u = (x - 0.5).clamp(0.0, (w - 1) as f64);
+            let v = (y - 0.5).clamp(0.0, (h - 1) as f64);
+            let (i, j) = (u.floor() as usize, v.floor() as usize);
+            let (i1, j1) = ((i + 1).min(w - 1), (j + 1).min(h - 1));
+            let (fu, fv) = (u - i as f64, v - j as f64);
+            let at = |i: usize, j: usize| px[(j * w + i) * c + ch];
+            (1.0 - fv) * ((1.0 - fu) * at(i, j) + fu * at(i1, j))
+                + fv * ((1.0 - fu) * at(i, j1) + fu * at(i1, j1))
+        };
+        let mut all = Vec::with_capacity(w * h);
+        for y in 0..h {
+            for x in 0..w {
+                let q = [x as f64 + 0.5, y as f64 + 0.5];
+                let mut found = Vec::new();
+                for tri in tris {
+                    let d = tri.map(|v| pt[v as usize]);
+                    let area = orient(d[0], d[1], d[2]);
+                    if area == 0.0 {
+                        continue;
+                    }
+                    let l = [
+                        orient(q, d[1], d[2]) / area,
+                        orient(d[0], q, d[2]) / area,
+                        orient(d[0], d[1], q) / area,
+                    ];
+                    if l.iter().any(|&l| l < -1e-9) {
+                        continue;
+                    }
+                    let back = |cs: &[[f64; 2]]| {
+                        let v = tri.map(|v| cs[v as usize]);
+                        [
+                            l[0] * v[0][0] + l[1] * v[1][0] + l[2] * v[2][0],
+                            l[0] * v[0][1] + l[1] * v[1][1] + l[2] * v[2][1],
+                        ]
+                    };
+                    let (xa, xb) = (back(&ca), back(&cb));
+                    found.push(
+                        (0..c)
+                            .map(|ch| {
+                                (1.0 - s) * bilinear(a, xa[0], xa[1], ch)
+                                    + s * bilinear(b, xb[0], xb[1], ch)
+                            })
+                            .collect(),
+                    );
+                }
+                if found.is_empty() {
+                    let at = (y * w + x) * c;
+                    found.push(
+                        (0..c)
+                            .map(|ch| (1.0 - s) * a[at + ch] + s * b[at + ch])
+                            .collect(),
+                    );
+                }
+                all.push(found);
+            }
+        }
+        all
+    }
+
+    /// The fast paths (fixed-point taps inside, clamped taps near the
+    /// border, the shared-edge trimming, and the run search of a fold-over)
+    /// against [`candidates`], on an RGB image with landmarks near the border,
+    /// in between (no fold) and extrapolated far enough to fold.
+    #[test]
+    fn the_affine_warp_matches_the_slow_per_pixel_warp() {
+        let (w, h) = (97, 61);
+        let texture = |phase: f64| {
+            let mut px = Vec::with_capacity(w * h * 3);
+            for y in 0..h {
+                for x in 0..w {
+                    let (u, v) = (x as f64 / 7.0 + phase, y as f64 / 5.0);
+                    px.extend([u.sin(), v.cos(), (u + v).sin() * 0.5]);
+                }
+            }
+            px
+        };
+        let ma = [
+            [3.0, 4.0],
+            [50.0, 2.5],
+            [94.0, 10.0],
+            [30.0, 30.0],
+            [70.0, 40.0],
+            [10.0, 58.0],
+        ];
+        let mb = [
+            [5.0, 8.0],
+            [47.0, 5.0],
+            [92.0, 6.0],
+            [36.0, 27.0],
+            [64.0, 45.0],
+            [6.0, 55.0],
+        ];
+        let a = Object::image_with_landmarks(w, h, 3, texture(0.0), &ma).unwrap();
+        let b = Object::image_with_landmarks(w, h, 3, texture(1.7), &mb).unwrap();
+        let warp = Warp::prepared(WarpField::Affine, a.shape(), a.values()).unwrap();
+        let mut out = vec![0.0; a.values().len()];
+        let mut folded_somewhere = false;
+        for t in [0.3, 0.5, 0.9, 4.0, -3.0] {
+            warp.morph_into(a.shape(), a.values(), b.values(), t, &mut out)
+                .unwrap();
+            let all = candidates(a.shape(), warp.triangles(), a.values(), b.values(), t);
+            for (i, cands) in all.iter().enumerate() {
+                folded_somewhere |= cands.len() > 2;
+                let got = &out[i * 3..i * 3 + 3];
+                let best = cands
+                    .iter()
+                    .map(|c| {
+                        c.iter()
+                            .zip(got)
+                            .map(|(x, y)| (x - y).abs())
+                            .fold(0.0, f64::max)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    best < 1e-7,
+                    "t = {t}, pixel {i}: {got:?} is none of {cands:?}"
+                );
+            }
+        }
+        assert!(folded_somewhere, "the extrapolations fold the warp");
+    }
+
+    #[test]
+    fn the_call_free_floor_is_f64_floor() {
+        let mut cases = vec![
+            0.0,
+            -0.0,
+            1.0 - f64::EPSILON,
+            -1.0 + f64::EPSILON / 2.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        // Integers of every size up to past 2^53, and a fraction off each.
+        for p in 0..60 {
+            let n = (1u64 << p) as f64;
+            for off in [-0.75, -0.5, -1.0 / 3.0, 0.0, 0.25, 0.5, 0.999] {
+                cases.extend([n + off, -(n + off), n * 0.7 + off, -(n * 0.7 + off)]);
+            }
+        }
+        for x in cases {
+            assert_eq!(floor(x), x.floor(), "floor({x})");
+        }
+        assert!(floor(f64::NAN).is_nan());
     }
 
     #[test]
