@@ -7,6 +7,7 @@
 //! `cargo bench -p morphspace-core --bench arap`; `bench/arap_compare.sh`
 //! runs it beside the numpy/scipy implementation in `bench/arap_scipy.py`.
 
+use std::f64::consts::{FRAC_PI_2, TAU};
 use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Duration;
@@ -137,6 +138,65 @@ fn intrinsic(c: &mut Criterion) {
     g.finish();
 }
 
+/// A closed torus of 2 n m faces (radii 2 and 0.7) and a copy twisted about
+/// z by (pi/2) z, both oriented outward: the case where `intrinsic` also
+/// keeps the volume (its Newton projection on top of the glued metric).
+pub fn tori(n: usize, m: usize) -> (Object, Vec<f64>) {
+    let mut src = Vec::with_capacity(3 * n * m);
+    for i in 0..n {
+        for j in 0..m {
+            let (u, v) = (TAU * i as f64 / n as f64, TAU * j as f64 / m as f64);
+            let r = 2.0 + 0.7 * v.cos();
+            src.extend_from_slice(&[r * u.cos(), r * u.sin(), 0.7 * v.sin()]);
+        }
+    }
+    let dst: Vec<f64> = src
+        .chunks(3)
+        .flat_map(|p| {
+            let (s, c) = (FRAC_PI_2 * p[2]).sin_cos();
+            [c * p[0] - s * p[1], s * p[0] + c * p[1], p[2]]
+        })
+        .collect();
+    let at = |i: usize, j: usize| ((i % n) * m + j % m) as u32;
+    let mut faces = Vec::with_capacity(2 * n * m);
+    for i in 0..n {
+        for j in 0..m {
+            faces.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            faces.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    let faces: Arc<[[u32; 3]]> = faces.into();
+    (Object::mesh(3, src, faces).unwrap(), dst)
+}
+
+/// `intrinsic` against `arap` at a new t on the closed 10 080-face torus,
+/// where `intrinsic` keeps the volume too.
+fn intrinsic_closed(c: &mut Criterion) {
+    let (a, b) = tori(72, 70);
+    let mut g = c.benchmark_group("intrinsic_vs_arap_closed_torus_10080f");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    for name in ["arap", "intrinsic"] {
+        let m = morphspace_core::morph::prepare(
+            morphspace_core::morph::by_name(name).unwrap(),
+            a.shape(),
+            a.values(),
+        )
+        .unwrap();
+        m.morph(a.shape(), a.values(), &b, 0.5).unwrap();
+        let mut t = 0.0;
+        g.bench_function(format!("{name}_cached_call"), |bench| {
+            bench.iter(|| {
+                t += 0.001;
+                m.morph(a.shape(), a.values(), &b, black_box(0.3 + t))
+                    .unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
 /// The polygon triangulation `arap` polygons are registered with, at 1k,
 /// 10k and 100k points of a wavy disc: O(n log n) since the inside is marked
 /// by one walk over the faces (a point-in-polygon test per face made 100k
@@ -159,5 +219,5 @@ fn triangulation(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, arap, intrinsic, triangulation);
+criterion_group!(benches, arap, intrinsic, intrinsic_closed, triangulation);
 criterion_main!(benches);

@@ -66,8 +66,8 @@ impl Morph for Intrinsic {
     /// Polygons as they are; 3-D meshes through [`IntrinsicMesh`].
     fn prepare(&self, shape: &Shape, _reference: &[f64]) -> Result<Prepared> {
         match shape {
-            Shape::Mesh { dim: 3, .. } => Ok(Prepared::Specialised(std::sync::Arc::new(
-                IntrinsicMesh::default(),
+            Shape::Mesh { dim: 3, faces, .. } => Ok(Prepared::Specialised(std::sync::Arc::new(
+                IntrinsicMesh::for_faces(faces),
             ))),
             Shape::Mesh { .. } => Err(CoreError::invalid(
                 "morph",
@@ -177,15 +177,114 @@ impl Morph for Intrinsic {
 /// tried (bending 0.01 to 1e5 times stretching). The geodesic metric keeps
 /// each face's volume factor det S(t) = (det S)^t, and it is one
 /// eigen-decomposition per face and pair (cached) on top of `arap`.
+///
+/// The faces' volume factors are exact, but the Poisson gluing, a least-
+/// squares compromise between the faces, still loses about 1% of a twisted
+/// sphere's volume halfway. So a closed, consistently oriented surface is
+/// then moved onto the interpolated volume V(t) = |V_A|^(1 - t) |V_B|^t
+/// (geometric, as each face's det S(t)) by the smallest displacement that
+/// reaches it: x += lambda grad V(x), Newton on lambda, a few steps to
+/// rounding. That is a uniform pressure, not a rescaling, so a twisted bar
+/// keeps its length and thickens instead. Open surfaces, or pairs whose
+/// volumes differ in sign, are left as glued.
 #[derive(Debug)]
 pub struct IntrinsicMesh {
     arap: super::Arap,
+    /// Whether the faces close an oriented surface (each edge in exactly
+    /// two faces, once each way), found once per space.
+    closed: bool,
 }
 
 impl Default for IntrinsicMesh {
     fn default() -> Self {
         IntrinsicMesh {
             arap: super::Arap::with_stretch(super::Stretch::Geodesic),
+            closed: false,
+        }
+    }
+}
+
+impl IntrinsicMesh {
+    /// The morph for meshes of these faces; the volume is kept where they
+    /// close a surface.
+    pub fn for_faces(faces: &[[u32; 3]]) -> IntrinsicMesh {
+        IntrinsicMesh {
+            closed: closes_oriented_surface(faces),
+            ..IntrinsicMesh::default()
+        }
+    }
+}
+
+fn closes_oriented_surface(faces: &[[u32; 3]]) -> bool {
+    let mut edges: std::collections::HashMap<(u32, u32), (u32, i32)> =
+        std::collections::HashMap::with_capacity(3 * faces.len() / 2);
+    for f in faces {
+        for c in 0..3 {
+            let (a, b) = (f[c], f[(c + 1) % 3]);
+            let e = edges.entry((a.min(b), a.max(b))).or_default();
+            e.0 += 1;
+            e.1 += if a < b { 1 } else { -1 };
+        }
+    }
+    !faces.is_empty() && edges.values().all(|&(n, way)| n == 2 && way == 0)
+}
+
+/// The signed volume a closed surface encloses, and its gradient by the
+/// vertices into `grad` (zeroed first) when given.
+fn volume(x: &[f64], faces: &[[u32; 3]], mut grad: Option<&mut [f64]>) -> f64 {
+    if let Some(g) = grad.as_deref_mut() {
+        g.fill(0.0);
+    }
+    let at = |v: u32| {
+        let i = 3 * v as usize;
+        [x[i], x[i + 1], x[i + 2]]
+    };
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let mut six = 0.0;
+    for f in faces {
+        let [a, b, c] = f.map(at);
+        let bc = cross(b, c);
+        six += a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
+        if let Some(g) = grad.as_deref_mut() {
+            for (v, d) in [(f[0], bc), (f[1], cross(c, a)), (f[2], cross(a, b))] {
+                let i = 3 * v as usize;
+                for k in 0..3 {
+                    g[i + k] += d[k] / 6.0;
+                }
+            }
+        }
+    }
+    six / 6.0
+}
+
+/// Moves `x` onto the volume interpolated between `a`'s and `b`'s (see
+/// [`IntrinsicMesh`]).
+fn keep_volume(faces: &[[u32; 3]], a: &[f64], b: &[f64], t: f64, x: &mut [f64]) {
+    let (va, vb) = (volume(a, faces, None), volume(b, faces, None));
+    if va.is_nan() || vb.is_nan() || va * vb <= 0.0 {
+        return;
+    }
+    let target = va.signum() * ((1.0 - t) * va.abs().ln() + t * vb.abs().ln()).exp();
+    let mut grad = vec![0.0; x.len()];
+    // Newton on the one multiplier: the volume is a cubic in lambda, and
+    // the glued volume is within a few percent, so three steps reach
+    // rounding; the bound is against a surface that does not converge.
+    for _ in 0..8 {
+        let v = volume(x, faces, Some(&mut grad));
+        let gap = target - v;
+        let gg: f64 = grad.iter().map(|g| g * g).sum();
+        if gap.abs() <= 1e-14 * target.abs() || gg.is_nan() || gg <= 0.0 {
+            return;
+        }
+        let lambda = gap / gg;
+        for (x, g) in x.iter_mut().zip(&grad) {
+            *x += lambda * g;
         }
     }
 }
@@ -217,7 +316,11 @@ impl Morph for IntrinsicMesh {
             out.copy_from_slice(b);
             return Ok(());
         }
-        self.arap.morph_into(shape, a, b, t, out)
+        self.arap.morph_into(shape, a, b, t, out)?;
+        if let (true, Shape::Mesh { faces, .. }) = (self.closed, shape) {
+            keep_volume(faces, a, b, t, out);
+        }
+        Ok(())
     }
 }
 
@@ -393,12 +496,52 @@ mod mesh_tests {
             length_distortion(&mid, &reference, &faces),
             length_distortion(&arap, &reference, &faces),
         );
-        eprintln!("volume {v:+.4} (arap {va:+.4}); radius {r:.4} (arap {ra:.4}); edge-length distortion {d:.4} (arap {da:.4})");
-        assert!(v.abs() < 0.011, "volume off by {v}");
+        // The geodesic metric glued, before the volume is kept: most of the
+        // way already, so keeping it is a small correction.
+        let glued = IntrinsicMesh::default().morph(&shape, &a, &b, 0.5).unwrap();
+        let vg = volume(&glued, &faces) / v_ref - 1.0;
+        eprintln!("volume {v:+.4} (glued {vg:+.4}, arap {va:+.4}); radius {r:.4} (arap {ra:.4}); edge-length distortion {d:.4} (arap {da:.4})");
+        assert!(v.abs() < 0.01, "volume off by {v}");
+        assert!(vg.abs() < 0.011, "glued volume off by {vg}");
         assert!((0.99..=1.01).contains(&r), "radius {r}");
         assert!(d <= da, "edge-length distortion {d} against arap's {da}");
         // The test can fail: arap inflates by more than 10%.
         assert!(va > 0.1 && ra > 1.03, "arap {va} {ra}");
+    }
+
+    #[test]
+    fn the_volume_is_interpolated_geometrically_on_closed_surfaces_only() {
+        let (a, faces) = icosphere(3);
+        // Twisted and grown by 10%: the volumes differ by 1.1^3.
+        let b: Vec<f64> = twisted(&a, 1.2).iter().map(|x| 1.1 * x).collect();
+        let shape = mesh(&a, faces.clone());
+        let m = crate::morph::prepare(Arc::new(Intrinsic), &shape, &a).unwrap();
+        let (va, vb) = (volume(&a, &faces), volume(&b, &faces));
+        for t in [0.3, 0.5, 1.4, -0.5] {
+            let x = m.morph(&shape, &a, &b, t).unwrap();
+            let want = va.powf(1.0 - t) * vb.powf(t);
+            let got = volume(&x, &faces);
+            assert!(
+                (got / want - 1.0).abs() < 1e-12,
+                "t = {t}: {got} against {want}"
+            );
+        }
+        // A sphere with a hole, and one with a face turned over, are left
+        // as glued, bit for bit.
+        let glued = IntrinsicMesh::default();
+        let bits = |v: Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let mut flipped = faces.clone();
+        flipped[7].swap(0, 1);
+        for f in [faces[1..].to_vec(), flipped] {
+            assert!(!closes_oriented_surface(&f));
+            let shape = mesh(&a, f);
+            let m = crate::morph::prepare(Arc::new(Intrinsic), &shape, &a).unwrap();
+            assert_eq!(
+                bits(m.morph(&shape, &a, &b, 0.5).unwrap()),
+                bits(glued.morph(&shape, &a, &b, 0.5).unwrap())
+            );
+        }
+        assert!(closes_oriented_surface(&faces));
     }
 
     #[test]
