@@ -111,21 +111,7 @@ fn intrinsic(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3));
     for name in ["arap", "intrinsic"] {
-        let m = morphspace_core::morph::prepare(
-            morphspace_core::morph::by_name(name).unwrap(),
-            a.shape(),
-            a.values(),
-        )
-        .unwrap();
-        m.morph(a.shape(), a.values(), &b, 0.5).unwrap();
-        let mut t = 0.0;
-        g.bench_function(format!("{name}_cached_call"), |bench| {
-            bench.iter(|| {
-                t += 0.001;
-                m.morph(a.shape(), a.values(), &b, black_box(0.3 + t))
-                    .unwrap()
-            })
-        });
+        let m = cached_call(&mut g, name, &a, &b);
         let mut k = 0u64;
         g.bench_function(format!("{name}_new_target"), |bench| {
             bench.iter(|| {
@@ -178,23 +164,35 @@ fn intrinsic_closed(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3));
     for name in ["arap", "intrinsic"] {
-        let m = morphspace_core::morph::prepare(
-            morphspace_core::morph::by_name(name).unwrap(),
-            a.shape(),
-            a.values(),
-        )
-        .unwrap();
-        m.morph(a.shape(), a.values(), &b, 0.5).unwrap();
-        let mut t = 0.0;
-        g.bench_function(format!("{name}_cached_call"), |bench| {
-            bench.iter(|| {
-                t += 0.001;
-                m.morph(a.shape(), a.values(), &b, black_box(0.3 + t))
-                    .unwrap()
-            })
-        });
+        cached_call(&mut g, name, &a, &b);
     }
     g.finish();
+}
+
+/// Benchmarks `name` (prepared on `a`, its pair's work cached) at a new t
+/// per call, and returns the prepared morph.
+fn cached_call(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    a: &Object,
+    b: &[f64],
+) -> Arc<dyn Morph> {
+    let m = morphspace_core::morph::prepare(
+        morphspace_core::morph::by_name(name).unwrap(),
+        a.shape(),
+        a.values(),
+    )
+    .unwrap();
+    m.morph(a.shape(), a.values(), b, 0.5).unwrap();
+    let mut t = 0.0;
+    g.bench_function(format!("{name}_cached_call"), |bench| {
+        bench.iter(|| {
+            t += 0.001;
+            m.morph(a.shape(), a.values(), b, black_box(0.3 + t))
+                .unwrap()
+        })
+    });
+    m
 }
 
 /// The polygon triangulation `arap` polygons are registered with, at 1k,

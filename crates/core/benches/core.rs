@@ -34,6 +34,16 @@ fn stream_sum(xs: &[f64]) -> f64 {
     acc.iter().sum()
 }
 
+fn least_squares(s: &Space, target: &[f64]) -> morphspace_core::Analysis {
+    s.analyze(
+        target,
+        Method::LeastSquares,
+        &Options::default(),
+        &Control::none(),
+    )
+    .unwrap()
+}
+
 fn linear(c: &mut Criterion) {
     let (n, d) = (16, 1 << 20);
     let s = space(n, d);
@@ -71,26 +81,29 @@ fn linear(c: &mut Criterion) {
     });
     // In the space: the residual is measured by a second pass (exactness).
     g.bench_function("least_squares_in_space", |b| {
-        b.iter(|| {
-            s.analyze(
-                black_box(&target),
-                Method::LeastSquares,
-                &Options::default(),
-                &Control::none(),
-            )
-            .unwrap()
-        })
+        b.iter(|| least_squares(&s, black_box(&target)))
     });
     g.bench_function("least_squares_off_space", |b| {
-        b.iter(|| {
-            s.analyze(
-                black_box(&off),
-                Method::LeastSquares,
-                &Options::default(),
-                &Control::none(),
-            )
-            .unwrap()
-        })
+        b.iter(|| least_squares(&s, black_box(&off)))
+    });
+    // The same bases rounded to 16-bit levels (what PNGs decode to): the
+    // pass reads B1.. as levels, 2 bytes a value.
+    let png = Space::new(
+        s.bases()
+            .iter()
+            .map(|b| {
+                let level = |x: f64| (((x + 1.0) / 2.0 * 65535.0).round()) / 65535.0;
+                Object::vector(b.iter().map(|&x| level(x)).collect()).unwrap()
+            })
+            .collect(),
+        Arc::new(Linear),
+        Arc::new(L2),
+    )
+    .unwrap();
+    png.linear_factor();
+    assert!(png.linear_levels().is_some());
+    g.bench_function("least_squares_off_space_png_levels", |b| {
+        b.iter(|| least_squares(&png, black_box(&off)))
     });
     g.finish();
 }
@@ -136,15 +149,7 @@ fn projection(c: &mut Criterion) {
         })
     });
     g.bench_function("least_squares", |b| {
-        b.iter(|| {
-            s.analyze(
-                black_box(&target),
-                Method::LeastSquares,
-                &Options::default(),
-                &Control::none(),
-            )
-            .unwrap()
-        })
+        b.iter(|| least_squares(&s, black_box(&target)))
     });
     g.finish();
 }

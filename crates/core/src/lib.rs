@@ -15,6 +15,7 @@ pub mod curve;
 pub mod distance;
 pub mod error;
 mod kernels;
+pub mod levels;
 pub mod line;
 pub mod modes;
 pub mod morph;

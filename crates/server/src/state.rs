@@ -186,6 +186,9 @@ fn rebuild(stored: StoredSpace) -> ApiResult<LoadedSpace> {
         .map_err(|_| broken("basis"))?;
     if let Some(g) = &precomputed.gram {
         space.restore_gram(g);
+        // The 16-bit copy of PNG bases the least-squares pass reads, built
+        // here in the pool rather than by the first job.
+        space.linear_levels();
     }
     if let Some((p, evaluations)) = &precomputed.projection {
         space.restore_projection_matrix(p, *evaluations);

@@ -28,7 +28,12 @@ impl Solver for LeastSquares {
     fn solve(&self, space: &Space, target: &[f64], _control: &Control) -> Result<Analysis> {
         space.resolve_method(Method::LeastSquares)?;
         let factor = space.linear_factor();
-        let (b, c2) = project_differences(space.bases(), target);
+        // Over 16-bit levels where the bases are all levels (PNGs): a
+        // quarter of the bytes to read (see `crate::levels`).
+        let (b, c2) = match space.linear_levels() {
+            Some(levels) => crate::levels::project_differences(levels, &space.bases()[0], target),
+            None => project_differences(space.bases(), target),
+        };
         let coordinates = factor.solve(&b);
         let weights = weights_from_coordinates(&coordinates);
         let bx: f64 = b.iter().zip(&coordinates).map(|(x, y)| x * y).sum();
@@ -81,6 +86,11 @@ pub(crate) fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f
         }
         (b, c2)
     });
+    add_segments(d, parts)
+}
+
+/// The segments' (b, |C - B0|^2), added in segment order.
+pub(crate) fn add_segments(d: usize, parts: Vec<(Vec<f64>, f64)>) -> (Vec<f64>, f64) {
     let mut b = vec![0.0; d];
     let mut c2 = 0.0;
     for (pb, pc) in parts {

@@ -4,7 +4,7 @@ mod annealing;
 mod cyclic;
 mod gauss_newton;
 mod iterative;
-mod least_squares;
+pub(crate) mod least_squares;
 pub mod options;
 mod projection;
 mod refine;

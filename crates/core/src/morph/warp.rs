@@ -402,16 +402,7 @@ impl Image {
             // and i32 holds it (an image side is at most 2^31).
             let (i, j) = (u as i32, v as i32);
             let (fu, fv) = (u - i as f64, v - j as f64);
-            let p = (j as usize * self.w + i as usize) * C;
-            let q = p + self.w * C;
-            let (top, bottom) = (&pixels[p..p + 2 * C], &pixels[q..q + 2 * C]);
-            let mut out = [0.0; C];
-            for ch in 0..C {
-                let t = top[ch] + fu * (top[C + ch] - top[ch]);
-                let b = bottom[ch] + fu * (bottom[C + ch] - bottom[ch]);
-                out[ch] = t + fv * (b - t);
-            }
-            out
+            taps::<C>(pixels, self.w, i as usize, j as usize, fu, fv)
         } else {
             let mut out = [0.0; C];
             self.sample_into(pixels, x, y, 1.0, &mut out);
@@ -811,17 +802,31 @@ impl Fixed {
             (self.u & mask) as f64 * scale,
             (self.v & mask) as f64 * scale,
         );
-        let p = (j * w + i) * C;
-        let q = p + w * C;
-        let (top, bottom) = (&pixels[p..p + 2 * C], &pixels[q..q + 2 * C]);
-        let mut out = [0.0; C];
-        for ch in 0..C {
-            let t = top[ch] + fu * (top[C + ch] - top[ch]);
-            let b = bottom[ch] + fu * (bottom[C + ch] - bottom[ch]);
-            out[ch] = t + fv * (b - t);
-        }
-        out
+        taps::<C>(pixels, w, i, j, fu, fv)
     }
+}
+
+/// The bilinear sample of `C` channels from the four taps at columns i and
+/// i + 1 of rows j and j + 1 (all inside), fractions (fu, fv).
+#[inline(always)]
+fn taps<const C: usize>(
+    pixels: &[f64],
+    w: usize,
+    i: usize,
+    j: usize,
+    fu: f64,
+    fv: f64,
+) -> [f64; C] {
+    let p = (j * w + i) * C;
+    let q = p + w * C;
+    let (top, bottom) = (&pixels[p..p + 2 * C], &pixels[q..q + 2 * C]);
+    let mut out = [0.0; C];
+    for ch in 0..C {
+        let t = top[ch] + fu * (top[C + ch] - top[ch]);
+        let b = bottom[ch] + fu * (bottom[C + ch] - bottom[ch]);
+        out[ch] = t + fv * (b - t);
+    }
+    out
 }
 
 /// The steps k in lo..hi (of 0..n) at which every position s + k d of

@@ -30,6 +30,7 @@ pub struct Space {
     distance: Arc<dyn Distance>,
     pub(crate) projection: OnceLock<ProjectionMatrix>,
     pub(crate) linear: OnceLock<LinearFactor>,
+    pub(crate) levels: OnceLock<Option<crate::levels::Levels>>,
     pub(crate) modes: OnceLock<crate::modes::Modes>,
     pub(crate) properties: OnceLock<crate::properties::PropertyReport>,
 }
@@ -90,6 +91,7 @@ impl Space {
             distance,
             projection: OnceLock::new(),
             linear: OnceLock::new(),
+            levels: OnceLock::new(),
             modes: OnceLock::new(),
             properties: OnceLock::new(),
         })

@@ -19,6 +19,15 @@ impl Space {
             .get_or_init(|| LinearFactor::from_gram(self.dimension(), &gram_entries(self.bases())))
     }
 
+    /// The bases as 16-bit levels when every value of every base is one
+    /// exactly (a PNG's samples, k / 65535), built on first use; see
+    /// [`crate::levels`].
+    pub fn linear_levels(&self) -> Option<&crate::levels::Levels> {
+        self.levels
+            .get_or_init(|| crate::levels::Levels::of(self.bases()))
+            .as_ref()
+    }
+
     /// Installs a Gram matrix stored with the space, so that a restarted
     /// service does not recompute it. Ignored if one is already cached.
     pub fn restore_gram(&self, entries: &[f64]) {

@@ -217,6 +217,9 @@ pub async fn create(
             // Registration-time work, done once: quality (and so the Gram
             // matrix for linear l2 spaces, or the black-box M otherwise).
             let quality = space.quality(ctl)?;
+            if space.is_linear() && space.distance().is_l2() {
+                space.linear_levels();
+            }
             Ok((Arc::new(space), quality, alignment))
         })
         .await??;

@@ -1,0 +1,165 @@
+//! Bases kept a second time as 16-bit levels, for the linear least-squares
+//! pass. A PNG's samples decode to k / 65535 (8-bit ones too: k / 255 is
+//! 257 k / 65535, the same real, so the same double), so a space of images
+//! usually holds nothing else, and its pass can read 2 bytes a value
+//! instead of 8. That pass is bound by memory: over 16 bases of 2^20 values
+//! it reads the target and B0 as doubles and the other 15 as levels, 46 MB
+//! instead of 136.
+//!
+//! A base is kept as levels only if every value is exactly the double its
+//! level decodes to (so -0.0, a value one ulp off, or anything outside
+//! [0, 1] keeps the space on the f64 pass), and the pass then works with
+//! the levels' exact differences: <C - B0, Bi - B0> is
+//! sum_j (C - B0)_j (k_ij - k_0j) / 65535, the integer difference exact and
+//! the division done once per base. That is the quantity the f64 pass
+//! computes from rounded values, so the two agree to rounding (tested).
+//! The levels cost a quarter of the bases' memory, built once per space.
+
+use crate::kernels::{map_segments, square_norm, BLOCK};
+
+/// The largest level: values are k / `LEVEL_MAX`, k in 0..=65535.
+pub const LEVEL_MAX: f64 = 65535.0;
+
+/// Every base as levels (see the module comment).
+#[derive(Debug)]
+pub struct Levels {
+    bases: Vec<Vec<u16>>,
+}
+
+impl Levels {
+    /// The levels of `bases`, or `None` if any value is not exactly one.
+    pub fn of(bases: &[Vec<f64>]) -> Option<Levels> {
+        let bases = bases
+            .iter()
+            .map(|b| as_levels(b))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Levels { bases })
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        self.bases.iter().map(|b| 2 * b.len()).sum()
+    }
+}
+
+/// `values` as levels, or `None` at the first value that is not one.
+fn as_levels(values: &[f64]) -> Option<Vec<u16>> {
+    let mut out = Vec::with_capacity(values.len());
+    for &x in values {
+        if !(0.0..=1.0).contains(&x) {
+            return None;
+        }
+        // x <= 1, so the rounded level fits a u16.
+        let k = (x * LEVEL_MAX + 0.5) as u16;
+        if (f64::from(k) / LEVEL_MAX).to_bits() != x.to_bits() {
+            return None;
+        }
+        out.push(k);
+    }
+    Some(out)
+}
+
+/// b[i] = <C - B0, B(i+1) - B0> and |C - B0|^2 like
+/// `least_squares::project_differences`, reading B1.. as levels: `b0` is
+/// B0's doubles (the block of C - B0 is formed from them, as there).
+pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64]) -> (Vec<f64>, f64) {
+    let k = &levels.bases;
+    let d = k.len() - 1;
+    let parts = map_segments(c.len(), (2 + d.div_ceil(4)) * c.len(), |range| {
+        let mut b = vec![0.0; d];
+        let mut c2 = 0.0;
+        let mut cd = [0.0f64; BLOCK];
+        for start in range.clone().step_by(BLOCK) {
+            let end = (start + BLOCK).min(range.end);
+            let w = end - start;
+            for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(&b0[start..end]) {
+                *x = y - z;
+            }
+            c2 += square_norm(&cd[..w]);
+            let k0 = &k[0][start..end];
+            for (bi, ki) in b.iter_mut().zip(&k[1..]) {
+                *bi += dot_level_difference(&cd[..w], &ki[start..end], k0);
+            }
+        }
+        (b, c2)
+    });
+    let (mut b, c2) = crate::analysis::least_squares::add_segments(d, parts);
+    for x in &mut b {
+        *x /= LEVEL_MAX;
+    }
+    (b, c2)
+}
+
+/// sum_j c[j] (x[j] - y[j]) over levels, the difference formed exactly as
+/// an integer, with eight accumulators.
+#[inline]
+fn dot_level_difference(c: &[f64], x: &[u16], y: &[u16]) -> f64 {
+    const LANES: usize = 8;
+    let mut acc = [0.0f64; LANES];
+    let (cs, xs, ys) = (
+        c.chunks_exact(LANES),
+        x.chunks_exact(LANES),
+        y.chunks_exact(LANES),
+    );
+    let (ct, xt, yt) = (cs.remainder(), xs.remainder(), ys.remainder());
+    for ((c, x), y) in cs.zip(xs).zip(ys) {
+        for l in 0..LANES {
+            acc[l] += c[l] * f64::from(i32::from(x[l]) - i32::from(y[l]));
+        }
+    }
+    let mut tail = 0.0;
+    for ((c, &x), &y) in ct.iter().zip(xt).zip(yt) {
+        tail += c * f64::from(i32::from(x) - i32::from(y));
+    }
+    acc.iter().sum::<f64>() + tail
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_exact_levels_are_levels() {
+        let exact: Vec<f64> = (0..=65535u32).map(|k| f64::from(k) / LEVEL_MAX).collect();
+        let k = as_levels(&exact).expect("every level");
+        assert!(k.iter().enumerate().all(|(i, &k)| usize::from(k) == i));
+        // Eight-bit samples are levels too.
+        assert!(as_levels(
+            &(0..=255u32)
+                .map(|k| f64::from(k) / 255.0)
+                .collect::<Vec<_>>()
+        )
+        .is_some());
+        // (1 / 3 is one: 65535 = 3 x 21845.)
+        for bad in [-0.0, 1.0 + f64::EPSILON, -1e-300, f64::NAN, 0.5, 1.0 / 7.0] {
+            let v = [0.0, bad, 1.0];
+            assert!(as_levels(&v).is_none(), "{bad:e}");
+        }
+        let one_ulp_off = f64::from_bits((1000.0 / LEVEL_MAX).to_bits() + 1);
+        assert!(as_levels(&[one_ulp_off]).is_none());
+    }
+
+    #[test]
+    fn the_level_pass_agrees_with_the_f64_pass() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        // Lengths across blocks and segments, with a ragged tail.
+        let len = 3 * crate::kernels::SEGMENT + 1234;
+        let bases: Vec<Vec<f64>> = (0..5)
+            .map(|_| {
+                (0..len)
+                    .map(|_| f64::from(rng.gen_range(0..=65535u32)) / LEVEL_MAX)
+                    .collect()
+            })
+            .collect();
+        let c: Vec<f64> = (0..len).map(|_| rng.gen_range(-0.2..1.2)).collect();
+        let levels = Levels::of(&bases).expect("levels");
+        assert_eq!(levels.bytes(), 5 * 2 * len);
+        let (b, c2) = project_differences(&levels, &bases[0], &c);
+        let (want, want2) = crate::analysis::least_squares::project_differences(&bases, &c);
+        assert_eq!(c2.to_bits(), want2.to_bits());
+        for (x, y) in b.iter().zip(&want) {
+            assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{x} against {y}");
+        }
+    }
+}
