@@ -72,6 +72,20 @@ pub(crate) fn map_segments<T: Send>(
         .collect()
 }
 
+/// Per-segment (b, |C - B0|^2) of a least-squares pass, added in segment
+/// order.
+pub(crate) fn add_segments(d: usize, parts: Vec<(Vec<f64>, f64)>) -> (Vec<f64>, f64) {
+    let mut b = vec![0.0; d];
+    let mut c2 = 0.0;
+    for (pb, pc) in parts {
+        for (x, y) in b.iter_mut().zip(pb) {
+            *x += y;
+        }
+        c2 += pc;
+    }
+    (b, c2)
+}
+
 /// Independent accumulators: enough that the loop vectorises and is bound
 /// by memory, not by the latency of one chain of adds.
 const LANES: usize = 8;

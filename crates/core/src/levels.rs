@@ -15,7 +15,7 @@
 //! computes from rounded values, so the two agree to rounding (tested).
 //! The levels cost a quarter of the bases' memory, built once per space.
 
-use crate::kernels::{map_segments, square_norm, BLOCK};
+use crate::kernels::{add_segments, map_segments, square_norm, BLOCK};
 
 /// The largest level: values are k / `LEVEL_MAX`, k in 0..=65535.
 pub const LEVEL_MAX: f64 = 65535.0;
@@ -83,7 +83,7 @@ pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64]) -> (Ve
         }
         (b, c2)
     });
-    let (mut b, c2) = crate::analysis::least_squares::add_segments(d, parts);
+    let (mut b, c2) = add_segments(d, parts);
     for x in &mut b {
         *x /= LEVEL_MAX;
     }
@@ -137,29 +137,5 @@ mod tests {
         }
         let one_ulp_off = f64::from_bits((1000.0 / LEVEL_MAX).to_bits() + 1);
         assert!(as_levels(&[one_ulp_off]).is_none());
-    }
-
-    #[test]
-    fn the_level_pass_agrees_with_the_f64_pass() {
-        use rand::{Rng, SeedableRng};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        // Lengths across blocks and segments, with a ragged tail.
-        let len = 3 * crate::kernels::SEGMENT + 1234;
-        let bases: Vec<Vec<f64>> = (0..5)
-            .map(|_| {
-                (0..len)
-                    .map(|_| f64::from(rng.gen_range(0..=65535u32)) / LEVEL_MAX)
-                    .collect()
-            })
-            .collect();
-        let c: Vec<f64> = (0..len).map(|_| rng.gen_range(-0.2..1.2)).collect();
-        let levels = Levels::of(&bases).expect("levels");
-        assert_eq!(levels.bytes(), 5 * 2 * len);
-        let (b, c2) = project_differences(&levels, &bases[0], &c);
-        let (want, want2) = crate::analysis::least_squares::project_differences(&bases, &c);
-        assert_eq!(c2.to_bits(), want2.to_bits());
-        for (x, y) in b.iter().zip(&want) {
-            assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{x} against {y}");
-        }
     }
 }

@@ -5,7 +5,7 @@
 use super::{Analysis, Method, PhaseReport, Solver, Stop};
 use crate::control::Control;
 use crate::error::Result;
-use crate::kernels::{dot_difference, map_segments, square_norm, BLOCK};
+use crate::kernels::{add_segments, dot_difference, map_segments, square_norm, BLOCK};
 use crate::space::{weights_from_coordinates, Space};
 
 /// Below this ratio of residual^2 to |C - B0|^2 the closed-form residual
@@ -89,19 +89,6 @@ pub(crate) fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f
     add_segments(d, parts)
 }
 
-/// The segments' (b, |C - B0|^2), added in segment order.
-pub(crate) fn add_segments(d: usize, parts: Vec<(Vec<f64>, f64)>) -> (Vec<f64>, f64) {
-    let mut b = vec![0.0; d];
-    let mut c2 = 0.0;
-    for (pb, pc) in parts {
-        for (x, y) in b.iter_mut().zip(pb) {
-            *x += y;
-        }
-        c2 += pc;
-    }
-    (b, c2)
-}
-
 /// |C - sum_i w_i B_i|, blocked so that nothing of object size is
 /// allocated, by segments like `project_differences`.
 fn residual_norm(bases: &[Vec<f64>], weights: &[f64], c: &[f64]) -> f64 {
@@ -122,4 +109,33 @@ fn residual_norm(bases: &[Vec<f64>], weights: &[f64], c: &[f64]) -> f64 {
         sum
     });
     parts.iter().sum::<f64>().sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_level_pass_agrees_with_the_f64_pass() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        // Lengths across blocks and segments, with a ragged tail.
+        let len = 3 * crate::kernels::SEGMENT + 1234;
+        let bases: Vec<Vec<f64>> = (0..5)
+            .map(|_| {
+                (0..len)
+                    .map(|_| f64::from(rng.gen_range(0..=65535u32)) / crate::levels::LEVEL_MAX)
+                    .collect()
+            })
+            .collect();
+        let c: Vec<f64> = (0..len).map(|_| rng.gen_range(-0.2..1.2)).collect();
+        let levels = crate::levels::Levels::of(&bases).expect("levels");
+        assert_eq!(levels.bytes(), 5 * 2 * len);
+        let (b, c2) = crate::levels::project_differences(&levels, &bases[0], &c);
+        let (want, want2) = project_differences(&bases, &c);
+        assert_eq!(c2.to_bits(), want2.to_bits());
+        for (x, y) in b.iter().zip(&want) {
+            assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{x} against {y}");
+        }
+    }
 }
