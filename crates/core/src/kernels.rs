@@ -72,9 +72,35 @@ pub(crate) fn map_segments<T: Send>(
         .collect()
 }
 
-/// Per-segment (b, |C - B0|^2) of a least-squares pass, added in segment
-/// order.
-pub(crate) fn add_segments(d: usize, parts: Vec<(Vec<f64>, f64)>) -> (Vec<f64>, f64) {
+/// b[i] = sum over blocks of `dot(i, C - B0, block)` for i in 0..d, and
+/// |C - B0|^2: the least-squares pass, in one blocked sweep by segments
+/// (threaded when it reads `work` values or more) whose sums are added in
+/// order. The block of C - B0 stays in cache while `dot` reads each base's
+/// block against it; `b0` is B0's doubles.
+pub(crate) fn project_blocks(
+    b0: &[f64],
+    c: &[f64],
+    d: usize,
+    work: usize,
+    dot: impl Fn(usize, &[f64], std::ops::Range<usize>) -> f64 + Sync,
+) -> (Vec<f64>, f64) {
+    let parts = map_segments(c.len(), work, |range| {
+        let mut b = vec![0.0; d];
+        let mut c2 = 0.0;
+        let mut cd = [0.0f64; BLOCK];
+        for start in range.clone().step_by(BLOCK) {
+            let end = (start + BLOCK).min(range.end);
+            let w = end - start;
+            for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(&b0[start..end]) {
+                *x = y - z;
+            }
+            c2 += square_norm(&cd[..w]);
+            for (i, bi) in b.iter_mut().enumerate() {
+                *bi += dot(i, &cd[..w], start..end);
+            }
+        }
+        (b, c2)
+    });
     let mut b = vec![0.0; d];
     let mut c2 = 0.0;
     for (pb, pc) in parts {

@@ -15,7 +15,7 @@
 //! computes from rounded values, so the two agree to rounding (tested).
 //! The levels cost a quarter of the bases' memory, built once per space.
 
-use crate::kernels::{add_segments, map_segments, square_norm, BLOCK};
+use crate::kernels::project_blocks;
 
 /// The largest level: values are k / `LEVEL_MAX`, k in 0..=65535.
 pub const LEVEL_MAX: f64 = 65535.0;
@@ -65,25 +65,9 @@ fn as_levels(values: &[f64]) -> Option<Vec<u16>> {
 pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64]) -> (Vec<f64>, f64) {
     let k = &levels.bases;
     let d = k.len() - 1;
-    let parts = map_segments(c.len(), (2 + d.div_ceil(4)) * c.len(), |range| {
-        let mut b = vec![0.0; d];
-        let mut c2 = 0.0;
-        let mut cd = [0.0f64; BLOCK];
-        for start in range.clone().step_by(BLOCK) {
-            let end = (start + BLOCK).min(range.end);
-            let w = end - start;
-            for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(&b0[start..end]) {
-                *x = y - z;
-            }
-            c2 += square_norm(&cd[..w]);
-            let k0 = &k[0][start..end];
-            for (bi, ki) in b.iter_mut().zip(&k[1..]) {
-                *bi += dot_level_difference(&cd[..w], &ki[start..end], k0);
-            }
-        }
-        (b, c2)
+    let (mut b, c2) = project_blocks(b0, c, d, (2 + d.div_ceil(4)) * c.len(), |i, cd, r| {
+        dot_level_difference(cd, &k[i + 1][r.clone()], &k[0][r])
     });
-    let (mut b, c2) = add_segments(d, parts);
     for x in &mut b {
         *x /= LEVEL_MAX;
     }

@@ -5,7 +5,7 @@
 use super::{Analysis, Method, PhaseReport, Solver, Stop};
 use crate::control::Control;
 use crate::error::Result;
-use crate::kernels::{add_segments, dot_difference, map_segments, square_norm, BLOCK};
+use crate::kernels::{dot_difference, map_segments, project_blocks, square_norm, BLOCK};
 use crate::space::{weights_from_coordinates, Space};
 
 /// Below this ratio of residual^2 to |C - B0|^2 the closed-form residual
@@ -68,25 +68,9 @@ impl Solver for LeastSquares {
 /// segments (threaded for big spaces) whose sums are added in order.
 pub(crate) fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
     let d = bases.len() - 1;
-    let parts = map_segments(c.len(), (d + 2) * c.len(), |range| {
-        let mut b = vec![0.0; d];
-        let mut c2 = 0.0;
-        let mut cd = [0.0f64; BLOCK];
-        for start in range.clone().step_by(BLOCK) {
-            let end = (start + BLOCK).min(range.end);
-            let w = end - start;
-            let b0 = &bases[0][start..end];
-            for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(b0) {
-                *x = y - z;
-            }
-            c2 += square_norm(&cd[..w]);
-            for (bi, base) in b.iter_mut().zip(&bases[1..]) {
-                *bi += dot_difference(&cd[..w], &base[start..end], b0);
-            }
-        }
-        (b, c2)
-    });
-    add_segments(d, parts)
+    project_blocks(&bases[0], c, d, (d + 2) * c.len(), |i, cd, r| {
+        dot_difference(cd, &bases[i + 1][r.clone()], &bases[0][r])
+    })
 }
 
 /// |C - sum_i w_i B_i|, blocked so that nothing of object size is
