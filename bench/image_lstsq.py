@@ -6,7 +6,10 @@ noise. Measured in one run:
 
 - the job's own processing time, `finished_at - started_at` (claim to
   commit), the median over --repeat jobs;
-- the client's wall time from submission to seeing the job succeed;
+- the client's wall time from submission to seeing the job succeed, told
+  by the job's event stream (`GET /v1/jobs/{id}/events`), as a careful
+  client waits; `--poll` polls `GET /v1/jobs/{id}` every 2 ms instead,
+  which shares the machine's two cores with the job it waits for;
 - numpy: normal equations with the Gram matrix cached, one pass D^T r over
   the same data in f64 (what a careful numpy user does per target);
 - the core's own least-squares call on the same data, in a process of its
@@ -60,6 +63,7 @@ def main():
     ap.add_argument("--n", type=int, default=16)
     ap.add_argument("--side", type=int, default=1024)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--poll", action="store_true", help="poll the job every 2 ms instead of waiting on its events")
     args = ap.parse_args()
     # Built before the connection opens: a build may outlast the service's
     # idle timeout.
@@ -68,6 +72,23 @@ def main():
                    cwd=root, check=True)
     u = urllib.parse.urlparse(args.url)
     conn = http.client.HTTPConnection(u.hostname, u.port, timeout=600)
+
+    events = http.client.HTTPConnection(u.hostname, u.port, timeout=600)
+
+    def wait_end(job_id):
+        """The job as its event stream's `end` event carries it."""
+        events.request("GET", f"/v1/jobs/{job_id}/events")
+        r = events.getresponse()
+        assert r.status == 200, r.status
+        kind, job = None, None
+        for line in r:
+            line = line.rstrip(b"\r\n")
+            if line.startswith(b"event:"):
+                kind = line[6:].strip()
+            elif line.startswith(b"data:") and kind == b"end":
+                job = json.loads(line[5:])
+        assert job is not None, "the stream ended without an end event"
+        return job
 
     def call(method, path, body=None):
         data = None if body is None else json.dumps(body)
@@ -135,9 +156,12 @@ def main():
         t = time.perf_counter()
         s, job = call("POST", f"/v1/spaces/{sid}/analyses", body)
         assert s == 202, job
-        while job["status"] in ("enqueued", "processing"):
-            time.sleep(0.002)
-            s, job = call("GET", f"/v1/jobs/{job['id']}")
+        if args.poll:
+            while job["status"] in ("enqueued", "processing"):
+                time.sleep(0.002)
+                s, job = call("GET", f"/v1/jobs/{job['id']}")
+        else:
+            job = wait_end(job["id"])
         wall.append((time.perf_counter() - t) * 1e3)
         assert job["status"] == "succeeded", job
         err = float(np.abs(np.array(job["result"]["coordinates"]) - want).max())
@@ -155,7 +179,8 @@ def main():
         "job processing (finished_at - started_at)": processing,
         "job, client wall (submit to succeeded)": wall,
     }
-    print(f"n = {args.n}, d = {side * side}; medians of {args.repeat} alternating rounds")
+    waited = "polling every 2 ms" if args.poll else "waiting on the event stream"
+    print(f"n = {args.n}, d = {side * side}; medians of {args.repeat} alternating rounds, {waited}")
     for name, ts in times.items():
         ratio = statistics.median(t / g for t, g in zip(ts, gram))
         vs_core = statistics.median(t / k for t, k in zip(ts, core))

@@ -47,24 +47,36 @@ pub(crate) fn map_segments<T: Send>(
     if threads == 1 {
         return segments.into_iter().map(f).collect();
     }
-    let per = segments.len().div_ceil(threads);
+    // Each thread takes the next segment not yet taken, rather than a fixed
+    // share: on a shared machine one core is often busy (the service's own
+    // runtime, a client), and a fixed half would leave the pass waiting for
+    // the slower thread. Results are kept by segment, so the order of the
+    // sums (and the result, bit for bit) does not depend on who ran what.
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let run = || {
+        let mut mine = vec![];
+        loop {
+            let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let Some(r) = segments.get(k) else {
+                return mine;
+            };
+            mine.push((k, f(r.clone())));
+        }
+    };
     let mut out: Vec<Option<T>> = std::iter::repeat_with(|| None)
         .take(segments.len())
         .collect();
-    let run = |ranges: &[std::ops::Range<usize>], outs: &mut [Option<T>]| {
-        for (r, o) in ranges.iter().zip(outs) {
-            *o = Some(f(r.clone()));
+    let mut place = |ran: Vec<(usize, T)>| {
+        for (k, t) in ran {
+            out[k] = Some(t);
         }
     };
     std::thread::scope(|scope| {
-        let mut parts = segments.chunks(per).zip(out.chunks_mut(per));
-        // This thread takes the first share rather than waiting idle.
-        let mine = parts.next();
-        for (ranges, outs) in parts {
-            scope.spawn(|| run(ranges, outs));
-        }
-        if let Some((ranges, outs)) = mine {
-            run(ranges, outs);
+        let others: Vec<_> = (1..threads).map(|_| scope.spawn(run)).collect();
+        // This thread takes segments too rather than waiting idle.
+        place(run());
+        for h in others {
+            place(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
         }
     });
     out.into_iter()
@@ -72,44 +84,123 @@ pub(crate) fn map_segments<T: Send>(
         .collect()
 }
 
+/// Runs `f` compiled for the widest vector instructions this processor has
+/// (AVX2 on most x86-64 machines, detected once at run time), so that a
+/// build for baseline x86-64 still converts and multiplies four doubles an
+/// instruction in its passes. The instructions are IEEE operations lane by
+/// lane and no multiply-add is fused (Rust never contracts), so results
+/// are the same bit for bit either way. What `f` calls must be
+/// `#[inline(always)]` to be compiled so: code called out of line runs as
+/// built.
+#[inline(always)]
+pub(crate) fn vectorized<R>(f: impl FnOnce() -> R) -> R {
+    /// `f` as pulp's operation: pulp compiles `with_simd` once per
+    /// instruction set, and `inline(always)` pulls `f` into each copy.
+    struct Op<F>(F);
+    impl<R, F: FnOnce() -> R> pulp::WithSimd for Op<F> {
+        type Output = R;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> R {
+            (self.0)()
+        }
+    }
+    pulp::Arch::new().dispatch(Op(f))
+}
+
+/// Whether every value is a number of magnitude at most `max`, without a
+/// branch per value (so that it vectorises).
+#[inline(always)]
+fn all_within(values: &[f64], max: f64) -> bool {
+    values.iter().fold(true, |ok, v| ok & (v.abs() <= max))
+}
+
+/// The index of the first value that is not a number of magnitude at most
+/// `max` (NaN and the infinities are not), tested by chunks without a
+/// branch so that the test vectorises: a target's check costs a fraction of
+/// the pass that follows it, not a scalar loop over it.
+pub(crate) fn first_beyond(values: &[f64], max: f64) -> Option<usize> {
+    const CHUNK: usize = 64;
+    let beyond = |v: &f64| v.is_nan() || v.abs() > max;
+    vectorized(
+        #[inline(always)]
+        || {
+            let chunks = values.chunks_exact(CHUNK);
+            let tail = chunks.remainder();
+            for (k, chunk) in chunks.enumerate() {
+                if !all_within(chunk, max) {
+                    return chunk.iter().position(beyond).map(|i| k * CHUNK + i);
+                }
+            }
+            let start = values.len() - tail.len();
+            tail.iter().position(beyond).map(|i| start + i)
+        },
+    )
+}
+
+/// What the least-squares pass finds: b[i] = <C - B0, B(i+1) - B0>,
+/// |C - B0|^2, and whether every value of C is a number of magnitude at
+/// most the bound the pass was given (NaN and the infinities are not).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Pass {
+    pub b: Vec<f64>,
+    pub c2: f64,
+    pub within: bool,
+}
+
 /// b[i] = sum over blocks of `dot(i, C - B0, block)` for i in 0..d, and
 /// |C - B0|^2: the least-squares pass, in one blocked sweep by segments
 /// (threaded when it reads `work` values or more) whose sums are added in
 /// order. The block of C - B0 stays in cache while `dot` reads each base's
-/// block against it; `b0` is B0's doubles.
+/// block against it; `b0` is B0's doubles. C's values are checked against
+/// `max_abs` on the way, so that the target is read once, not once for its
+/// check and once for its pass.
 pub(crate) fn project_blocks(
     b0: &[f64],
     c: &[f64],
     d: usize,
     work: usize,
+    max_abs: f64,
     dot: impl Fn(usize, &[f64], std::ops::Range<usize>) -> f64 + Sync,
-) -> (Vec<f64>, f64) {
+) -> Pass {
     let parts = map_segments(c.len(), work, |range| {
         let mut b = vec![0.0; d];
         let mut c2 = 0.0;
+        let mut within = true;
         let mut cd = [0.0f64; BLOCK];
         for start in range.clone().step_by(BLOCK) {
             let end = (start + BLOCK).min(range.end);
             let w = end - start;
-            for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(&b0[start..end]) {
-                *x = y - z;
-            }
-            c2 += square_norm(&cd[..w]);
-            for (i, bi) in b.iter_mut().enumerate() {
-                *bi += dot(i, &cd[..w], start..end);
-            }
+            vectorized(
+                #[inline(always)]
+                || {
+                    for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(&b0[start..end]) {
+                        *x = y - z;
+                    }
+                    // Apart from the loop above, which it would keep from
+                    // vectorising; the block is in L1 by now.
+                    within &= all_within(&c[start..end], max_abs);
+                    c2 += square_norm(&cd[..w]);
+                    for (i, bi) in b.iter_mut().enumerate() {
+                        *bi += dot(i, &cd[..w], start..end);
+                    }
+                },
+            );
         }
-        (b, c2)
+        (b, c2, within)
     });
-    let mut b = vec![0.0; d];
-    let mut c2 = 0.0;
-    for (pb, pc) in parts {
-        for (x, y) in b.iter_mut().zip(pb) {
+    let mut pass = Pass {
+        b: vec![0.0; d],
+        c2: 0.0,
+        within: true,
+    };
+    for (pb, pc, pw) in parts {
+        for (x, y) in pass.b.iter_mut().zip(pb) {
             *x += y;
         }
-        c2 += pc;
+        pass.c2 += pc;
+        pass.within &= pw;
     }
-    (b, c2)
+    pass
 }
 
 /// Independent accumulators: enough that the loop vectorises and is bound
@@ -150,7 +241,7 @@ pub(crate) fn sum_pairs(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64) -> f6
 }
 
 /// <a, a>.
-#[inline]
+#[inline(always)]
 pub(crate) fn square_norm(a: &[f64]) -> f64 {
     sum_lanes([a], |[x]| x * x)
 }
@@ -158,7 +249,7 @@ pub(crate) fn square_norm(a: &[f64]) -> f64 {
 /// sum_i c[i] (x[i] - y[i]): an inner product with a difference, formed
 /// per element (not as <c, x> - <c, y>, which cancels when x and y are
 /// close).
-#[inline]
+#[inline(always)]
 pub(crate) fn dot_difference(c: &[f64], x: &[f64], y: &[f64]) -> f64 {
     sum_lanes([c, x, y], |[c, x, y]| c * (x - y))
 }
@@ -220,6 +311,55 @@ mod tests {
             let dd: f64 = (0..n).map(|i| c[i] * (a[i] - b[i])).sum();
             assert!(close(dot_difference(&c, &a, &b), dd));
         }
+    }
+
+    #[test]
+    fn the_vectorized_kernels_equal_the_baseline_ones_bit_for_bit() {
+        // Where the machine has AVX2 the dispatched copy runs it; the plain
+        // call is built for baseline x86-64. Any fused or reordered
+        // operation would show in the last bits.
+        let n = 3 * BLOCK + 13;
+        let a: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin() * 1e3).collect();
+        let b: Vec<f64> = (0..n).map(|i| (i as f64 * 1.91).cos() / 7.0).collect();
+        let c: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        let same = |x: f64, y: f64| assert_eq!(x.to_bits(), y.to_bits(), "{x:e} {y:e}");
+        same(
+            vectorized(|| dot_difference(&c, &a, &b)),
+            dot_difference(&c, &a, &b),
+        );
+        same(vectorized(|| square_norm(&a)), square_norm(&a));
+    }
+
+    #[test]
+    fn the_first_value_beyond_is_found_wherever_it_is() {
+        let max = 1e150;
+        for len in [0, 1, 63, 64, 65, 200] {
+            let ok: Vec<f64> = (0..len).map(|i| max * (i as f64).sin()).collect();
+            assert_eq!(first_beyond(&ok, max), None);
+            for at in [0, 1, 62, 63, 64, 65, 127, 128, 199] {
+                if at >= len {
+                    continue;
+                }
+                for bad in [
+                    f64::NAN,
+                    f64::INFINITY,
+                    -f64::INFINITY,
+                    1.0001 * max,
+                    -2.0 * max,
+                ] {
+                    let mut v = ok.clone();
+                    v[at] = bad;
+                    // A second bad value later must not be the one found.
+                    if at + 1 < len {
+                        v[len - 1] = f64::NAN;
+                    }
+                    let want = v.iter().position(|x| !x.is_finite() || x.abs() > max);
+                    assert_eq!(first_beyond(&v, max), want, "len {len} at {at} {bad}");
+                    assert_eq!(want, Some(at));
+                }
+            }
+        }
+        assert_eq!(first_beyond(&[max, -max, 0.0, -0.0], max), None);
     }
 
     #[test]

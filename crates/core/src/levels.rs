@@ -15,7 +15,7 @@
 //! computes from rounded values, so the two agree to rounding (tested).
 //! The levels cost a quarter of the bases' memory, built once per space.
 
-use crate::kernels::project_blocks;
+use crate::kernels::{project_blocks, Pass};
 
 /// The largest level: values are k / `LEVEL_MAX`, k in 0..=65535.
 pub const LEVEL_MAX: f64 = 65535.0;
@@ -62,21 +62,27 @@ fn as_levels(values: &[f64]) -> Option<Vec<u16>> {
 /// b[i] = <C - B0, B(i+1) - B0> and |C - B0|^2 like
 /// `least_squares::project_differences`, reading B1.. as levels: `b0` is
 /// B0's doubles (the block of C - B0 is formed from them, as there).
-pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64]) -> (Vec<f64>, f64) {
+pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64], max_abs: f64) -> Pass {
     let k = &levels.bases;
     let d = k.len() - 1;
-    let (mut b, c2) = project_blocks(b0, c, d, (2 + d.div_ceil(4)) * c.len(), |i, cd, r| {
-        dot_level_difference(cd, &k[i + 1][r.clone()], &k[0][r])
-    });
-    for x in &mut b {
+    let mut pass = project_blocks(
+        b0,
+        c,
+        d,
+        (2 + d.div_ceil(4)) * c.len(),
+        max_abs,
+        #[inline(always)]
+        |i, cd, r| dot_level_difference(cd, &k[i + 1][r.clone()], &k[0][r]),
+    );
+    for x in &mut pass.b {
         *x /= LEVEL_MAX;
     }
-    (b, c2)
+    pass
 }
 
 /// sum_j c[j] (x[j] - y[j]) over levels, the difference formed exactly as
 /// an integer, with eight accumulators.
-#[inline]
+#[inline(always)]
 fn dot_level_difference(c: &[f64], x: &[u16], y: &[u16]) -> f64 {
     const LANES: usize = 8;
     let mut acc = [0.0f64; LANES];
@@ -101,6 +107,21 @@ fn dot_level_difference(c: &[f64], x: &[u16], y: &[u16]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_vectorized_level_dot_equals_the_baseline_one_bit_for_bit() {
+        let n = 8192 + 11;
+        let c: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).sin() * 0.5).collect();
+        let x: Vec<u16> = (0..n).map(|i| (i * 7919 % 65536) as u16).collect();
+        let y: Vec<u16> = (0..n).map(|i| (i * 104729 % 65536) as u16).collect();
+        let plain = dot_level_difference(&c, &x, &y);
+        let fast = crate::kernels::vectorized(|| dot_level_difference(&c, &x, &y));
+        assert_eq!(plain.to_bits(), fast.to_bits());
+        let slow: f64 = (0..n)
+            .map(|i| c[i] * (f64::from(x[i]) - f64::from(y[i])))
+            .sum();
+        assert!((plain - slow).abs() <= 1e-9 * slow.abs().max(1.0));
+    }
 
     #[test]
     fn only_exact_levels_are_levels() {

@@ -421,6 +421,14 @@ impl Object {
 
 /// Checks the value count and that every value is finite and bounded.
 pub fn check_values(shape: &Shape, values: &[f64]) -> Result<()> {
+    check_values_from(shape, values, 0)
+}
+
+/// `check_values` with the magnitudes of `values[..from]` left to the
+/// caller: the least-squares pass checks them as it reads them, so that a
+/// big target is read once (see `kernels::project_blocks`). The count and
+/// the landmarks are checked here all the same.
+pub(crate) fn check_values_from(shape: &Shape, values: &[f64], from: usize) -> Result<()> {
     if values.len() != shape.len() {
         let field = match shape.kind() {
             Kind::Vector => "values",
@@ -433,9 +441,8 @@ pub fn check_values(shape: &Shape, values: &[f64]) -> Result<()> {
             format!("expected {} numbers, got {}", shape.len(), values.len()),
         ));
     }
-    if let Some(i) = values
-        .iter()
-        .position(|v| !v.is_finite() || v.abs() > MAX_ABS_VALUE)
+    let from = from.min(values.len());
+    if let Some(i) = crate::kernels::first_beyond(&values[from..], MAX_ABS_VALUE).map(|i| from + i)
     {
         let field = match shape.pixels() {
             Some((_, p)) if i >= p => format!("landmarks[{}][{}]", (i - p) / 2, (i - p) % 2),

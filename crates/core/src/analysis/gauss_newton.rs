@@ -34,7 +34,8 @@ pub(crate) const RESTART_ABOVE: f64 = 1e-8;
 pub(crate) fn linear_start(run: &mut Run) -> Result<(Outcome, Vec<(usize, f64)>)> {
     run.begin("linear_start");
     let space = run.space;
-    let (b, _) = project_differences(space.bases(), run.target);
+    // The target was checked before the run began.
+    let b = project_differences(space.bases(), run.target, f64::INFINITY).b;
     let linear = weights_from_coordinates(&space.linear_factor().solve(&b));
     let mut best = (f64::INFINITY, linear.clone());
     let mut vertices = vec![];

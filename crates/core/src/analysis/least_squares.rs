@@ -5,7 +5,8 @@
 use super::{Analysis, Method, PhaseReport, Solver, Stop};
 use crate::control::Control;
 use crate::error::Result;
-use crate::kernels::{dot_difference, map_segments, project_blocks, square_norm, BLOCK};
+use crate::kernels::{dot_difference, map_segments, project_blocks, square_norm, Pass, BLOCK};
+use crate::object::{check_values_from, MAX_ABS_VALUE};
 use crate::space::{weights_from_coordinates, Space};
 
 /// Below this ratio of residual^2 to |C - B0|^2 the closed-form residual
@@ -27,13 +28,22 @@ impl Solver for LeastSquares {
 
     fn solve(&self, space: &Space, target: &[f64], _control: &Control) -> Result<Analysis> {
         space.resolve_method(Method::LeastSquares)?;
+        // What the pass does not check (the count, landmarks), before it.
+        let from = space.checked_by_pass();
+        check_values_from(space.shape(), target, from).map_err(|e| e.within("object"))?;
         let factor = space.linear_factor();
         // Over 16-bit levels where the bases are all levels (PNGs): a
         // quarter of the bytes to read (see `crate::levels`).
-        let (b, c2) = match space.linear_levels() {
-            Some(levels) => crate::levels::project_differences(levels, &space.bases()[0], target),
-            None => project_differences(space.bases(), target),
+        let Pass { b, c2, within } = match space.linear_levels() {
+            Some(levels) => {
+                crate::levels::project_differences(levels, &space.bases()[0], target, MAX_ABS_VALUE)
+            }
+            None => project_differences(space.bases(), target, MAX_ABS_VALUE),
         };
+        if !within {
+            // The full check names the first value out of bounds.
+            check_values_from(space.shape(), target, 0).map_err(|e| e.within("object"))?;
+        }
         let coordinates = factor.solve(&b);
         let weights = weights_from_coordinates(&coordinates);
         let bx: f64 = b.iter().zip(&coordinates).map(|(x, y)| x * y).sum();
@@ -65,12 +75,19 @@ impl Solver for LeastSquares {
 }
 
 /// b[i] = <C - B0, B(i+1) - B0> and |C - B0|^2, in one blocked pass, by
-/// segments (threaded for big spaces) whose sums are added in order.
-pub(crate) fn project_differences(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
+/// segments (threaded for big spaces) whose sums are added in order, with
+/// C's values checked against `max_abs` on the way.
+pub(crate) fn project_differences(bases: &[Vec<f64>], c: &[f64], max_abs: f64) -> Pass {
     let d = bases.len() - 1;
-    project_blocks(&bases[0], c, d, (d + 2) * c.len(), |i, cd, r| {
-        dot_difference(cd, &bases[i + 1][r.clone()], &bases[0][r])
-    })
+    project_blocks(
+        &bases[0],
+        c,
+        d,
+        (d + 2) * c.len(),
+        max_abs,
+        #[inline(always)]
+        |i, cd, r| dot_difference(cd, &bases[i + 1][r.clone()], &bases[0][r]),
+    )
 }
 
 /// |C - sum_i w_i B_i|, blocked so that nothing of object size is
@@ -100,6 +117,60 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_bad_target_value_is_named_by_the_pass_as_by_the_full_check() {
+        use crate::analysis::Options;
+        use crate::distance::L2;
+        use crate::morph::Linear;
+        use crate::{Object, Space};
+        use std::sync::Arc;
+        // Threaded (several segments) with a ragged tail; bases of exact
+        // levels (the level pass) and of other values (the f64 pass).
+        let len = 3 * crate::kernels::SEGMENT + 5;
+        for levels in [true, false] {
+            let bases = (0..3)
+                .map(|k| {
+                    let v = (0..len)
+                        .map(|i| {
+                            let x = ((i * (k + 2)) % 65536) as f64 / crate::levels::LEVEL_MAX;
+                            if levels {
+                                x
+                            } else {
+                                x + 1e-9
+                            }
+                        })
+                        .collect();
+                    Object::vector(v).expect("finite")
+                })
+                .collect();
+            let space = Space::new(bases, Arc::new(Linear), Arc::new(L2)).expect("a space");
+            assert_eq!(space.linear_levels().is_some(), levels);
+            let good: Vec<f64> = (0..len).map(|i| (i as f64 * 1e-3).sin()).collect();
+            let analyze = |t: &[f64], m| space.analyze(t, m, &Options::default(), &Control::none());
+            assert!(analyze(&good, Method::LeastSquares).is_ok());
+            for at in [0, BLOCK - 1, crate::kernels::SEGMENT + 3, len - 1] {
+                for bad in [f64::NAN, f64::INFINITY, -f64::INFINITY, 2.0 * MAX_ABS_VALUE] {
+                    let mut t = good.clone();
+                    t[at] = bad;
+                    let want = space
+                        .check_values(&t)
+                        .expect_err("a bad value")
+                        .within("object");
+                    assert!(
+                        want.to_string().contains(&format!("values[{at}]")),
+                        "{want}"
+                    );
+                    for m in [Method::LeastSquares, Method::Auto] {
+                        assert_eq!(analyze(&t, m).expect_err("refused"), want, "{at} {bad}");
+                    }
+                }
+            }
+            // The count is checked before the pass reads anything.
+            let short = analyze(&good[1..], Method::LeastSquares).expect_err("short");
+            assert!(short.to_string().contains("expected"), "{short}");
+        }
+    }
+
+    #[test]
     fn the_level_pass_agrees_with_the_f64_pass() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
@@ -115,10 +186,11 @@ mod tests {
         let c: Vec<f64> = (0..len).map(|_| rng.gen_range(-0.2..1.2)).collect();
         let levels = crate::levels::Levels::of(&bases).expect("levels");
         assert_eq!(levels.bytes(), 5 * 2 * len);
-        let (b, c2) = crate::levels::project_differences(&levels, &bases[0], &c);
-        let (want, want2) = project_differences(&bases, &c);
-        assert_eq!(c2.to_bits(), want2.to_bits());
-        for (x, y) in b.iter().zip(&want) {
+        let got = crate::levels::project_differences(&levels, &bases[0], &c, 2.0);
+        let want = project_differences(&bases, &c, 2.0);
+        assert!(got.within && want.within);
+        assert_eq!(got.c2.to_bits(), want.c2.to_bits());
+        for (x, y) in got.b.iter().zip(&want.b) {
             assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{x} against {y}");
         }
     }

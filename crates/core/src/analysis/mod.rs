@@ -116,7 +116,15 @@ impl Space {
         options: &Options,
         control: &Control,
     ) -> Result<Analysis> {
-        self.check_values(target).map_err(|e| e.within("object"))?;
+        // Least squares checks the magnitudes in its pass (one read of a
+        // big target instead of two); everything else is checked here, in
+        // the order it always was.
+        let from = match self.resolve_method(method) {
+            Ok(Method::LeastSquares) => self.checked_by_pass(),
+            _ => 0,
+        };
+        crate::object::check_values_from(self.shape(), target, from)
+            .map_err(|e| e.within("object"))?;
         let method = self.resolve_method(method)?;
         let solver: Box<dyn Solver + '_> = match method {
             Method::LeastSquares => Box::new(least_squares::LeastSquares),

@@ -146,6 +146,13 @@ impl Space {
         Ok(())
     }
 
+    /// The values whose magnitudes the least-squares pass checks as it
+    /// reads them (`..` this): all but an image's landmarks, which have
+    /// their own checks and are few.
+    pub(crate) fn checked_by_pass(&self) -> usize {
+        self.shape.pixels().map_or(self.shape.len(), |(_, p)| p)
+    }
+
     /// Checks flat values for this space's shape (count, finiteness).
     pub fn check_values(&self, values: &[f64]) -> Result<()> {
         check_values(&self.shape, values)

@@ -376,28 +376,56 @@ async fn run_job(
     let (method, options) = (job.spec.method, job.spec.options.clone());
     let panic = state.config.fault_panic_jobs;
     let started = Instant::now();
+    let computing = Computing::start(state);
     let handle = tokio::task::spawn_blocking(move || {
         if panic {
             panic!("injected fault");
         }
-        space.analyze(&target, method, &options, &control)
+        // The target comes back to be dropped after the end is written:
+        // handing 8 MB back to the system took a millisecond here, as long
+        // as the rest of the job's overhead.
+        (space.analyze(&target, method, &options, &control), target)
     });
     let mut beat = lease_beat(state);
     let (outcome, lost) = supervise(state, &job, &cancel, handle, &mut beat, Some(&snapshot)).await;
     state.running.ended(&job.id);
     // The computation is over: the slot may take the next job while this
     // one's outcome is written.
+    drop(computing);
     drop(slot);
     let took = started.elapsed();
     pace.record(took);
     let last = snapshot.lock().expect("progress lock").clone();
+    let (computed, target) = match outcome {
+        Ok((computed, target)) => (Ok(computed), Some(target)),
+        Err(join) => (Err(join.to_string()), None),
+    };
     let ran = Ran {
-        computed: outcome.map_err(|join| join.to_string()),
+        computed,
         last,
         lost,
         took,
     };
-    conclude(state, &job, &loaded, ran).await
+    let written = conclude(state, &job, &loaded, ran).await;
+    drop(target);
+    written
+}
+
+/// An analysis computing, told to the store while it lives
+/// (`Store::computing`), on every way out.
+struct Computing<'a>(&'a AppState);
+
+impl<'a> Computing<'a> {
+    fn start(state: &'a AppState) -> Computing<'a> {
+        state.store.computing(true);
+        Computing(state)
+    }
+}
+
+impl Drop for Computing<'_> {
+    fn drop(&mut self) {
+        self.0.store.computing(false);
+    }
 }
 
 /// A batch job's chunks aim at this much computation each: a crash loses
@@ -475,6 +503,7 @@ async fn run_batch(
         let (method, options) = (job.spec.method, job.spec.options.clone());
         let control = Control::with_flag(cancel.clone());
         let t = Instant::now();
+        let computing = Computing::start(state);
         let handle = tokio::task::spawn_blocking(move || {
             if panic {
                 panic!("injected fault");
@@ -490,6 +519,7 @@ async fn run_batch(
             )
         });
         let (computed, lost) = supervise(state, &job, &cancel, handle, &mut beat, None).await;
+        drop(computing);
         match computed {
             Err(join) => break BatchEnd::Panicked(join.to_string()),
             Ok(Err(_)) if lost => break BatchEnd::Lost,

@@ -247,6 +247,11 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     fn publish(&self, signal: Signal);
     /// A receiver of every replica's signals, from now on.
     fn subscribe(&self) -> signals::Receiver;
+    /// Tells the store that an analysis of this process starts (`true`) or
+    /// ends computing, so that its housekeeping waits for a quiet moment
+    /// (SQLite's checkpoints; see there) instead of taking a core and
+    /// memory bandwidth from it.
+    fn computing(&self, started: bool);
 
     // The database.
 

@@ -152,6 +152,10 @@ async fn close(store: &PgStore) {
 
 /// Queues `signal` for `NOTIFY`; it comes back through `LISTEN`, here as on
 /// every other replica.
+/// PostgreSQL keeps its own house (checkpoints run in the server's
+/// processes, paced by it): nothing to defer here.
+fn computing(_: &PgStore, _: bool) {}
+
 fn publish(store: &PgStore, signal: Signal) {
     let _ = store.outbox.try_send(signal);
 }

@@ -245,6 +245,10 @@ impl Store for Backend {
         self.signals.subscribe()
     }
 
+    fn computing(&self, started: bool) {
+        super::computing(self, started)
+    }
+
     fn setting<'a>(&'a self, name: &'a str) -> Call<'a, Option<Vec<u8>>> {
         Box::pin(async move {
             Ok(

@@ -4,8 +4,9 @@
 //! (`store/errors.rs` maps SQLite's result codes).
 
 use std::str::FromStr;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
 use sqlx::SqlitePool;
@@ -88,6 +89,9 @@ pub enum Durability {
 /// How often the log is checkpointed into the database file, by a task of
 /// its own (`checkpoints`).
 const CHECKPOINT_EVERY: Duration = Duration::from_millis(200);
+/// Longest a checkpoint waits for analyses to stop computing: the log
+/// grows by at most this much writing meanwhile.
+const CHECKPOINT_DEFER_MAX: Duration = Duration::from_secs(2);
 
 /// The SQLite store.
 #[derive(Debug, Clone)]
@@ -106,6 +110,8 @@ pub struct SqliteStore {
     relaxed: SqlitePool,
     /// One process owns the file, so a signal goes straight to it.
     signals: Hub,
+    /// Analyses computing in this process (`Store::computing`).
+    computing: Arc<AtomicUsize>,
 }
 
 async fn close(store: &SqliteStore) {
@@ -118,6 +124,14 @@ async fn close(store: &SqliteStore) {
     super::close_pool(&store.pool).await
 }
 
+fn computing(store: &SqliteStore, started: bool) {
+    if started {
+        store.computing.fetch_add(1, Ordering::Relaxed);
+    } else {
+        store.computing.fetch_sub(1, Ordering::Relaxed);
+    }
+}
+
 /// One process: the signal is delivered here and now.
 fn publish(store: &SqliteStore, signal: Signal) {
     store.signals.deliver(signal);
@@ -127,11 +141,22 @@ fn publish(store: &SqliteStore, signal: Signal) {
 /// automatic checkpoints do: what readers still use stays in the log, and
 /// the log starts over once all of it is in the file. A failed checkpoint
 /// (a full disk) is tried again at the next tick.
-async fn checkpoints(pool: SqlitePool) {
+///
+/// A tick while analyses compute is skipped, up to `CHECKPOINT_DEFER_MAX`:
+/// the checkpoint after a big target's submission copies its megabytes into
+/// the file, and done during the job that reads the target it took a core
+/// and memory bandwidth from the job's pass (a millisecond of a 6 ms job
+/// on two cores). Deferred, the same copy runs when the workers rest.
+async fn checkpoints(pool: SqlitePool, computing: Arc<AtomicUsize>) {
     let mut every = tokio::time::interval(CHECKPOINT_EVERY);
     every.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    let mut last = Instant::now();
     loop {
         every.tick().await;
+        if computing.load(Ordering::Relaxed) > 0 && last.elapsed() < CHECKPOINT_DEFER_MAX {
+            continue;
+        }
+        last = Instant::now();
         if let Err(e) = sqlx::query("PRAGMA wal_checkpoint(PASSIVE)")
             .execute(&pool)
             .await
@@ -185,12 +210,14 @@ impl SqliteStore {
             .acquire_timeout(Duration::from_secs(15))
             .connect_with(opts.synchronous(SqliteSynchronous::Normal))
             .await?;
-        let checkpointer = tokio::spawn(checkpoints(relaxed.clone()));
+        let computing = Arc::new(AtomicUsize::new(0));
+        let checkpointer = tokio::spawn(checkpoints(relaxed.clone(), computing.clone()));
         Ok(SqliteStore {
             checkpointer: Arc::new(Mutex::new(Some(checkpointer))),
             pool,
             relaxed,
             signals: Hub::default(),
+            computing,
         })
     }
 }
