@@ -1,7 +1,8 @@
 //! The core's least-squares pass on bases and a target read from files,
 //! one analysis per line read on stdin, its time in ms written per line: so
 //! that `bench/image_lstsq.py` times the core, numpy and the service in
-//! alternating rounds of one run, on the same data.
+//! alternating rounds of one run, on the same data. A target of exact
+//! 16-bit levels is read as levels, as the service reads one from a PNG.
 //!
 //!     lstsq_pass BASES TARGET N    (raw little-endian f64; BASES is N x d)
 
@@ -39,6 +40,8 @@ fn main() {
     drop(flat);
     let space = Space::new(bases, Arc::new(Linear), Arc::new(L2)).expect("a space");
     space.linear_factor(); // computed once per space, as the service does
+                           // Made once per target, as the service does while it decodes one.
+    let levels = morphspace_core::levels::TargetLevels::of(&target);
     let mut out = std::io::stdout().lock();
     for line in std::io::stdin().lock().lines() {
         if line.is_err() {
@@ -46,8 +49,9 @@ fn main() {
         }
         let t = Instant::now();
         let a = space
-            .analyze(
+            .analyze_with_levels(
                 &target,
+                levels.as_ref(),
                 Method::LeastSquares,
                 &Options::default(),
                 &Control::none(),

@@ -147,22 +147,33 @@ pub(crate) struct Pass {
     pub within: bool,
 }
 
+/// Fills a block of C - B0 from the doubles of C and B0, and tells whether
+/// C's values there are numbers of magnitude at most `max_abs`: so that a
+/// target is read once, not once for its check and once for its pass.
+#[inline(always)]
+pub(crate) fn difference_block(cd: &mut [f64], c: &[f64], b0: &[f64], max_abs: f64) -> bool {
+    for ((x, &y), &z) in cd.iter_mut().zip(c).zip(b0) {
+        *x = y - z;
+    }
+    // Apart from the loop above, which it would keep from vectorising; the
+    // block is in L1 by now.
+    all_within(c, max_abs)
+}
+
 /// b[i] = sum over blocks of `dot(i, C - B0, block)` for i in 0..d, and
-/// |C - B0|^2: the least-squares pass, in one blocked sweep by segments
-/// (threaded when it reads `work` values or more) whose sums are added in
-/// order. The block of C - B0 stays in cache while `dot` reads each base's
-/// block against it; `b0` is B0's doubles. C's values are checked against
-/// `max_abs` on the way, so that the target is read once, not once for its
-/// check and once for its pass.
+/// |C - B0|^2, over objects of `len` values: the least-squares pass, in one
+/// blocked sweep by segments (threaded when it reads `work` values or more)
+/// whose sums are added in order. `fill(cd, range)` writes the block of
+/// C - B0 for `range` and says whether its values were within bounds; the
+/// block stays in cache while `dot` reads each base's block against it.
 pub(crate) fn project_blocks(
-    b0: &[f64],
-    c: &[f64],
+    len: usize,
     d: usize,
     work: usize,
-    max_abs: f64,
+    fill: impl Fn(&mut [f64], std::ops::Range<usize>) -> bool + Sync,
     dot: impl Fn(usize, &[f64], std::ops::Range<usize>) -> f64 + Sync,
 ) -> Pass {
-    let parts = map_segments(c.len(), work, |range| {
+    let parts = map_segments(len, work, |range| {
         let mut b = vec![0.0; d];
         let mut c2 = 0.0;
         let mut within = true;
@@ -173,12 +184,7 @@ pub(crate) fn project_blocks(
             vectorized(
                 #[inline(always)]
                 || {
-                    for ((x, &y), &z) in cd.iter_mut().zip(&c[start..end]).zip(&b0[start..end]) {
-                        *x = y - z;
-                    }
-                    // Apart from the loop above, which it would keep from
-                    // vectorising; the block is in L1 by now.
-                    within &= all_within(&c[start..end], max_abs);
+                    within &= fill(&mut cd[..w], start..end);
                     c2 += square_norm(&cd[..w]);
                     for (i, bi) in b.iter_mut().enumerate() {
                         *bi += dot(i, &cd[..w], start..end);

@@ -15,7 +15,7 @@
 //! computes from rounded values, so the two agree to rounding (tested).
 //! The levels cost a quarter of the bases' memory, built once per space.
 
-use crate::kernels::{project_blocks, Pass};
+use crate::kernels::{difference_block, project_blocks, Pass};
 
 /// The largest level: values are k / `LEVEL_MAX`, k in 0..=65535.
 pub const LEVEL_MAX: f64 = 65535.0;
@@ -39,6 +39,36 @@ impl Levels {
     /// Bytes held.
     pub fn bytes(&self) -> usize {
         self.bases.iter().map(|b| 2 * b.len()).sum()
+    }
+}
+
+/// A target's values as levels, where every one is (a PNG's are): the
+/// least-squares pass then reads 2 bytes a value of the target instead of
+/// 8, and none of B0's doubles, and forms C - B0 exactly as integers. Made
+/// only by [`TargetLevels::of`], which checks every value, so the levels
+/// are the values.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TargetLevels(Vec<u16>);
+
+impl TargetLevels {
+    /// The levels of `values`, or `None` if any value is not exactly one.
+    pub fn of(values: &[f64]) -> Option<TargetLevels> {
+        as_levels(values).map(TargetLevels)
+    }
+
+    /// Values held.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Whether no value is held.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        2 * self.0.len()
     }
 }
 
@@ -66,17 +96,48 @@ pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64], max_ab
     let k = &levels.bases;
     let d = k.len() - 1;
     let mut pass = project_blocks(
-        b0,
-        c,
+        c.len(),
         d,
         (2 + d.div_ceil(4)) * c.len(),
-        max_abs,
+        #[inline(always)]
+        |cd, r| difference_block(cd, &c[r.clone()], &b0[r], max_abs),
         #[inline(always)]
         |i, cd, r| dot_level_difference(cd, &k[i + 1][r.clone()], &k[0][r]),
     );
     for x in &mut pass.b {
         *x /= LEVEL_MAX;
     }
+    pass
+}
+
+/// `project_differences` for a target of levels: every quantity is an
+/// integer until the last division. C - B0 is k_c - k_0, each product
+/// (k_c - k_0)(k_i - k_0) is below 2^32, and a segment's sum of 2^17 of
+/// them below 2^49, so every sum is exact in doubles (up to objects of 2^21
+/// values, beyond which only the segments' sum rounds): b and |C - B0|^2
+/// are the exact values' rounding, closer than the f64 pass's, and the
+/// same whatever the order. Levels are within every bound, so `within`.
+pub(crate) fn project_level_target(levels: &Levels, target: &TargetLevels) -> Pass {
+    let (k, kc) = (&levels.bases, &target.0);
+    let d = k.len() - 1;
+    let mut pass = project_blocks(
+        kc.len(),
+        d,
+        (2 + d).div_ceil(4) * kc.len(),
+        #[inline(always)]
+        |cd, r| {
+            for ((x, &c), &z) in cd.iter_mut().zip(&kc[r.clone()]).zip(&k[0][r]) {
+                *x = f64::from(i32::from(c) - i32::from(z));
+            }
+            true
+        },
+        #[inline(always)]
+        |i, cd, r| dot_level_difference(cd, &k[i + 1][r.clone()], &k[0][r]),
+    );
+    for x in &mut pass.b {
+        *x /= LEVEL_MAX * LEVEL_MAX;
+    }
+    pass.c2 /= LEVEL_MAX * LEVEL_MAX;
     pass
 }
 

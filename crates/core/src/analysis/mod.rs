@@ -116,6 +116,40 @@ impl Space {
         options: &Options,
         control: &Control,
     ) -> Result<Analysis> {
+        self.analyze_with_levels(target, None, method, options, control)
+    }
+
+    /// The levels of `target` where `analyze_with_levels` reads them: for
+    /// least squares (`method` resolving to it) over a space of levels,
+    /// when every value of `target` is one. A service makes them once per
+    /// target, ahead of its analysis, and on every path, so that an object
+    /// gets the same analysis bit for bit whichever way it came.
+    pub fn target_levels(
+        &self,
+        method: Method,
+        target: &[f64],
+    ) -> Option<crate::levels::TargetLevels> {
+        match self.resolve_method(method) {
+            Ok(Method::LeastSquares) if self.linear_levels().is_some() => {
+                crate::levels::TargetLevels::of(target)
+            }
+            _ => None,
+        }
+    }
+
+    /// `analyze`, with the target's levels where the caller made them
+    /// (`TargetLevels::of(target)`, say while the target was decoded): least
+    /// squares over a space of levels then reads the target as levels (see
+    /// `crate::levels`). Levels of another length are ignored; levels of
+    /// other values give the analysis of those values.
+    pub fn analyze_with_levels(
+        &self,
+        target: &[f64],
+        levels: Option<&crate::levels::TargetLevels>,
+        method: Method,
+        options: &Options,
+        control: &Control,
+    ) -> Result<Analysis> {
         // Least squares checks the magnitudes in its pass (one read of a
         // big target instead of two); everything else is checked here, in
         // the order it always was.
@@ -126,6 +160,9 @@ impl Space {
         crate::object::check_values_from(self.shape(), target, from)
             .map_err(|e| e.within("object"))?;
         let method = self.resolve_method(method)?;
+        if method == Method::LeastSquares {
+            return least_squares::solve(self, target, levels);
+        }
         let solver: Box<dyn Solver + '_> = match method {
             Method::LeastSquares => Box::new(least_squares::LeastSquares),
             Method::Projection => Box::new(projection::Projection),

@@ -54,7 +54,10 @@ pub fn entries(
         if control.is_canceled() {
             return Err(CoreError::Canceled);
         }
-        match space.analyze(&values[i * d..(i + 1) * d], method, options, control) {
+        // As a single job reads it (see `Space::target_levels`).
+        let t = &values[i * d..(i + 1) * d];
+        let levels = space.target_levels(method, t);
+        match space.analyze_with_levels(t, levels.as_ref(), method, options, control) {
             Ok(a) => {
                 tally.add(Tally {
                     morph: a.morph_evaluations,

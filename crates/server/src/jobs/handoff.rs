@@ -12,6 +12,8 @@ use std::collections::{HashMap, VecDeque};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+use morphspace_core::levels::TargetLevels;
+
 /// Bytes of targets kept at most; beyond, the oldest go first. Queued
 /// targets past this are read back from the database.
 pub const HANDOFF_BYTES: usize = 512 << 20;
@@ -19,6 +21,21 @@ pub const HANDOFF_BYTES: usize = 512 << 20;
 /// How long a target is kept for a job not claimed here: a job enqueued
 /// behind many others, or taken by another replica.
 pub const KEEP: Duration = Duration::from_secs(60);
+
+/// A target handed over: its values, and its 16-bit levels where the
+/// submission made them (a least-squares job over a space of PNGs reads
+/// those, see `morphspace_core::levels`).
+#[derive(Debug, Clone)]
+pub struct Handed {
+    pub values: Arc<Vec<f64>>,
+    pub levels: Option<Arc<TargetLevels>>,
+}
+
+impl Handed {
+    fn bytes(&self) -> usize {
+        self.values.len() * 8 + self.levels.as_ref().map_or(0, |l| l.bytes())
+    }
+}
 
 /// The targets, by job id, oldest first.
 #[derive(Default)]
@@ -28,15 +45,15 @@ pub struct Handoff {
 
 #[derive(Default)]
 struct Kept {
-    by_id: HashMap<String, Arc<Vec<f64>>>,
+    by_id: HashMap<String, Handed>,
     order: VecDeque<(Instant, String)>,
     bytes: usize,
 }
 
 impl Kept {
-    fn forget(&mut self, id: &str) -> Option<Arc<Vec<f64>>> {
+    fn forget(&mut self, id: &str) -> Option<Handed> {
         let t = self.by_id.remove(id)?;
-        self.bytes -= t.len() * 8;
+        self.bytes -= t.bytes();
         Some(t)
     }
 
@@ -61,12 +78,12 @@ impl Kept {
 
 impl Handoff {
     /// Keeps `target` for job `id`, within `HANDOFF_BYTES`.
-    pub fn put(&self, id: &str, target: Arc<Vec<f64>>) {
+    pub fn put(&self, id: &str, target: Handed) {
         self.put_within(id, target, HANDOFF_BYTES);
     }
 
-    fn put_within(&self, id: &str, target: Arc<Vec<f64>>, cap: usize) {
-        let bytes = target.len() * 8;
+    fn put_within(&self, id: &str, target: Handed, cap: usize) {
+        let bytes = target.bytes();
         if bytes > cap {
             return;
         }
@@ -81,7 +98,7 @@ impl Handoff {
 
     /// The target kept for job `id`, taken out (`None`: read it from the
     /// database).
-    pub fn take(&self, id: &str) -> Option<Arc<Vec<f64>>> {
+    pub fn take(&self, id: &str) -> Option<Handed> {
         let mut k = self.inner.lock().expect("handoff lock");
         let t = k.forget(id);
         k.trim(HANDOFF_BYTES, Instant::now());
@@ -98,8 +115,11 @@ impl Handoff {
 mod tests {
     use super::*;
 
-    fn target(len: usize, x: f64) -> Arc<Vec<f64>> {
-        Arc::new(vec![x; len])
+    fn target(len: usize, x: f64) -> Handed {
+        Handed {
+            values: Arc::new(vec![x; len]),
+            levels: None,
+        }
     }
 
     #[test]
@@ -112,15 +132,23 @@ mod tests {
         // Four of 800 bytes under a cap of 2400: `a` went first.
         assert_eq!(h.bytes(), cap);
         assert!(h.take("a").is_none());
-        assert_eq!(h.take("c").unwrap()[0], 2.0);
+        assert_eq!(h.take("c").unwrap().values[0], 2.0);
         assert!(h.take("c").is_none());
         assert_eq!(h.bytes(), 1600);
         // One larger than the cap is not kept at all.
         h.put_within("e", target(400, 9.0), cap);
         assert!(h.take("e").is_none());
-        assert_eq!(h.take("b").unwrap()[0], 1.0);
-        assert_eq!(h.take("d").unwrap()[0], 3.0);
+        assert_eq!(h.take("b").unwrap().values[0], 1.0);
+        assert_eq!(h.take("d").unwrap().values[0], 3.0);
         assert_eq!(h.bytes(), 0);
+        // Levels count with their values.
+        let values = vec![0.0, 1.0, 0.5 + 0.5 / 65535.0];
+        let levels = TargetLevels::of(&values).map(Arc::new);
+        assert!(levels.is_some());
+        let values = Arc::new(values);
+        h.put_within("f", Handed { values, levels }, cap);
+        assert_eq!(h.bytes(), 3 * 8 + 3 * 2);
+        assert!(h.take("f").unwrap().levels.is_some());
     }
 
     #[test]

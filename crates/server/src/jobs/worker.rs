@@ -6,6 +6,8 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use morphspace_core::{Analysis, Control, CoreError, Progress};
+
+use super::handoff::Handed;
 use serde_json::Value;
 use tokio::sync::{watch, OwnedSemaphorePermit, Semaphore};
 use tokio::task::{JoinError, JoinHandle, JoinSet};
@@ -195,8 +197,11 @@ fn run_inline(
     state.metrics.target("claim");
     let started = Instant::now();
     let computed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        loaded.space.analyze(
+        // As every path reads a target (`Space::target_levels`).
+        let levels = loaded.space.target_levels(job.spec.method, target);
+        loaded.space.analyze_with_levels(
             target,
+            levels.as_ref(),
             job.spec.method,
             &job.spec.options,
             &Control::default(),
@@ -259,10 +264,14 @@ async fn run_and_log(
 /// The job's target: the one its claim read, the one handed over by the
 /// request that submitted it here, or the one kept in the database.
 /// `None` when it is lost (the job is failed then).
-async fn target_of(state: &AppState, job: &mut ClaimedJob) -> StoreResult<Option<Arc<Vec<f64>>>> {
+async fn target_of(state: &AppState, job: &mut ClaimedJob) -> StoreResult<Option<Handed>> {
+    let read = |values| Handed {
+        values: Arc::new(values),
+        levels: None,
+    };
     if let Some(t) = job.target.take() {
         state.metrics.target("claim");
-        return Ok(Some(Arc::new(t)));
+        return Ok(Some(read(t)));
     }
     if let Some(t) = state.running.handoff.take(&job.id) {
         state.metrics.target("handoff");
@@ -270,7 +279,7 @@ async fn target_of(state: &AppState, job: &mut ClaimedJob) -> StoreResult<Option
     }
     if let Some(t) = state.store.job_target(&job.id).await? {
         state.metrics.target("database");
-        return Ok(Some(Arc::new(t)));
+        return Ok(Some(read(t)));
     }
     tracing::error!(job = %job.id, "a job's stored target is missing; failing it");
     state
@@ -363,7 +372,7 @@ async fn run_job(
         return Ok(());
     };
     if job.batch.is_some() {
-        return run_batch(state, job, target, loaded, slot, pace).await;
+        return run_batch(state, job, target.values, loaded, slot, pace).await;
     }
     let cancel = Arc::new(AtomicBool::new(false));
     state.running.started(&job.id, cancel.clone());
@@ -384,7 +393,16 @@ async fn run_job(
         // The target comes back to be dropped after the end is written:
         // handing 8 MB back to the system took a millisecond here, as long
         // as the rest of the job's overhead.
-        (space.analyze(&target, method, &options, &control), target)
+        // Made at submission when handed over; made here when read back,
+        // so that either way the job reads the same (`Space::target_levels`).
+        let made = match target.levels {
+            Some(_) => None,
+            None => space.target_levels(method, &target.values),
+        };
+        let levels = target.levels.as_deref().or(made.as_ref());
+        let analysis =
+            space.analyze_with_levels(&target.values, levels, method, &options, &control);
+        (analysis, target)
     });
     let mut beat = lease_beat(state);
     let (outcome, lost) = supervise(state, &job, &cancel, handle, &mut beat, Some(&snapshot)).await;

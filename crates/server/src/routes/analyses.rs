@@ -22,6 +22,7 @@ use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::extract::ApiJson;
 use crate::jobs::batch;
+use crate::jobs::handoff::Handed;
 use crate::jobs::view::{job_json, result_json};
 use crate::router::AppS;
 use crate::state::AppState;
@@ -264,7 +265,12 @@ pub async fn analyze(
         .run(cost, move |control| -> Result<Value, CoreError> {
             Ok(match targets {
                 Targets::One(object) => {
-                    result_json(&space.analyze(object.values(), method, &options, control)?)
+                    // As a job reads it (see `Space::target_levels`).
+                    let t = object.values();
+                    let levels = space.target_levels(method, t);
+                    let analysis =
+                        space.analyze_with_levels(t, levels.as_ref(), method, &options, control)?;
+                    result_json(&analysis)
                 }
                 Targets::Many { values, batch } => {
                     let (results, _) = batch::entries(
@@ -294,10 +300,10 @@ pub async fn submit(
 ) -> ApiResult<Response> {
     let webhook = body.webhook.take().map(|w| w.checked(&state)).transpose()?;
     let Checked {
+        loaded,
         targets,
         method,
         options,
-        ..
     } = check(&state, &tenant, &id, body).await?;
     let job_id = uuid::Uuid::new_v4().to_string();
     let (target, batch) = match targets {
@@ -310,7 +316,25 @@ pub async fn submit(
     // that a worker claiming the job at once finds it.
     let handed = target.len() > INLINE_TARGET_MAX;
     if handed {
-        state.running.handoff.put(&job_id, target.clone());
+        // Least squares over a space of levels reads a target of levels
+        // at a quarter of its bytes: made here, off the job's path, while
+        // the target is in hand (a PNG's values are levels).
+        let levels = if batch.is_none() {
+            let (t, space) = (target.clone(), loaded.space.clone());
+            state
+                .compute
+                .run(Cost::new(t.len(), t.len() * 2), move |_| {
+                    space.target_levels(method, &t).map(Arc::new)
+                })
+                .await?
+        } else {
+            None
+        };
+        let handed = Handed {
+            values: target.clone(),
+            levels,
+        };
+        state.running.handoff.put(&job_id, handed);
     }
     let job = NewJob {
         id: job_id.clone(),

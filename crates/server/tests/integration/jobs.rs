@@ -426,6 +426,76 @@ async fn analyze_answers_at_once_for_bounded_methods_and_sends_the_rest_to_jobs(
     assert_eq!((s.as_u16(), &p["code"]), (422, &json!("use_jobs")), "{p}");
 }
 
+/// Least squares over a space of 16-bit levels reads a target of levels as
+/// levels: made at submission when the target is handed over, made by the
+/// worker when it reads it back after a restart, and made by `/analyze`
+/// too. Every path gives the same analysis bit for bit, and it is the
+/// analysis of the values (to rounding, against the core's f64 pass).
+#[tokio::test]
+async fn a_target_of_levels_gets_one_analysis_whichever_way_it_comes() {
+    use morphspace_core::analysis::Options;
+    use morphspace_core::{Control, Method, Object, Space};
+    let (dir, db) = crate::common::temp_database();
+    let app = crate::common::spawn_with(dir, db, |c| c.workers = Some(0)).await;
+    let d = 5000;
+    let level = |k: usize| (k % 65536) as f64 / 65535.0;
+    let bases: Vec<Vec<f64>> = (0..4)
+        .map(|b| (0..d).map(|i| level(i * (2 * b + 3) + 17 * b)).collect())
+        .collect();
+    let space = app.create_space(crate::common::vector_space(&bases)).await;
+    let sid = space["id"].as_str().unwrap().to_string();
+    let target: Vec<f64> = (0..d).map(|i| level(i * 7919 + 5)).collect();
+    let body = json!({"object": {"values": target}, "method": "least_squares"});
+    // Enqueued while no worker runs: read back from the database after
+    // the restart.
+    let stored = app.submit(&sid, body.clone()).await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let (s, now) = app
+        .post(
+            "/v1/spaces/{id}/analyze",
+            &format!("/v1/spaces/{sid}/analyze"),
+            &body,
+        )
+        .await;
+    assert_eq!(s.as_u16(), 200, "{now}");
+    let (dir, db) = app.stop().await;
+    let app = crate::common::spawn_on(dir, db, 1, None).await;
+    let done = app.wait_job(&stored).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    assert_eq!(done["result"], now, "read back, as /analyze reads it");
+    // Handed over in memory, with the levels made at submission.
+    let job = app.submit(&sid, body.clone()).await;
+    let handed = app.wait_job(job["id"].as_str().unwrap()).await;
+    assert_eq!(handed["result"], now, "handed over, as /analyze reads it");
+    let metrics = app.server.as_ref().unwrap().state.metrics.render(&[]);
+    assert!(metrics.contains("morphspace_job_targets_total{source=\"handoff\"} 1\n"));
+    // The analysis of the values: the core's f64 pass agrees to rounding.
+    let core = Space::new(
+        bases
+            .iter()
+            .map(|b| Object::vector(b.clone()).unwrap())
+            .collect(),
+        std::sync::Arc::new(morphspace_core::morph::Linear),
+        std::sync::Arc::new(morphspace_core::distance::L2),
+    )
+    .unwrap();
+    let want = core
+        .analyze(
+            &target,
+            Method::LeastSquares,
+            &Options::default(),
+            &Control::none(),
+        )
+        .unwrap();
+    let got: Vec<f64> = serde_json::from_value(now["coordinates"].clone()).unwrap();
+    assert_eq!(got.len(), want.coordinates.len());
+    for (x, y) in got.iter().zip(&want.coordinates) {
+        assert!((x - y).abs() <= 1e-9, "{x} against {y}");
+    }
+}
+
 /// A big target lives apart from its job row (every update of a row
 /// rewrites it whole on SQLite), in 16-bit levels when its values are all
 /// k / 65535 (as PNG images are) and as f64s otherwise. It survives a
