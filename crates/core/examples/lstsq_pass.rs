@@ -39,8 +39,9 @@ fn main() {
         .collect();
     drop(flat);
     let space = Space::new(bases, Arc::new(Linear), Arc::new(L2)).expect("a space");
-    space.linear_factor(); // computed once per space, as the service does
-                           // Made once per target, as the service does while it decodes one.
+    // Computed once per space, as the service does.
+    space.linear_factor();
+    // Made once per target, as the service does at submission.
     let levels = morphspace_core::levels::TargetLevels::of(&target);
     let mut out = std::io::stdout().lock();
     for line in std::io::stdin().lock().lines() {

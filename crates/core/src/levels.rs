@@ -4,7 +4,8 @@
 //! usually holds nothing else, and its pass can read 2 bytes a value
 //! instead of 8. That pass is bound by memory: over 16 bases of 2^20 values
 //! it reads the target and B0 as doubles and the other 15 as levels, 46 MB
-//! instead of 136.
+//! instead of 136; and 34 MB where the target is levels too
+//! ([`TargetLevels`], `project_level_target`), read as levels with B0's.
 //!
 //! A base is kept as levels only if every value is exactly the double its
 //! level decodes to (so -0.0, a value one ulp off, or anything outside

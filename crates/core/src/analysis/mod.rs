@@ -150,19 +150,14 @@ impl Space {
         options: &Options,
         control: &Control,
     ) -> Result<Analysis> {
-        // Least squares checks the magnitudes in its pass (one read of a
-        // big target instead of two); everything else is checked here, in
-        // the order it always was.
-        let from = match self.resolve_method(method) {
-            Ok(Method::LeastSquares) => self.checked_by_pass(),
-            _ => 0,
-        };
-        crate::object::check_values_from(self.shape(), target, from)
-            .map_err(|e| e.within("object"))?;
-        let method = self.resolve_method(method)?;
-        if method == Method::LeastSquares {
+        // Least squares checks the target itself, its magnitudes inside its
+        // pass (one read of a big target instead of two); every other
+        // method's target is checked here, before its method is resolved.
+        if let Ok(Method::LeastSquares) = self.resolve_method(method) {
             return least_squares::solve(self, target, levels);
         }
+        self.check_values(target).map_err(|e| e.within("object"))?;
+        let method = self.resolve_method(method)?;
         let solver: Box<dyn Solver + '_> = match method {
             Method::LeastSquares => Box::new(least_squares::LeastSquares),
             Method::Projection => Box::new(projection::Projection),

@@ -29,6 +29,10 @@ pub const KEEP: Duration = Duration::from_secs(60);
 pub struct Handed {
     pub values: Arc<Vec<f64>>,
     pub levels: Option<Arc<TargetLevels>>,
+    /// Whether `levels` is what `Space::target_levels` gave (at
+    /// submission), so that the worker does not look again; `false` for a
+    /// target read back, whose levels the worker makes.
+    pub levels_made: bool,
 }
 
 impl Handed {
@@ -119,6 +123,7 @@ mod tests {
         Handed {
             values: Arc::new(vec![x; len]),
             levels: None,
+            levels_made: true,
         }
     }
 
@@ -146,7 +151,13 @@ mod tests {
         let levels = TargetLevels::of(&values).map(Arc::new);
         assert!(levels.is_some());
         let values = Arc::new(values);
-        h.put_within("f", Handed { values, levels }, cap);
+        let levels_made = true;
+        let f = Handed {
+            values,
+            levels,
+            levels_made,
+        };
+        h.put_within("f", f, cap);
         assert_eq!(h.bytes(), 3 * 8 + 3 * 2);
         assert!(h.take("f").unwrap().levels.is_some());
     }

@@ -6,14 +6,13 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use morphspace_core::{Analysis, Control, CoreError, Progress};
-
-use super::handoff::Handed;
 use serde_json::Value;
 use tokio::sync::{watch, OwnedSemaphorePermit, Semaphore};
 use tokio::task::{JoinError, JoinHandle, JoinSet};
 use tokio::time::{Interval, MissedTickBehavior};
 
 use super::batch::{self, Tally};
+use super::handoff::Handed;
 use super::view::{progress_json, result_json};
 use crate::cache::LoadedSpace;
 use crate::compute::INLINE_MAX;
@@ -268,6 +267,7 @@ async fn target_of(state: &AppState, job: &mut ClaimedJob) -> StoreResult<Option
     let read = |values| Handed {
         values: Arc::new(values),
         levels: None,
+        levels_made: false,
     };
     if let Some(t) = job.target.take() {
         state.metrics.target("claim");
@@ -390,18 +390,19 @@ async fn run_job(
         if panic {
             panic!("injected fault");
         }
-        // The target comes back to be dropped after the end is written:
-        // handing 8 MB back to the system took a millisecond here, as long
-        // as the rest of the job's overhead.
         // Made at submission when handed over; made here when read back,
         // so that either way the job reads the same (`Space::target_levels`).
-        let made = match target.levels {
-            Some(_) => None,
-            None => space.target_levels(method, &target.values),
+        let made = if target.levels_made {
+            None
+        } else {
+            space.target_levels(method, &target.values)
         };
         let levels = target.levels.as_deref().or(made.as_ref());
         let analysis =
             space.analyze_with_levels(&target.values, levels, method, &options, &control);
+        // The target comes back to be dropped after the end is written:
+        // handing 8 MB back to the system took a millisecond here, as long
+        // as the rest of the job's overhead.
         (analysis, target)
     });
     let mut beat = lease_beat(state);

@@ -333,6 +333,7 @@ pub async fn submit(
         let handed = Handed {
             values: target.clone(),
             levels,
+            levels_made: true,
         };
         state.running.handoff.put(&job_id, handed);
     }
