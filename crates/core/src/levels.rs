@@ -73,21 +73,40 @@ impl TargetLevels {
     }
 }
 
-/// `values` as levels, or `None` at the first value that is not one.
+/// `values` as levels, or `None` if a value is not one. Tested by chunks
+/// without a branch per value, so that the test vectorises (four
+/// divisions an instruction): a PNG target's 2^20 values are checked at
+/// its submission, where a scalar loop with a division per value took
+/// longer than the pass that reads them.
 fn as_levels(values: &[f64]) -> Option<Vec<u16>> {
-    let mut out = Vec::with_capacity(values.len());
-    for &x in values {
-        if !(0.0..=1.0).contains(&x) {
-            return None;
-        }
-        // x <= 1, so the rounded level fits a u16.
+    const CHUNK: usize = 64;
+    let mut out = vec![0u16; values.len()];
+    let ok = crate::kernels::vectorized(
+        #[inline(always)]
+        || {
+            out.chunks_mut(CHUNK)
+                .zip(values.chunks(CHUNK))
+                .all(|(o, v)| level_chunk(o, v))
+        },
+    );
+    ok.then_some(out)
+}
+
+/// Writes the nearest level of each value to `out`, and tells whether
+/// every value is exactly its level's double.
+#[inline(always)]
+fn level_chunk(out: &mut [u16], values: &[f64]) -> bool {
+    let mut ok = true;
+    for (o, &x) in out.iter_mut().zip(values) {
+        // `as` saturates (NaN and negatives to 0, beyond 1 to 65535), and
+        // then the level's double differs from x in its bits, so the one
+        // comparison refuses everything outside [0, 1] as well as -0.0
+        // and values between levels.
         let k = (x * LEVEL_MAX + 0.5) as u16;
-        if (f64::from(k) / LEVEL_MAX).to_bits() != x.to_bits() {
-            return None;
-        }
-        out.push(k);
+        ok &= (f64::from(k) / LEVEL_MAX).to_bits() == x.to_bits();
+        *o = k;
     }
-    Some(out)
+    ok
 }
 
 /// b[i] = <C - B0, B(i+1) - B0> and |C - B0|^2 like
@@ -183,6 +202,54 @@ mod tests {
             .map(|i| c[i] * (f64::from(x[i]) - f64::from(y[i])))
             .sum();
         assert!((plain - slow).abs() <= 1e-9 * slow.abs().max(1.0));
+    }
+
+    /// The rule `as_levels` vectorises, one value at a time.
+    fn as_levels_one_by_one(values: &[f64]) -> Option<Vec<u16>> {
+        let mut out = Vec::with_capacity(values.len());
+        for &x in values {
+            if !(0.0..=1.0).contains(&x) {
+                return None;
+            }
+            let k = (x * LEVEL_MAX + 0.5) as u16;
+            if (f64::from(k) / LEVEL_MAX).to_bits() != x.to_bits() {
+                return None;
+            }
+            out.push(k);
+        }
+        Some(out)
+    }
+
+    #[test]
+    fn chunked_levels_agree_with_the_one_by_one_rule() {
+        let n = 64 * 5 + 13;
+        let levels: Vec<f64> = (0..n)
+            .map(|i| f64::from((i as u32 * 40503) % 65536) / LEVEL_MAX)
+            .collect();
+        assert_eq!(as_levels(&levels), as_levels_one_by_one(&levels));
+        assert!(as_levels(&levels).is_some());
+        let bad = [
+            -0.0,
+            -1e-300,
+            -1.0,
+            1.0 + f64::EPSILON,
+            2.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.5,
+            f64::from_bits((1000.0 / LEVEL_MAX).to_bits() + 1),
+        ];
+        // Each bad value at the start, inside and at the end of chunks.
+        for &x in &bad {
+            for at in [0, 1, 63, 64, 65, 127, n - 1] {
+                let mut v = levels.clone();
+                v[at] = x;
+                assert_eq!(as_levels(&v), None, "{x:e} at {at}");
+                assert_eq!(as_levels_one_by_one(&v), None);
+            }
+        }
+        assert_eq!(as_levels(&[]), Some(vec![]));
     }
 
     #[test]
