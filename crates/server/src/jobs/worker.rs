@@ -92,6 +92,7 @@ pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
     let pace = Arc::new(Pace(AtomicU64::new(u64::MAX)));
     let mut ahead: VecDeque<(ClaimedJob, Instant)> = VecDeque::new();
     let mut jobs = JoinSet::new();
+    let mut drained = false;
     loop {
         while jobs.try_join_next().is_some() {}
         if *stop.borrow() {
@@ -111,13 +112,32 @@ pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
             free.push(p);
         }
         if ahead.is_empty() {
+            // The queue held fewer jobs than the last claim asked for: a
+            // job enqueued since then wakes this loop (a wake-up sent
+            // while it claimed is kept), so claiming again before one
+            // would find nothing. Here that empty claim ran beside the job
+            // just started, a database write on its cores.
+            if drained {
+                drop(free);
+                tokio::select! {
+                    _ = state.running.wake.notified() => {}
+                    _ = tokio::time::sleep(IDLE_POLL) => {}
+                    _ = stop.changed() => {}
+                }
+                drained = false;
+                continue;
+            }
             let extra = if pace.short() {
                 PREFETCH_PER_WORKER * workers
             } else {
                 0
             };
-            match state.store.claim(&me, lease, free.len() + extra).await {
-                Ok(claimed) => ahead.extend(claimed.into_iter().map(|j| (j, Instant::now()))),
+            let asked = free.len() + extra;
+            match state.store.claim(&me, lease, asked).await {
+                Ok(claimed) => {
+                    drained = claimed.len() < asked;
+                    ahead.extend(claimed.into_iter().map(|j| (j, Instant::now())));
+                }
                 Err(e) => {
                     drop(free);
                     tracing::warn!(error = %e, "could not claim a job");
@@ -129,12 +149,6 @@ pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
                 }
             }
             if ahead.is_empty() {
-                drop(free);
-                tokio::select! {
-                    _ = state.running.wake.notified() => {}
-                    _ = tokio::time::sleep(IDLE_POLL) => {}
-                    _ = stop.changed() => {}
-                }
                 continue;
             }
         }

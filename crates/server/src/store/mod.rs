@@ -38,6 +38,32 @@ pub(crate) async fn close_pool<DB: sqlx::Database>(pool: &sqlx::Pool<DB>) {
 
 use crate::problem::Problem;
 
+/// A pooled connection idle for this long is pinged before it is handed
+/// out. sqlx pings on every acquire by default, which costs a round trip
+/// before each statement (to the connection's thread for SQLite, to the
+/// server for PostgreSQL) on top of the ping it sends as every connection
+/// goes back. A connection in steady use proves itself with each
+/// statement; one idle for a while may have been cut (a restarted server,
+/// a proxy's idle timeout), and a statement on it fails as unavailable
+/// (503) where the ping would have replaced it.
+const PING_IDLE: Duration = Duration::from_secs(1);
+
+/// `options` testing a connection only after `PING_IDLE` idle.
+pub(crate) fn ping_when_idle<DB: sqlx::Database>(
+    options: sqlx::pool::PoolOptions<DB>,
+) -> sqlx::pool::PoolOptions<DB> {
+    options
+        .test_before_acquire(false)
+        .before_acquire(|conn, meta| {
+            Box::pin(async move {
+                if meta.idle_for >= PING_IDLE {
+                    sqlx::Connection::ping(conn).await?;
+                }
+                Ok(true)
+            })
+        })
+}
+
 /// Why a store call failed.
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum StoreError {

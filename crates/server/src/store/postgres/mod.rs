@@ -259,12 +259,12 @@ impl PgStore {
             })?
             .close()
             .await?;
-        let pool = PgPoolOptions::new()
+        let pool = super::ping_when_idle(PgPoolOptions::new())
             .max_connections(16)
             .acquire_timeout(Duration::from_secs(5))
             .connect_with(opts.clone())
             .await?;
-        let relaxed = PgPoolOptions::new()
+        let relaxed = super::ping_when_idle(PgPoolOptions::new())
             .max_connections(8)
             .acquire_timeout(Duration::from_secs(5))
             .connect_lazy_with(opts.options([("synchronous_commit", "off")]));

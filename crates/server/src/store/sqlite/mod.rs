@@ -195,8 +195,15 @@ impl SqliteStore {
             // log into the file and flush it before it returns, so a
             // request or a job's claim after an 8 MB target waited for 8 MB
             // of writes it did not make.
-            .pragma("wal_autocheckpoint", "0");
-        let pool = SqlitePoolOptions::new()
+            .pragma("wal_autocheckpoint", "0")
+            // Temporary b-trees (the claim's window and IN lists, sorts,
+            // an update of several rows) in memory, not in a temporary
+            // file opened and deleted per statement: that made a claim
+            // 0.5-0.6 ms where it is 0.07-0.13 (measured on the database
+            // of bench/image_lstsq.py). They hold a few rows here: the
+            // service's statements are bounded by their LIMITs and pages.
+            .pragma("temp_store", "memory");
+        let pool = super::ping_when_idle(SqlitePoolOptions::new())
             .max_connections(8)
             .acquire_timeout(Duration::from_secs(15))
             .connect_with(opts.clone())
@@ -205,7 +212,7 @@ impl SqliteStore {
             .run(&pool)
             .await
             .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?;
-        let relaxed = SqlitePoolOptions::new()
+        let relaxed = super::ping_when_idle(SqlitePoolOptions::new())
             .max_connections(4)
             .acquire_timeout(Duration::from_secs(15))
             .connect_with(opts.synchronous(SqliteSynchronous::Normal))
