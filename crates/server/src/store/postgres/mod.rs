@@ -234,8 +234,16 @@ impl PgStore {
     /// timeout.
     pub async fn open_with(url: &str, busy: Duration) -> StoreResult<PgStore> {
         let lock_timeout = format!("{}ms", busy.as_millis().max(1));
-        let mut opts =
-            PgConnectOptions::from_str(url)?.options([("lock_timeout", lock_timeout.as_str())]);
+        // `random_page_cost` as for data on SSDs or in memory, for this
+        // service's sessions only: at the default 4 (spinning disks) the
+        // claim's per-tenant scan walked the primary key through every
+        // finished job to reach the queue at its end, 12-21 ms a claim
+        // with 20000 jobs of history and 2000 waiting, where the partial
+        // index of unfinished jobs takes 1.4-1.7 ms (EXPLAIN ANALYZE).
+        let mut opts = PgConnectOptions::from_str(url)?.options([
+            ("lock_timeout", lock_timeout.as_str()),
+            ("random_page_cost", "1.1"),
+        ]);
         // TLS is off unless asked for (`?sslmode=require`, `verify-full`,
         // or PGSSLMODE): libpq's `prefer` would try a handshake on every
         // connection, which on the loopback or a private network costs CPU
@@ -267,7 +275,16 @@ impl PgStore {
         let relaxed = super::ping_when_idle(PgPoolOptions::new())
             .max_connections(8)
             .acquire_timeout(Duration::from_secs(5))
-            .connect_lazy_with(opts.options([("synchronous_commit", "off")]));
+            // A generic plan for the claim, planned once per connection:
+            // its custom plans took about 1 ms each to plan, as long as
+            // running it (8% of PostgreSQL's CPU in the queue burst), for
+            // the same plan. The pool's other statements are single-row
+            // updates and reads by key, whose plans do not depend on their
+            // parameters either.
+            .connect_lazy_with(opts.options([
+                ("synchronous_commit", "off"),
+                ("plan_cache_mode", "force_generic_plan"),
+            ]));
         sqlx::migrate!("../../migrations/postgres")
             .run(&pool)
             .await
