@@ -279,8 +279,9 @@ impl PgStore {
             // its custom plans took about 1 ms each to plan, as long as
             // running it (8% of PostgreSQL's CPU in the queue burst), for
             // the same plan. The pool's other statements are single-row
-            // updates and reads by key, whose plans do not depend on their
-            // parameters either.
+            // updates and reads by key, and the start's sweep of targets,
+            // which has no parameters: none has a plan that depends on
+            // its parameters.
             .connect_lazy_with(opts.options([
                 ("synchronous_commit", "off"),
                 ("plan_cache_mode", "force_generic_plan"),

@@ -198,10 +198,12 @@ impl SqliteStore {
             .pragma("wal_autocheckpoint", "0")
             // Temporary b-trees (the claim's window and IN lists, sorts,
             // an update of several rows) in memory, not in a temporary
-            // file opened and deleted per statement: that made a claim
-            // 0.5-0.6 ms where it is 0.07-0.13 (measured on the database
-            // of bench/image_lstsq.py). They hold a few rows here: the
-            // service's statements are bounded by their LIMITs and pages.
+            // file opened and deleted per statement: on a copy of
+            // bench/image_lstsq.py's database (Python's sqlite3) that made
+            // a claim 0.48-0.64 ms where it is 0.07-0.13. (In the service
+            // the driver's hops between threads are most of what is left
+            // of a claim.) They hold a few rows here: the service's
+            // statements are bounded by their LIMITs and pages.
             .pragma("temp_store", "memory");
         let pool = super::ping_when_idle(SqlitePoolOptions::new())
             .max_connections(8)
