@@ -2,7 +2,9 @@
 //! the job view. Nothing here speaks HTTP.
 
 pub mod batch;
+pub mod group;
 pub mod handoff;
+pub mod submit;
 pub mod view;
 pub mod worker;
 
@@ -11,6 +13,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use tokio::sync::Notify;
+
+use crate::store::{End, JobRecord, NewJob};
 
 /// The jobs running in this process, and the wake-up of idle workers.
 #[derive(Default)]
@@ -21,6 +25,10 @@ pub struct Running {
     flags: Mutex<HashMap<String, Arc<AtomicBool>>>,
     /// Big targets of jobs submitted here, for the worker that runs them.
     pub handoff: handoff::Handoff,
+    /// Ends of attempts, written in groups.
+    pub ends: group::Group<End, bool>,
+    /// Submissions of small jobs, written in groups (`submit::enqueue`).
+    pub inserts: group::Group<NewJob, Option<JobRecord>>,
 }
 
 impl Running {

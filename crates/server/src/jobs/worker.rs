@@ -12,6 +12,7 @@ use tokio::task::{JoinError, JoinHandle, JoinSet};
 use tokio::time::{Interval, MissedTickBehavior};
 
 use super::batch::{self, Tally};
+use super::group::Writer;
 use super::handoff::Handed;
 use super::view::{progress_json, result_json};
 use crate::cache::LoadedSpace;
@@ -19,7 +20,7 @@ use crate::compute::INLINE_MAX;
 use crate::error::ApiError;
 use crate::problem::{core_problem, ErrorCode, Problem};
 use crate::state::AppState;
-use crate::store::{Chunk, ClaimedJob, Outcome, Signal, StoreResult};
+use crate::store::{Chunk, ClaimedJob, End, Outcome, Signal, StoreResult};
 
 /// How often a running job's progress is written (at most).
 const PROGRESS_EVERY: Duration = Duration::from_millis(500);
@@ -296,10 +297,7 @@ async fn target_of(state: &AppState, job: &mut ClaimedJob) -> StoreResult<Option
         return Ok(Some(read(t)));
     }
     tracing::error!(job = %job.id, "a job's stored target is missing; failing it");
-    state
-        .store
-        .finish(&job.id, job.attempt, Outcome::unreadable())
-        .await?;
+    finish(state, job, Outcome::unreadable()).await?;
     Ok(None)
 }
 
@@ -320,7 +318,7 @@ async fn space_of(state: &AppState, job: &ClaimedJob) -> StoreResult<Option<Arc<
                 progress: None,
                 error,
             };
-            state.store.finish(&job.id, job.attempt, outcome).await?;
+            finish(state, job, outcome).await?;
             Ok(None)
         }
     }
@@ -614,7 +612,7 @@ async fn succeed(
         .metrics
         .job(job.spec.method.as_str(), "succeeded", took.as_secs_f64());
     let outcome = Outcome::Succeeded { progress, result };
-    if !state.store.finish(&job.id, job.attempt, outcome).await? {
+    if !finish(state, job, outcome).await? {
         tracing::info!(job = %job.id, attempt = job.attempt, "result refused: the job was canceled or another attempt owns it");
     }
     persist_projection(state, loaded).await;
@@ -699,11 +697,31 @@ async fn fail(
         progress: Some(progress),
         error,
     };
-    state
-        .store
-        .finish(&job.id, job.attempt, outcome)
-        .await
-        .map(|_| ())
+    finish(state, job, outcome).await.map(|_| ())
+}
+
+/// Most ends of attempts in one statement: a bound on its size (ends
+/// carry their results).
+const ENDS_MOST: usize = 256;
+
+/// Ends `job`'s attempt with `outcome`, fenced by its attempt, with the
+/// ends of this process's other attempts that end meanwhile (see
+/// `jobs::group`): whether it took effect, once committed.
+async fn finish(state: &AppState, job: &ClaimedJob, outcome: Outcome) -> StoreResult<bool> {
+    let end = End {
+        id: job.id.clone(),
+        attempt: job.attempt,
+        outcome,
+    };
+    let store = state.store.clone();
+    let writer = move || Writer {
+        most: ENDS_MOST,
+        write: Arc::new(move |ends| {
+            let store = store.clone();
+            Box::pin(async move { store.finish_many(ends).await })
+        }),
+    };
+    state.running.ends.write(end, writer).await
 }
 
 /// Stores M the first time a job built it, so a restart does not rebuild it.

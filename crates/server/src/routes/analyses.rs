@@ -358,7 +358,7 @@ pub async fn submit(
         )
         .retry_after(5)
     };
-    let inserted = state.store.insert_job(job, state.config.max_queue).await;
+    let inserted = crate::jobs::submit::enqueue(&state, job).await;
     if handed && !matches!(inserted, Ok(Some(_))) {
         state.running.handoff.take(&job_id);
     }

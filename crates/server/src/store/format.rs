@@ -267,6 +267,18 @@ pub fn to_blob(values: &[f64]) -> Vec<u8> {
     values.iter().flat_map(|x| x.to_le_bytes()).collect()
 }
 
+/// `bytes` in lower-case hexadecimal, as the databases' `decode(.., 'hex')`
+/// and `unhex` read it back.
+pub fn hex(bytes: &[u8]) -> String {
+    const DIGITS: &[u8; 16] = b"0123456789abcdef";
+    let mut out = Vec::with_capacity(bytes.len() * 2);
+    for b in bytes {
+        out.push(DIGITS[(b >> 4) as usize]);
+        out.push(DIGITS[(b & 15) as usize]);
+    }
+    String::from_utf8(out).expect("hex digits are ASCII")
+}
+
 /// The bytes of [`to_blob`] without a copy where the machine is
 /// little-endian (as every target we build for is): registering a space of
 /// hundreds of MB no longer doubles its memory on the way to the database.

@@ -149,6 +149,10 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     /// or processing (`None`: its queue is full). Counting and enqueueing
     /// are one step for every replica.
     fn insert_job(&self, job: NewJob, limit: i64) -> Call<'_, Option<JobRecord>>;
+    /// Enqueues `jobs` as [`Store::insert_job`] enqueues each, in one
+    /// statement and one commit where they may (small targets, tenants far
+    /// below `limit`): their records, or `None`, in order.
+    fn insert_jobs(&self, jobs: Vec<NewJob>, limit: i64) -> Call<'_, Vec<Option<JobRecord>>>;
     /// One job of `tenant` (`None` also for another tenant's).
     fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>>;
     /// A page of jobs matching `filter` from sequence number `from`, and the
@@ -196,6 +200,11 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     /// Ends a processing attempt. Only the job's current attempt, still
     /// processing, can end it; returns whether this write took effect.
     fn finish<'a>(&'a self, id: &'a str, attempt: i64, outcome: Outcome) -> Call<'a, bool>;
+    /// Ends many attempts in one statement and one commit, each fenced like
+    /// [`Store::finish`]: whether each write took effect, in order. Ends
+    /// of short jobs arrive faster than commits: one commit each was the
+    /// largest part of a job's cost to PostgreSQL.
+    fn finish_many(&self, ends: Vec<End>) -> Call<'_, Vec<bool>>;
     /// The runs of a batch job's entries already written, as (start, count).
     fn chunk_spans<'a>(&'a self, id: &'a str) -> Call<'a, Vec<(usize, usize)>>;
     /// Writes a chunk of a batch job's results and its progress in one

@@ -163,6 +163,15 @@ pub struct ClaimedJob {
     pub attempt: i64,
 }
 
+/// An attempt's end to write: job `id`'s attempt `attempt` ended with
+/// `outcome` (see [`crate::store::Store::finish_many`]).
+#[derive(Debug, Clone)]
+pub struct End {
+    pub id: String,
+    pub attempt: i64,
+    pub outcome: Outcome,
+}
+
 /// How an attempt ends.
 #[derive(Debug, Clone)]
 pub enum Outcome {

@@ -4,7 +4,7 @@
 use std::time::{Duration, Instant};
 
 use crate::common::{spawn_app, spawn_on, start_binary};
-use morphspace_server::store::{JobFilter, JobStatus, Outcome};
+use morphspace_server::store::{End, JobFilter, JobStatus, Outcome};
 use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
 
@@ -164,6 +164,192 @@ async fn a_stale_workers_late_result_is_refused() {
     let row = store.job(id, "").await.unwrap().unwrap();
     assert_eq!(row.result, Some(json!({"weights": [0.5, 0.5]})));
     assert_eq!(row.status, JobStatus::Succeeded);
+}
+
+/// Ends written in one statement (`Store::finish_many`, the group commit of
+/// short jobs) are fenced one by one: a canceled job, a stale attempt and
+/// a second end of the same attempt are refused beside the ends that take
+/// effect, and the documents are stored as written.
+#[tokio::test]
+async fn ends_written_together_are_each_fenced() {
+    let app = spawn_app(0).await;
+    let space = app
+        .create_space(json!({"kind": "vector", "bases": [{"values": [0, 0]}, {"values": [1, 0]}]}))
+        .await;
+    let sid = space["id"].as_str().unwrap();
+    let mut ids = vec![];
+    for k in 0..4 {
+        let job = app
+            .submit(sid, json!({"object": {"values": [0.1 * k as f64, 0.5]}}))
+            .await;
+        ids.push(job["id"].as_str().unwrap().to_string());
+    }
+    let store = &app.server.as_ref().unwrap().state.store;
+    let claimed = store.claim("worker-a", 10.0, 4).await.unwrap();
+    assert_eq!(claimed.len(), 4);
+    let attempt = |id: &str| claimed.iter().find(|c| c.id == id).unwrap().attempt;
+    let progress = json!({"phase": "projection", "best_weights": [0.1, 0.2]});
+    store
+        .set_progress(&ids[3], attempt(&ids[3]), &progress)
+        .await
+        .unwrap();
+    assert!(store.cancel(&ids[1], "").await.unwrap().unwrap().1);
+    // Floats that print long, quotes, backslashes and non-ASCII text.
+    let result = json!({"weights": [0.1 + 0.2, 1e-300, -0.0], "note": "\"q\" \\ \u{e9}\u{1F600}"});
+    let done = |result: &Value| Outcome::Succeeded {
+        progress: json!({"phase": "done"}),
+        result: result.clone(),
+    };
+    let failed = Outcome::Failed {
+        progress: None,
+        error: morphspace_server::problem::Problem::new(
+            morphspace_server::problem::ErrorCode::Internal,
+            "failed \"here\"",
+            None,
+        ),
+    };
+    let end = |id: &String, attempt: i64, outcome: Outcome| End {
+        id: id.clone(),
+        attempt,
+        outcome,
+    };
+    let took = store
+        .finish_many(vec![
+            end(&ids[0], attempt(&ids[0]), done(&result)),
+            end(&ids[1], attempt(&ids[1]), done(&result)),
+            end(&ids[2], attempt(&ids[2]) + 1, done(&result)),
+            end(&ids[3], attempt(&ids[3]), failed),
+            end(&ids[0], attempt(&ids[0]), done(&json!({"again": true}))),
+            end(&ids[2], attempt(&ids[2]), done(&json!({"late": true}))),
+        ])
+        .await
+        .unwrap();
+    assert_eq!(took, [true, false, false, true, false, true]);
+    let row = |id: &String| {
+        let id = id.clone();
+        async move { store.job(&id, "").await.unwrap().unwrap() }
+    };
+    let first = row(&ids[0]).await;
+    assert_eq!(first.status, JobStatus::Succeeded);
+    assert_eq!(first.result, Some(result.clone()));
+    let back = first.result.unwrap();
+    assert_eq!(back["weights"][0].as_f64(), Some(0.1 + 0.2), "bit for bit");
+    assert_eq!(back["weights"][1].as_f64(), Some(1e-300));
+    assert_eq!(row(&ids[1]).await.status, JobStatus::Canceled);
+    assert_eq!(row(&ids[2]).await.result, Some(json!({"late": true})));
+    let fourth = row(&ids[3]).await;
+    assert_eq!(fourth.status, JobStatus::Failed);
+    assert_eq!(
+        fourth.progress,
+        Some(progress),
+        "a failure without progress keeps the last"
+    );
+    assert_eq!(fourth.error.unwrap().detail, "failed \"here\"");
+    assert!(store.finish_many(vec![]).await.unwrap().is_empty());
+}
+
+/// Submissions written in one statement (`Store::insert_jobs`, the group
+/// commit of small jobs) keep the queue limit exact: at the limit a group
+/// takes exactly the jobs that fit, in order; a big target goes its own
+/// way beside the group; targets come back bit for bit, in input order.
+#[tokio::test]
+async fn submissions_written_together_keep_the_limit_exact() {
+    use morphspace_core::{analysis::Options, Method};
+    use morphspace_server::store::{JobSpec, NewJob, INLINE_TARGET_MAX};
+    let app = spawn_app(0).await;
+    let space = app
+        .create_space(json!({"kind": "vector", "bases": [{"values": [0, 0]}, {"values": [1, 0]}]}))
+        .await;
+    let sid = space["id"].as_str().unwrap().to_string();
+    let store = &app.server.as_ref().unwrap().state.store;
+    let job = |k: usize, tenant: &str, target: Vec<f64>| NewJob {
+        id: format!("job_group_{tenant}_{k}"),
+        space_id: sid.clone(),
+        tenant: tenant.to_string(),
+        spec: JobSpec {
+            method: Method::LeastSquares,
+            options: Options::default(),
+        },
+        target: std::sync::Arc::new(target),
+        batch: None,
+        webhook: None,
+    };
+    // Above `RACING` (1024) the group statement serves tenants far below.
+    let limit = 1030;
+    let first: Vec<NewJob> = (0..1028)
+        .map(|k| job(k, "a", vec![k as f64, 1.0]))
+        .collect();
+    let mut taken = 0;
+    for chunk in first.chunks(300) {
+        let got = store.insert_jobs(chunk.to_vec(), limit).await.unwrap();
+        taken += got.iter().filter(|r| r.is_some()).count();
+    }
+    assert_eq!(taken, 1028);
+    let odd = vec![-0.0, 5e-324, f64::MAX, 0.1 + 0.2];
+    let big = vec![0.25; INLINE_TARGET_MAX + 1];
+    let got = store
+        .insert_jobs(
+            vec![
+                job(1028, "a", vec![1.0, 2.0]),
+                job(0, "b", odd.clone()),
+                job(1029, "a", vec![3.0, 4.0]),
+                job(1030, "a", vec![5.0, 6.0]),
+                job(1, "b", big.clone()),
+                job(1031, "a", vec![7.0, 8.0]),
+            ],
+            limit,
+        )
+        .await
+        .unwrap();
+    let ids: Vec<Option<&str>> = got
+        .iter()
+        .map(|r| r.as_ref().map(|r| r.id.as_str()))
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            Some("job_group_a_1028"),
+            Some("job_group_b_0"),
+            Some("job_group_a_1029"),
+            None,
+            Some("job_group_b_1"),
+            None
+        ],
+        "tenant a's queue holds exactly {limit}"
+    );
+    let (_, total) = store
+        .jobs(
+            &JobFilter {
+                tenant: "a".into(),
+                status: None,
+                space_id: None,
+            },
+            0,
+            1,
+        )
+        .await
+        .unwrap();
+    assert_eq!(total, limit);
+    let mut targets = std::collections::HashMap::new();
+    loop {
+        let claimed = store.claim("worker-a", 10.0, 500).await.unwrap();
+        if claimed.is_empty() {
+            break;
+        }
+        for c in claimed {
+            let t = match c.target {
+                Some(t) => t,
+                None => store.job_target(&c.id).await.unwrap().unwrap(),
+            };
+            targets.insert(c.id, t);
+        }
+    }
+    assert_eq!(targets.len(), limit as usize + 2);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&targets["job_group_b_0"]), bits(&odd));
+    assert_eq!(targets["job_group_b_1"], big);
+    assert_eq!(targets["job_group_a_1029"], [3.0, 4.0]);
+    assert_eq!(targets["job_group_a_517"], [517.0, 1.0]);
 }
 
 #[tokio::test]

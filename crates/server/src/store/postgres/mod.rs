@@ -18,8 +18,8 @@ use super::{Signal, StoreError, StoreResult};
 
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
-// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `BEGIN` and
-// `TENANT_LOCK`.
+// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `ENDS`,
+// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `BEGIN` and `TENANT_LOCK`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -49,6 +49,17 @@ const BEGIN: &str = "BEGIN";
 type Backend = PgStore;
 /// An empty bytea literal.
 const EMPTY_BLOB: &str = "''::bytea";
+/// The rows of attempts' ends, `v`, from `$1`, a JSON array of objects
+/// (see `jobs::finish_many`).
+const ENDS: &str = "json_to_recordset($1::json)
+    AS v(id text, attempt bigint, status text, progress text, result text, error text)";
+/// The rows of new jobs, `v`, from `$1`, a JSON array of objects (see
+/// `jobs::insert_many`), and the bytes of a row's hexadecimal target.
+const NEW_JOBS: &str = "json_to_recordset($1::json) AS v(id text, space_id text, method text,
+    options text, target text, tenant text, batch_total bigint, batch_invalid text, webhook text)";
+const UNHEX: &str = "decode(v.target, 'hex')";
+/// The ends' test that a job is still processing (SQLite's needs a hint).
+const PROCESSING: &str = "jobs.status = 'processing'";
 /// Takes the next jobs with the SQLite backend's ranking, without reading
 /// the whole queue: the tenants with waiting jobs come from a skip scan of
 /// the partial index `jobs_unfinished` (one probe per tenant), and each

@@ -5,15 +5,15 @@ use morphspace_core::Method;
 use serde_json::Value;
 use sqlx::QueryBuilder;
 
-use super::{Db, CLAIM, EMPTY_BLOB, TENANT_LOCK};
+use super::{Db, CLAIM, EMPTY_BLOB, ENDS, NEW_JOBS, PROCESSING, TENANT_LOCK, UNHEX};
 
 use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
 use crate::store::format::{
-    from_blob, options_from_doc, options_to_doc, target_blob, target_from_blob, to_blob,
+    from_blob, hex, options_from_doc, options_to_doc, target_blob, target_from_blob, to_blob,
 };
 use crate::store::{
-    Batch, Chunk, ClaimedJob, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome,
+    Batch, Chunk, ClaimedJob, End, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome,
     StoreError, StoreResult,
 };
 
@@ -241,6 +241,83 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
     })
     .await?;
     row.map(JobRecord::try_from).transpose()
+}
+
+/// Enqueues `jobs`, each exactly as [`insert`] would. Those with small
+/// targets go in one statement while their tenants are more than `RACING`
+/// below `limit` (each row counts its tenant's unfinished jobs, as the
+/// single insert does); the others, and any row that statement refused,
+/// go one by one. The statement's rows travel as one JSON array (the
+/// backend's `NEW_JOBS`), targets in hexadecimal, so its text and plan are
+/// the same for any number of jobs.
+///
+/// A caller that sends at most as many jobs at a time as a pool holds
+/// connections (`jobs::group`'s writer sends one group at a time) keeps
+/// within the racing inserts `RACING` allows for.
+pub(super) async fn insert_many(
+    pool: &Pool,
+    jobs: Vec<NewJob>,
+    limit: i64,
+) -> StoreResult<Vec<Option<JobRecord>>> {
+    let racing = super::transaction::RACING;
+    let (small, single): (Vec<_>, Vec<_>) = jobs
+        .into_iter()
+        .enumerate()
+        .partition(|(_, j)| limit > racing && !apart(&j.target));
+    let mut out: Vec<Option<JobRecord>> = vec![None; small.len() + single.len()];
+    let mut rest = single;
+    if !small.is_empty() {
+        let rows: Vec<Value> = small
+            .iter()
+            .map(|(_, j)| {
+                serde_json::json!({
+                    "id": j.id,
+                    "space_id": j.space_id,
+                    "method": j.spec.method.as_str(),
+                    "options": options_to_doc(&j.spec.options),
+                    "target": hex(&to_blob(&j.target)),
+                    "tenant": j.tenant,
+                    "batch_total": j.batch.as_ref().map(|b| b.total as i64),
+                    "batch_invalid": j.batch.as_ref().map(|b| serde_json::to_string(&b.invalid).expect("problems serialise")),
+                    "webhook": j.webhook,
+                })
+            })
+            .collect();
+        let inserted: StoreResult<Vec<Row>> = sqlx::query_as(&format!(
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook)
+             SELECT v.id, v.space_id, 'enqueued', v.method, v.options, {UNHEX}, $2, v.tenant, v.batch_total, v.batch_invalid, v.webhook
+             FROM {NEW_JOBS}
+             WHERE (SELECT COUNT(*) FROM jobs
+                    WHERE tenant = v.tenant AND status IN ('enqueued', 'processing')) < $3
+             RETURNING {COLUMNS}"
+        ))
+        .bind(Value::Array(rows).to_string())
+        .bind(now())
+        .bind(limit - racing)
+        .fetch_all(pool)
+        .await
+        .map_err(StoreError::from);
+        match inserted {
+            Ok(rows) => {
+                let mut by_id: std::collections::HashMap<String, Row> =
+                    rows.into_iter().map(|r| (r.id.clone(), r)).collect();
+                for (k, job) in small {
+                    match by_id.remove(&job.id) {
+                        Some(row) => out[k] = Some(row.try_into()?),
+                        None => rest.push((k, job)),
+                    }
+                }
+            }
+            Err(e @ StoreError::Unavailable { .. }) => return Err(e),
+            // One bad row fails the statement: the rows go one by one, so
+            // that it fails only its own submission.
+            Err(_) => rest.extend(small),
+        }
+    }
+    for (k, job) in rest {
+        out[k] = insert(pool, job, limit).await?;
+    }
+    Ok(out)
 }
 
 pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<JobRecord>> {
@@ -512,36 +589,81 @@ pub(super) async fn finish(
     attempt: i64,
     outcome: Outcome,
 ) -> StoreResult<bool> {
-    let (status, progress, result, error) = match outcome {
-        Outcome::Succeeded { progress, result } => (
-            JobStatus::Succeeded,
-            Some(progress.to_string()),
-            Some(result.to_string()),
-            None,
-        ),
-        Outcome::Failed { progress, error } => (
-            JobStatus::Failed,
-            progress.map(|p| p.to_string()),
-            None,
-            Some(problem_doc(&error)),
-        ),
+    let end = End {
+        id: id.to_string(),
+        attempt,
+        outcome,
     };
-    let n = sqlx::query(&format!(
-        "UPDATE jobs SET status = $1, progress = COALESCE($2, progress), result = $3, error = $4, finished_at = $5,
+    Ok(finish_many(pool, std::slice::from_ref(&end)).await? == [true])
+}
+
+/// Ends `ends` in one statement, each fenced as by [`finish`]. The ends
+/// travel as one JSON array (the backend's `ENDS` reads it as rows), so
+/// the statement's text, and its prepared plan, is the same for any
+/// number of them. Documents travel as JSON strings, stored byte for
+/// byte as they were written.
+///
+/// Two ends of one job in one statement would both match its row and
+/// only one be applied; such a list (no worker sends one) is written one
+/// end at a time, in order.
+pub(super) async fn finish_many(pool: &Pool, ends: &[End]) -> StoreResult<Vec<bool>> {
+    let mut seen = std::collections::HashSet::new();
+    if ends.iter().all(|e| seen.insert(e.id.as_str())) {
+        let ended = update_ends(pool, ends).await?;
+        return Ok(ends.iter().map(|e| ended.contains(&e.id)).collect());
+    }
+    let mut took = Vec::with_capacity(ends.len());
+    for e in ends {
+        took.push(!update_ends(pool, std::slice::from_ref(e)).await?.is_empty());
+    }
+    Ok(took)
+}
+
+/// The ids of the jobs that `ends`, of distinct jobs, ended.
+async fn update_ends(pool: &Pool, ends: &[End]) -> StoreResult<std::collections::HashSet<String>> {
+    if ends.is_empty() {
+        return Ok(Default::default());
+    }
+    let rows: Vec<Value> = ends
+        .iter()
+        .map(|e| {
+            let (status, progress, result, error) = match &e.outcome {
+                Outcome::Succeeded { progress, result } => (
+                    JobStatus::Succeeded,
+                    Some(progress.to_string()),
+                    Some(result.to_string()),
+                    None,
+                ),
+                Outcome::Failed { progress, error } => (
+                    JobStatus::Failed,
+                    progress.as_ref().map(|p| p.to_string()),
+                    None,
+                    Some(problem_doc(error)),
+                ),
+            };
+            serde_json::json!({
+                "id": e.id,
+                "attempt": e.attempt,
+                "status": status.as_str(),
+                "progress": progress,
+                "result": result,
+                "error": error,
+            })
+        })
+        .collect();
+    let ended: Vec<String> = sqlx::query_scalar(&format!(
+        "UPDATE jobs SET status = v.status, progress = COALESCE(v.progress, jobs.progress),
+             result = v.result, error = v.error, finished_at = $2,
              lease_owner = NULL, lease_expires = NULL, target = {EMPTY_BLOB}
-         WHERE id = $6 AND attempts = $7 AND status = 'processing'",
+         FROM {ENDS}
+         WHERE jobs.id = v.id AND jobs.attempts = v.attempt AND {PROCESSING}
+         RETURNING jobs.id",
     ))
-    .bind(status.as_str())
-    .bind(progress)
-    .bind(result)
-    .bind(error)
+    .bind(Value::Array(rows).to_string())
     .bind(now())
-    .bind(id)
-    .bind(attempt)
-    .execute(pool)
-    .await?
-    .rows_affected();
-    Ok(n == 1)
+    .fetch_all(pool)
+    .await?;
+    Ok(ended.into_iter().collect())
 }
 
 pub(super) async fn cancel(

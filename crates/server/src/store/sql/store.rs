@@ -11,9 +11,9 @@ use serde_json::Value;
 use super::Backend;
 use crate::problem::Problem;
 use crate::store::{
-    signals, Call, Chunk, ClaimedJob, DeliveryRecord, DueDelivery, JobFilter, JobRecord, JobStatus,
-    KeptResponse, NewJob, Outcome, Precomputed, Settled, Signal, SpaceRecord, Store, StoreError,
-    StoredResponse, StoredSpace, WebhookRecord,
+    signals, Call, Chunk, ClaimedJob, DeliveryRecord, DueDelivery, End, JobFilter, JobRecord,
+    JobStatus, KeptResponse, NewJob, Outcome, Precomputed, Settled, Signal, SpaceRecord, Store,
+    StoreError, StoredResponse, StoredSpace, WebhookRecord,
 };
 
 impl Store for Backend {
@@ -74,6 +74,10 @@ impl Store for Backend {
 
     fn insert_job(&self, job: NewJob, limit: i64) -> Call<'_, Option<JobRecord>> {
         Box::pin(super::jobs::insert(&self.pool, job, limit))
+    }
+
+    fn insert_jobs(&self, jobs: Vec<NewJob>, limit: i64) -> Call<'_, Vec<Option<JobRecord>>> {
+        Box::pin(super::jobs::insert_many(&self.pool, jobs, limit))
     }
 
     fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>> {
@@ -140,6 +144,10 @@ impl Store for Backend {
 
     fn finish<'a>(&'a self, id: &'a str, attempt: i64, outcome: Outcome) -> Call<'a, bool> {
         Box::pin(super::jobs::finish(&self.pool, id, attempt, outcome))
+    }
+
+    fn finish_many(&self, ends: Vec<End>) -> Call<'_, Vec<bool>> {
+        Box::pin(async move { super::jobs::finish_many(&self.pool, &ends).await })
     }
 
     fn chunk_spans<'a>(&'a self, id: &'a str) -> Call<'a, Vec<(usize, usize)>> {

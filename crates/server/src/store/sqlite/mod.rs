@@ -17,8 +17,8 @@ use super::{Signal, StoreError, StoreResult};
 
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
-// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `BEGIN` and
-// `TENANT_LOCK`.
+// that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `ENDS`,
+// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `BEGIN` and `TENANT_LOCK`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -47,6 +47,27 @@ const BEGIN: &str = "BEGIN IMMEDIATE";
 type Backend = SqliteStore;
 /// An empty blob literal.
 const EMPTY_BLOB: &str = "X''";
+/// The rows of attempts' ends, `v`, from `$1`, a JSON array of objects
+/// (see `jobs::finish_many`).
+const ENDS: &str =
+    "(SELECT json_extract(value, '$.id') AS id, json_extract(value, '$.attempt') AS attempt,
+        json_extract(value, '$.status') AS status, json_extract(value, '$.progress') AS progress,
+        json_extract(value, '$.result') AS result, json_extract(value, '$.error') AS error
+    FROM json_each($1)) AS v";
+/// The rows of new jobs, `v`, from `$1`, a JSON array of objects (see
+/// `jobs::insert_many`), and the bytes of a row's hexadecimal target.
+const NEW_JOBS: &str = "(SELECT json_extract(value, '$.id') AS id, json_extract(value, '$.space_id') AS space_id,
+        json_extract(value, '$.method') AS method, json_extract(value, '$.options') AS options,
+        json_extract(value, '$.target') AS target, json_extract(value, '$.tenant') AS tenant,
+        json_extract(value, '$.batch_total') AS batch_total,
+        json_extract(value, '$.batch_invalid') AS batch_invalid, json_extract(value, '$.webhook') AS webhook
+    FROM json_each($1)) AS v";
+const UNHEX: &str = "unhex(v.target)";
+/// The ends' test that a job is still processing. The unary `+` keeps
+/// SQLite's planner from reading every processing job by the status
+/// index and scanning the ends for each: with it, each end finds its job
+/// by id.
+const PROCESSING: &str = "+jobs.status = 'processing'";
 /// Takes the next job: the oldest of the tenant with the fewest jobs
 /// running (an expired lease counts as free), leased to `$3` until `$4`.
 /// SQLite serialises writers, so the one UPDATE is the claim.
