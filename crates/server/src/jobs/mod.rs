@@ -14,7 +14,7 @@ use std::sync::{Arc, Mutex};
 
 use tokio::sync::Notify;
 
-use crate::store::{End, JobRecord, NewJob};
+use crate::store::{End, JobRecord, NewJob, StoreResult};
 
 /// The jobs running in this process, and the wake-up of idle workers.
 #[derive(Default)]
@@ -28,7 +28,7 @@ pub struct Running {
     /// Ends of attempts, written in groups.
     pub ends: group::Group<End, bool>,
     /// Submissions of small jobs, written in groups (`submit::enqueue`).
-    pub inserts: group::Group<NewJob, Option<JobRecord>>,
+    pub inserts: group::Group<NewJob, StoreResult<Option<JobRecord>>>,
 }
 
 impl Running {

@@ -29,5 +29,5 @@ pub async fn enqueue(state: &AppState, job: NewJob) -> StoreResult<Option<JobRec
             Box::pin(async move { store.insert_jobs(jobs, limit).await })
         }),
     };
-    state.running.inserts.write(job, writer).await
+    state.running.inserts.write(job, writer).await?
 }

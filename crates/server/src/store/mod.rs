@@ -151,8 +151,13 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     fn insert_job(&self, job: NewJob, limit: i64) -> Call<'_, Option<JobRecord>>;
     /// Enqueues `jobs` as [`Store::insert_job`] enqueues each, in one
     /// statement and one commit where they may (small targets, tenants far
-    /// below `limit`): their records, or `None`, in order.
-    fn insert_jobs(&self, jobs: Vec<NewJob>, limit: i64) -> Call<'_, Vec<Option<JobRecord>>>;
+    /// below `limit`): their records, or `None`, in order. `Err` as a whole
+    /// only when none was written; otherwise each job has its own answer.
+    fn insert_jobs(
+        &self,
+        jobs: Vec<NewJob>,
+        limit: i64,
+    ) -> Call<'_, Vec<StoreResult<Option<JobRecord>>>>;
     /// One job of `tenant` (`None` also for another tenant's).
     fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>>;
     /// A page of jobs matching `filter` from sequence number `from`, and the

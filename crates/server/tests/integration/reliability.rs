@@ -282,7 +282,7 @@ async fn submissions_written_together_keep_the_limit_exact() {
     let mut taken = 0;
     for chunk in first.chunks(300) {
         let got = store.insert_jobs(chunk.to_vec(), limit).await.unwrap();
-        taken += got.iter().filter(|r| r.is_some()).count();
+        taken += got.iter().filter(|r| matches!(r, Ok(Some(_)))).count();
     }
     assert_eq!(taken, 1028);
     let odd = vec![-0.0, 5e-324, f64::MAX, 0.1 + 0.2];
@@ -303,7 +303,7 @@ async fn submissions_written_together_keep_the_limit_exact() {
         .unwrap();
     let ids: Vec<Option<&str>> = got
         .iter()
-        .map(|r| r.as_ref().map(|r| r.id.as_str()))
+        .map(|r| r.as_ref().unwrap().as_ref().map(|r| r.id.as_str()))
         .collect();
     assert_eq!(
         ids,

@@ -251,6 +251,9 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
 /// backend's `NEW_JOBS`), targets in hexadecimal, so its text and plan are
 /// the same for any number of jobs.
 ///
+/// `Err` as a whole only when nothing was written; otherwise each job's
+/// own answer.
+///
 /// A caller that sends at most as many jobs at a time as a pool holds
 /// connections (`jobs::group`'s writer sends one group at a time) keeps
 /// within the racing inserts `RACING` allows for.
@@ -258,13 +261,14 @@ pub(super) async fn insert_many(
     pool: &Pool,
     jobs: Vec<NewJob>,
     limit: i64,
-) -> StoreResult<Vec<Option<JobRecord>>> {
+) -> StoreResult<Vec<StoreResult<Option<JobRecord>>>> {
     let racing = super::transaction::RACING;
     let (small, single): (Vec<_>, Vec<_>) = jobs
         .into_iter()
         .enumerate()
         .partition(|(_, j)| limit > racing && !apart(&j.target));
-    let mut out: Vec<Option<JobRecord>> = vec![None; small.len() + single.len()];
+    let mut out: Vec<StoreResult<Option<JobRecord>>> =
+        (0..small.len() + single.len()).map(|_| Ok(None)).collect();
     let mut rest = single;
     if !small.is_empty() {
         let rows: Vec<Value> = small
@@ -303,7 +307,7 @@ pub(super) async fn insert_many(
                     rows.into_iter().map(|r| (r.id.clone(), r)).collect();
                 for (k, job) in small {
                     match by_id.remove(&job.id) {
-                        Some(row) => out[k] = Some(row.try_into()?),
+                        Some(row) => out[k] = row.try_into().map(Some),
                         None => rest.push((k, job)),
                     }
                 }
@@ -314,8 +318,10 @@ pub(super) async fn insert_many(
             Err(_) => rest.extend(small),
         }
     }
+    // Each its own answer: a fault in one must not report as failed the
+    // jobs committed before it.
     for (k, job) in rest {
-        out[k] = insert(pool, job, limit).await?;
+        out[k] = insert(pool, job, limit).await;
     }
     Ok(out)
 }

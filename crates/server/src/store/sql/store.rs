@@ -13,7 +13,7 @@ use crate::problem::Problem;
 use crate::store::{
     signals, Call, Chunk, ClaimedJob, DeliveryRecord, DueDelivery, End, JobFilter, JobRecord,
     JobStatus, KeptResponse, NewJob, Outcome, Precomputed, Settled, Signal, SpaceRecord, Store,
-    StoreError, StoredResponse, StoredSpace, WebhookRecord,
+    StoreError, StoreResult, StoredResponse, StoredSpace, WebhookRecord,
 };
 
 impl Store for Backend {
@@ -76,7 +76,11 @@ impl Store for Backend {
         Box::pin(super::jobs::insert(&self.pool, job, limit))
     }
 
-    fn insert_jobs(&self, jobs: Vec<NewJob>, limit: i64) -> Call<'_, Vec<Option<JobRecord>>> {
+    fn insert_jobs(
+        &self,
+        jobs: Vec<NewJob>,
+        limit: i64,
+    ) -> Call<'_, Vec<StoreResult<Option<JobRecord>>>> {
         Box::pin(super::jobs::insert_many(&self.pool, jobs, limit))
     }
 
