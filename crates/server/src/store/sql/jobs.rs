@@ -10,7 +10,8 @@ use super::{Db, CLAIM, EMPTY_BLOB, ENDS, NEW_JOBS, PROCESSING, TENANT_LOCK, UNHE
 use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
 use crate::store::format::{
-    from_blob, hex, options_from_doc, options_to_doc, target_blob, target_from_blob, to_blob,
+    blob_view, from_blob, hex, options_from_doc, options_to_doc, target_blob, target_from_blob,
+    to_blob,
 };
 use crate::store::{
     Batch, Chunk, ClaimedJob, End, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome,
@@ -143,6 +144,18 @@ fn insert_below() -> &'static str {
     })
 }
 
+/// A batch job's `batch_total` column, as both inserts write it.
+fn batch_total(job: &NewJob) -> Option<i64> {
+    job.batch.as_ref().map(|b| b.total as i64)
+}
+
+/// A batch job's `batch_invalid` column (its entries' problems).
+fn batch_invalid(job: &NewJob) -> Option<String> {
+    job.batch
+        .as_ref()
+        .map(|b| serde_json::to_string(&b.invalid).expect("problems serialise"))
+}
+
 /// Targets up to `INLINE_TARGET_MAX` values are inserted by a statement
 /// kept in the connection's cache, parsed and planned once: planning every
 /// insert was the largest part of PostgreSQL's work per job in the queue
@@ -182,12 +195,8 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                 .bind(now())
                 .bind(job.tenant.clone())
                 .bind(below)
-                .bind(job.batch.as_ref().map(|b| b.total as i64))
-                .bind(
-                    job.batch
-                        .as_ref()
-                        .map(|b| serde_json::to_string(&b.invalid).expect("problems serialise")),
-                )
+                .bind(batch_total(job))
+                .bind(batch_invalid(job))
                 .bind(job.webhook.clone())
                 .persistent(job.target.len() <= CACHED_TARGET)
         };
@@ -279,10 +288,10 @@ pub(super) async fn insert_many(
                     "space_id": j.space_id,
                     "method": j.spec.method.as_str(),
                     "options": options_to_doc(&j.spec.options),
-                    "target": hex(&to_blob(&j.target)),
+                    "target": hex(&blob_view(&j.target)),
                     "tenant": j.tenant,
-                    "batch_total": j.batch.as_ref().map(|b| b.total as i64),
-                    "batch_invalid": j.batch.as_ref().map(|b| serde_json::to_string(&b.invalid).expect("problems serialise")),
+                    "batch_total": batch_total(j),
+                    "batch_invalid": batch_invalid(j),
                     "webhook": j.webhook,
                 })
             })
