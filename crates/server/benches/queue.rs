@@ -5,6 +5,8 @@
 //!   process) and PostgreSQL with one and with two replicas;
 //! - claim latency: the same jobs offered at a steady rate, and the time
 //!   from `enqueued_at` to `started_at` of each (p50, p99);
+//! - a deep queue: 20000 jobs submitted while no worker runs, the rate of
+//!   the first 2000 submissions against the last 2000, then the drain;
 //! - scaling: CPU-bound annealing jobs of a fixed number of morphs, one
 //!   worker per replica, one replica against two.
 //!
@@ -20,8 +22,16 @@ use morphspace_server::{Config, Server};
 use serde_json::{json, Value};
 use sqlx::{Connection, Executor};
 
-const BURST: usize = 2000;
+/// Jobs in a burst; `MORPHSPACE_BENCH_BURST` sets another count.
+fn burst_jobs() -> usize {
+    std::env::var("MORPHSPACE_BENCH_BURST")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10_000)
+}
 const CLIENTS: usize = 64;
+/// Jobs waiting in the deep-queue run.
+const DEEP: usize = 20_000;
 const RATE: f64 = 200.0;
 const RATE_SECONDS: f64 = 5.0;
 const ANNEALING_JOBS: usize = 8;
@@ -163,26 +173,24 @@ async fn register(client: &reqwest::Client, url: &str, body: &Value) -> String {
         .to_string()
 }
 
-/// Jobs per second of a burst, submit to succeeded.
-async fn burst(urls: &[String], db: &str) -> f64 {
+/// Submits jobs `from..to` of the tiny space `sid` from `CLIENTS`
+/// concurrent clients, round robin over `urls`.
+async fn submit(urls: &[String], sid: &str, bases: &[Vec<f64>], from: usize, to: usize) {
     let client = reqwest::Client::new();
-    let (space, bases) = tiny_space();
-    let sid = register(&client, &urls[0], &space).await;
-    let next = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
-    let t0 = Instant::now();
+    let next = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(from));
     let tasks: Vec<_> = (0..CLIENTS)
         .map(|_| {
             let (client, urls, sid, bases, next) = (
                 client.clone(),
                 urls.to_vec(),
-                sid.clone(),
-                bases.clone(),
+                sid.to_string(),
+                bases.to_vec(),
                 next.clone(),
             );
             tokio::spawn(async move {
                 loop {
                     let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    if k >= BURST {
+                    if k >= to {
                         return;
                     }
                     let target: Vec<f64> =
@@ -202,8 +210,18 @@ async fn burst(urls: &[String], db: &str) -> f64 {
     for t in tasks {
         t.await.unwrap();
     }
+}
+
+/// Jobs per second of a burst, submit to succeeded.
+async fn burst(urls: &[String], db: &str) -> f64 {
+    let jobs = burst_jobs();
+    let client = reqwest::Client::new();
+    let (space, bases) = tiny_space();
+    let sid = register(&client, &urls[0], &space).await;
+    let t0 = Instant::now();
+    submit(urls, &sid, &bases, 0, jobs).await;
     let submitted = t0.elapsed().as_secs_f64();
-    wait_for(db, BURST).await;
+    wait_for(db, jobs).await;
     let total = t0.elapsed().as_secs_f64();
     // Where a job's time went: waiting for a claim, and from its claim to
     // its committed result.
@@ -214,13 +232,42 @@ async fn burst(urls: &[String], db: &str) -> f64 {
         format!("p50 {:.1} / p99 {:.1} ms", q(0.5), q(0.99))
     };
     eprintln!(
-        "  burst: {BURST} submitted in {submitted:.2} s ({:.0}/s), all succeeded after {total:.2} s; \
+        "  burst: {jobs} submitted in {submitted:.2} s ({:.0}/s), all succeeded after {total:.2} s; \
          enqueued to claimed {}, claimed to result {}",
-        BURST as f64 / submitted,
+        jobs as f64 / submitted,
         quantiles(spans.iter().map(|(e, s, _)| s - e).collect()),
         quantiles(spans.iter().map(|(_, s, f)| f - s).collect()),
     );
-    BURST as f64 / t0.elapsed().as_secs_f64()
+    jobs as f64 / t0.elapsed().as_secs_f64()
+}
+
+/// A deep queue: `DEEP` jobs submitted with no worker running, then
+/// drained by `count` replicas of 2 workers. Submissions per second at
+/// depths 0-2000 and at the last 2000, and the drain's jobs per second:
+/// a cost per job that grew with the backlog would show as a ratio below 1.
+async fn deep(backend: &str, count: usize, dir: &tempfile::TempDir) -> (f64, f64, f64) {
+    let db = database(backend, dir, &format!("d{count}")).await;
+    let idle = replicas(&db, count, 0).await;
+    let urls: Vec<String> = idle.iter().map(|s| s.url()).collect();
+    let client = reqwest::Client::new();
+    let (space, bases) = tiny_space();
+    let sid = register(&client, &urls[0], &space).await;
+    let rate = |from: usize, to: usize, t: Instant| (to - from) as f64 / t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    submit(&urls, &sid, &bases, 0, 2000).await;
+    let shallow = rate(0, 2000, t);
+    submit(&urls, &sid, &bases, 2000, DEEP - 2000).await;
+    let t = Instant::now();
+    submit(&urls, &sid, &bases, DEEP - 2000, DEEP).await;
+    let at_depth = rate(DEEP - 2000, DEEP, t);
+    shutdown(idle).await;
+    let t = Instant::now();
+    let workers = replicas(&db, count, 2).await;
+    wait_for(&db, DEEP).await;
+    let drain = rate(0, DEEP, t);
+    shutdown(workers).await;
+    drop_database(&db).await;
+    (shallow, at_depth, drain)
 }
 
 /// p50 and p99 claim latency (ms) at a steady offered rate.
@@ -363,6 +410,21 @@ async fn main() {
         drop_database(&db).await;
         let label = format!("{backend} x{count}");
         println!("{label:<22} {rate:>12.0} {p50:>14.1} {p99:>14.1}   (steady {RATE:.0} jobs/s)");
+    }
+    println!(
+        "deep queue: {DEEP} jobs submitted with no worker, then drained by 2 workers per replica"
+    );
+    println!(
+        "{:<22} {:>16} {:>18} {:>14}",
+        "backend", "submit/s 0-2000", "submit/s at depth", "drain jobs/s"
+    );
+    for (backend, count) in &configs {
+        let (shallow, at_depth, drain) = deep(backend, *count, &dir).await;
+        let label = format!("{backend} x{count}");
+        println!(
+            "{label:<22} {shallow:>16.0} {at_depth:>18.0} {drain:>14.0}   (depth ratio {:.2})",
+            at_depth / shallow
+        );
     }
     println!("scaling: {ANNEALING_JOBS} annealing jobs of {ANNEALING_MORPHS} morphs (arap, 242 faces), 1 worker per replica");
     let backend = if pg_up { "postgres" } else { "sqlite" };

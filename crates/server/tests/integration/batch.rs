@@ -384,4 +384,5 @@ async fn a_canceled_batch_keeps_the_entries_it_wrote() {
     tokio::time::sleep(Duration::from_millis(1200)).await;
     let (_, later) = app.get("/v1/jobs/{id}", &format!("/v1/jobs/{id}")).await;
     assert_eq!(later["results"], j["results"]);
+    app.assert_queue_counted().await;
 }

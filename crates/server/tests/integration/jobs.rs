@@ -327,6 +327,7 @@ async fn cancel_stops_a_running_job_within_a_second_and_keeps_its_best() {
     assert!(j["result"].is_null());
     assert_eq!(floats(&j["progress"]["best_weights"]).len(), 3);
     assert!(j["progress"]["best_distance"].as_f64().unwrap() > 0.0);
+    app.assert_queue_counted().await;
 }
 
 /// `/analyze` answers at once what a job would hold, and writes no row:

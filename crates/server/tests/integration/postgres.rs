@@ -176,6 +176,7 @@ async fn a_thousand_submissions_over_two_replicas_are_each_done_once() {
     assert_eq!(again, ["0"], "each claimed once, with one result");
     let (_, jobs) = a.get("/v1/jobs", "/v1/jobs?limit=1").await;
     assert_eq!(jobs["total"], 1000, "none lost or duplicated");
+    crate::common::database::assert_queue_counted(&db).await;
     a.stop().await;
     b.stop().await;
 }
@@ -413,6 +414,7 @@ async fn two_processes_share_work_progress_cancels_and_keys() {
         "{reclaimed} jobs A held when killed were finished by B; all done {:?} after the kill",
         killed_at.elapsed()
     );
+    crate::common::database::assert_queue_counted(&db).await;
 }
 
 /// A TCP proxy in front of the test PostgreSQL, which a test can cut (every
@@ -626,6 +628,7 @@ async fn queue_and_space_limits_hold_across_replicas_under_races() {
     assert!(got.iter().all(|s| *s == 201 || *s == 403), "{got:?}");
     let (_, list) = b.get("/v1/spaces", "/v1/spaces").await;
     assert_eq!(list["total"], 3);
+    crate::common::database::assert_queue_counted(&db).await;
     a.stop().await;
     b.stop().await;
 }

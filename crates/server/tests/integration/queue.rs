@@ -69,6 +69,7 @@ async fn cancel_and_delete() {
         )
         .await;
     assert_eq!(list["total"], 2);
+    app.assert_queue_counted().await;
 }
 
 #[tokio::test]
@@ -176,6 +177,7 @@ async fn concurrent_submissions_are_all_accounted_for() {
         .await;
     assert_eq!(list["total"], 200);
     assert_eq!(list["results"].as_array().unwrap().len(), 200);
+    app.assert_queue_counted().await;
 }
 
 #[tokio::test]
@@ -288,4 +290,5 @@ async fn a_thousand_concurrent_submissions_mixed_with_reads() {
         )
         .await;
     assert_eq!(list["total"], 500, "every job accounted for");
+    app.assert_queue_counted().await;
 }

@@ -112,6 +112,7 @@ async fn killed_mid_run_and_restarted_every_job_ends_with_one_result() {
     let (all, total) = store.jobs(&every, 0, 1000).await.unwrap();
     assert_eq!((all.len(), total), (100, 100), "no job lost or duplicated");
     eprintln!("{retried} jobs ran more than once (killed mid-run)");
+    crate::common::database::assert_queue_counted(&db).await;
 }
 
 #[tokio::test]
@@ -246,6 +247,7 @@ async fn ends_written_together_are_each_fenced() {
     );
     assert_eq!(fourth.error.unwrap().detail, "failed \"here\"");
     assert!(store.finish_many(vec![]).await.unwrap().is_empty());
+    app.assert_queue_counted().await;
 }
 
 /// Submissions written in one statement (`Store::insert_jobs`, the group
@@ -350,6 +352,7 @@ async fn submissions_written_together_keep_the_limit_exact() {
     assert_eq!(targets["job_group_b_1"], big);
     assert_eq!(targets["job_group_a_1029"], [3.0, 4.0]);
     assert_eq!(targets["job_group_a_517"], [517.0, 1.0]);
+    app.assert_queue_counted().await;
 }
 
 #[tokio::test]
@@ -422,6 +425,7 @@ async fn a_panicking_job_is_retried_with_backoff_then_fails() {
     let again = spawn_on(dir, db, 0, None).await;
     let (s, _) = again.get("/readyz", "/readyz").await;
     assert_eq!(s, 200);
+    again.assert_queue_counted().await;
     again.stop().await;
 }
 
@@ -538,6 +542,7 @@ async fn racing_batch_claims_take_each_job_once() {
     assert_eq!(ids, submitted);
     let counts = store.job_counts().await.unwrap();
     assert_eq!(counts, vec![(JobStatus::Succeeded, 300)]);
+    app.assert_queue_counted().await;
 }
 
 /// Text logs to a pipe or a file carry no ANSI colour codes: colour is for

@@ -171,6 +171,39 @@ fn publish(store: &PgStore, signal: Signal) {
     let _ = store.outbox.try_send(signal);
 }
 
+/// Folds the queue counters of backends that are gone into shard 0 of
+/// their tenants (migrations/postgres/0009), so that a tenant's count
+/// sums about as many rows as there are live connections. A row moves with
+/// its value, so the sum is unchanged whenever this runs, also beside
+/// writers; rows of live backends are left to them, so it waits for no
+/// one's lock.
+const FOLD_COUNTS: &str = "WITH gone AS (
+        DELETE FROM tenant_queue q
+        WHERE q.shard <> 0 AND NOT EXISTS (SELECT 1 FROM pg_stat_activity a WHERE a.pid = q.shard)
+        RETURNING tenant, unfinished)
+    INSERT INTO tenant_queue (tenant, shard, unfinished)
+    SELECT tenant, 0, SUM(unfinished) FROM gone GROUP BY tenant
+    ON CONFLICT (tenant, shard) DO UPDATE SET unfinished = tenant_queue.unfinished + EXCLUDED.unfinished";
+
+/// How often [`fold_counts`] runs: a pool replaces its connections at
+/// least every 30 minutes (sqlx's `max_lifetime`), so rows of gone
+/// backends pile up slowly.
+const FOLD_EVERY: Duration = Duration::from_secs(60);
+
+/// Runs [`FOLD_COUNTS`] at start and every [`FOLD_EVERY`] while `pool` is
+/// open.
+async fn fold_counts(pool: PgPool) {
+    loop {
+        if let Err(e) = sqlx::query(FOLD_COUNTS).execute(&pool).await {
+            tracing::debug!(error = %e, "cannot fold the queue counters now; the next round will");
+        }
+        tokio::time::sleep(FOLD_EVERY).await;
+        if pool.is_closed() {
+            return;
+        }
+    }
+}
+
 /// Sends queued signals: all that are waiting go out together, repeats
 /// dropped, in as few `NOTIFY`s as the payload limit allows. Under load one
 /// `NOTIFY` carries many signals, so signalling does not cost a round trip
@@ -305,6 +338,7 @@ impl PgStore {
         let (outbox, queued) = mpsc::channel(OUTBOX);
         tokio::spawn(send_signals(pool.clone(), queued));
         tokio::spawn(receive_signals(pool.clone(), hub.clone()));
+        tokio::spawn(fold_counts(pool.clone()));
         Ok(PgStore {
             pool,
             relaxed,

@@ -130,6 +130,16 @@ fn problem_doc(p: &Problem) -> String {
     serde_json::to_string(p).expect("a problem serialises")
 }
 
+/// The unfinished (enqueued or processing) jobs of the tenant `tenant`, an
+/// SQL expression: the sum of the tenant's rows in `tenant_queue`, which
+/// triggers keep on every change of a job's status or tenant (one row on
+/// SQLite; one per writing connection on PostgreSQL, see
+/// migrations/postgres/0009). Counting the jobs instead grew with the
+/// backlog, per submission.
+fn unfinished(tenant: &str) -> String {
+    format!("(SELECT COALESCE(SUM(unfinished), 0) FROM tenant_queue WHERE tenant = {tenant})")
+}
+
 /// The insert, if the tenant has fewer than `$8` jobs unfinished.
 fn insert_below() -> &'static str {
     static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
@@ -137,9 +147,9 @@ fn insert_below() -> &'static str {
         format!(
             "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook)
          SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7, $9, $10, $11
-         WHERE (SELECT COUNT(*) FROM jobs
-                WHERE tenant = $7 AND status IN ('enqueued', 'processing')) < $8
-         RETURNING {COLUMNS}"
+         WHERE {} < $8
+         RETURNING {COLUMNS}",
+            unfinished("$7")
         )
     })
 }
@@ -300,9 +310,9 @@ pub(super) async fn insert_many(
             "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook)
              SELECT v.id, v.space_id, 'enqueued', v.method, v.options, {UNHEX}, $2, v.tenant, v.batch_total, v.batch_invalid, v.webhook
              FROM {NEW_JOBS}
-             WHERE (SELECT COUNT(*) FROM jobs
-                    WHERE tenant = v.tenant AND status IN ('enqueued', 'processing')) < $3
-             RETURNING {COLUMNS}"
+             WHERE {} < $3
+             RETURNING {COLUMNS}",
+            unfinished("v.tenant")
         ))
         .bind(Value::Array(rows).to_string())
         .bind(now())

@@ -179,6 +179,26 @@ pub async fn sql(database: &str, sql: &str, args: &[&str]) -> Vec<String> {
     }
 }
 
+/// See [`super::TestApp::assert_queue_counted`]; also for a database that
+/// several processes shared. One statement, so one snapshot: jobs that
+/// end meanwhile cannot make it fail.
+pub async fn assert_queue_counted(database: &str) {
+    let off = sql(
+        database,
+        "SELECT tenant || ': ' || CAST(SUM(n) AS TEXT) FROM (
+             SELECT tenant, unfinished AS n FROM tenant_queue
+             UNION ALL
+             SELECT tenant, -1 FROM jobs WHERE status IN ('enqueued', 'processing')) d
+         GROUP BY tenant HAVING SUM(n) <> 0 ORDER BY tenant",
+        &[],
+    )
+    .await;
+    assert!(
+        off.is_empty(),
+        "the queue counters against the jobs, kept minus counted: {off:?}"
+    );
+}
+
 /// Whether `database` is a SQLite URL.
 pub fn is_sqlite(database: &str) -> bool {
     database.starts_with("sqlite:")

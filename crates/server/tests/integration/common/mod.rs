@@ -171,6 +171,13 @@ impl TestApp {
         database::sql(&self.database, sql, args).await
     }
 
+    /// Asserts that the queue counters that submissions read (`tenant_queue`,
+    /// kept by triggers) agree, tenant by tenant, with a count of the jobs
+    /// themselves.
+    pub async fn assert_queue_counted(&self) {
+        database::assert_queue_counted(&self.database).await;
+    }
+
     /// POSTs `body` as JSON to `path`.
     pub async fn post_json(&self, path: &str, body: &Value) -> Response {
         self.client
