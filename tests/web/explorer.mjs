@@ -163,9 +163,11 @@ try {
   await page.screenshot({ path: join(outDir, 'polygon-analysis.png') });
   // A longer job, submitted by another client (annealing for 4 s, cooling slowly, progress
   // every 0.5 s), followed from the job list: its chart gains points while
-  // it runs.
+  // it runs. The evaluations are not what stops it: the default 200000
+  // morphs took 1.2 s of a release build, less than the list's 2 s refresh
+  // and the click, so the job had often ended before it could be followed.
   const slow = await (await page.request.post(`${base}/v1/spaces/${poly.id}/analyses`, {
-    data: { object: made.object, method: 'annealing', options: { max_seconds: 4, cooling: 0.99999, tolerance: 1e-300, refine: false } },
+    data: { object: made.object, method: 'annealing', options: { max_seconds: 4, max_evaluations: 1e8, cooling: 0.99999, tolerance: 1e-300, refine: false } },
   })).json();
   await page.waitForSelector(`#jobs li[data-id="${slow.id}"]`, { timeout: 10000 });
   await page.evaluate(() => { window.points = []; delete document.querySelector('#job').dataset.weights; });
