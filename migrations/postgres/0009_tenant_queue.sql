@@ -18,8 +18,9 @@ CREATE TABLE tenant_queue (
 
 -- Statement-level triggers over the statement's rows (transition tables):
 -- one upsert per tenant per statement, so a group of 256 ends writes its
--- tenant's row once. A per-row trigger on the ends cost a fifth of the
--- queue benchmark's throughput. A statement whose rows stay unfinished
+-- tenant's row once, where a per-row trigger on the ends would upsert it
+-- 256 times (tried first: it measured a fifth slower in one pair of queue
+-- benchmark runs, within noise in the next). A statement whose rows stay unfinished
 -- (a claim, a heartbeat, progress) nets zero and writes nothing.
 -- PostgreSQL takes no transition tables on a trigger for several events or
 -- limited to some columns, so there is one per event, each over all rows.

@@ -176,7 +176,8 @@ fn publish(store: &PgStore, signal: Signal) {
 /// sums about as many rows as there are live connections. A row moves with
 /// its value, so the sum is unchanged whenever this runs, also beside
 /// writers; rows of live backends are left to them, so it waits for no
-/// one's lock.
+/// writer's lock. Two replicas folding at once may deadlock each other;
+/// PostgreSQL then rolls one back, nothing moves, and its next round folds.
 const FOLD_COUNTS: &str = "WITH gone AS (
         DELETE FROM tenant_queue q
         WHERE q.shard <> 0 AND NOT EXISTS (SELECT 1 FROM pg_stat_activity a WHERE a.pid = q.shard)
