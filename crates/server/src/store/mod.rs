@@ -48,7 +48,17 @@ use crate::problem::Problem;
 /// (503) where the ping would have replaced it.
 const PING_IDLE: Duration = Duration::from_secs(1);
 
-/// `options` testing a connection only after `PING_IDLE` idle.
+/// `options` testing a connection only after `PING_IDLE` idle, and
+/// shrinking its buffers as it goes back.
+///
+/// A PostgreSQL connection's socket buffers grow to the largest message it
+/// carried and keep that capacity: a base of 4 MB written as `bytea` left
+/// 8 MB with the connection, and every pooled connection that ever wrote or
+/// read a big base or target kept its own (measured: 8 MB more resident
+/// memory per registration of four such bases, up to the pool's size).
+/// Shrinking drops only capacity beyond 8 KiB, so for the usual small
+/// statement it frees nothing and costs nothing. SQLite's connections have
+/// no such buffers; theirs is a no-op.
 pub(crate) fn ping_when_idle<DB: sqlx::Database>(
     options: sqlx::pool::PoolOptions<DB>,
 ) -> sqlx::pool::PoolOptions<DB> {
@@ -59,6 +69,12 @@ pub(crate) fn ping_when_idle<DB: sqlx::Database>(
                 if meta.idle_for >= PING_IDLE {
                     sqlx::Connection::ping(conn).await?;
                 }
+                Ok(true)
+            })
+        })
+        .after_release(|conn, _| {
+            Box::pin(async move {
+                sqlx::Connection::shrink_buffers(conn);
                 Ok(true)
             })
         })

@@ -1,13 +1,14 @@
 //! Peak memory per request kind, measured as the process's high-water mark
 //! (`VmHWM` of /proc/self/status, reset through /proc/self/clear_refs)
-//! around single requests to the real app in this process. One test, so
-//! that nothing else runs in the process while it measures.
+//! around single requests to the real app in this process; and what stays
+//! resident after big values went through. Each test runs in a process of
+//! its own, so that nothing else runs there while it measures.
 
 use std::time::Duration;
 
-use crate::common::{spawn_with, status_bytes, temp_database};
+use crate::common::{malloc_report, settled_rss, spawn_with, status_bytes, temp_database};
 use base64::Engine;
-use serde_json::json;
+use serde_json::{json, Value};
 
 /// Resident and peak resident memory in bytes.
 fn rss() -> (u64, u64) {
@@ -152,4 +153,87 @@ async fn peak_memory_stays_within_a_small_multiple_of_the_request() {
     }
     let (now, _) = rss();
     eprintln!("resident at the end: {:.0} MB", now as f64 / MB);
+}
+
+/// POSTs the JSON `body` to `path`, asserting `status`, and returns the id
+/// of what it made.
+async fn created(app: &crate::common::TestApp, path: &str, body: Vec<u8>, status: u16) -> String {
+    let r = app
+        .client
+        .post(format!("{}{path}", app.url))
+        .header("content-type", "application/json")
+        .body(body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), status);
+    let v: Value = r.json().await.unwrap();
+    v["id"].as_str().unwrap().to_string()
+}
+
+/// Big bases and targets written and read through the store leave nothing
+/// resident once their spaces are gone: no cache (`cache_bytes` 0), so each
+/// request reads the bases again, and a fresh space each round, so the
+/// store's pooled connections each carry some of them. A PostgreSQL
+/// connection kept the capacity of the largest message it carried, 8 MB per
+/// 4 MB base, until the pool shrank buffers on release.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn big_values_leave_nothing_resident_behind() {
+    if !crate::common::in_own_process("memory::big_values_leave_nothing_resident_behind") {
+        return;
+    }
+    let (dir, db) = temp_database();
+    let app = spawn_with(dir, db, |c| {
+        c.workers = Some(1);
+        c.cache_bytes = 0;
+    })
+    .await;
+    let d = 1 << 19;
+    let round = |k: usize| {
+        let app = &app;
+        async move {
+            let bases: Vec<Value> = (0..4)
+                .map(|i| json!({"values": vec![(i + k) as f64 + 0.5; d]}))
+                .collect();
+            let body = serde_json::to_vec(&json!({"kind": "vector", "bases": bases})).unwrap();
+            drop(bases);
+            let id = created(app, "/v1/spaces", body, 201).await;
+            let target = serde_json::to_vec(
+                &json!({"object": {"values": vec![2.0 + k as f64; d]}, "method": "least_squares"}),
+            )
+            .unwrap();
+            let job = created(app, &format!("/v1/spaces/{id}/analyses"), target, 202).await;
+            let done = app.wait_job(&job).await;
+            assert_eq!(done["status"], "succeeded", "{done}");
+            let r = app
+                .client
+                .delete(format!("{}/v1/spaces/{id}", app.url))
+                .send()
+                .await
+                .unwrap();
+            assert_eq!(r.status(), 204);
+        }
+    };
+    // One round first: what a running service allocates once (pools,
+    // thread stacks, the allocator's arenas) is not what is measured.
+    round(0).await;
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let start = settled_rss();
+    for k in 1..=6 {
+        round(k).await;
+    }
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let end = settled_rss();
+    eprintln!("{}", malloc_report());
+    eprintln!(
+        "resident after 1 round {:.0} MB, after 6 more {:.0} MB (each round: 16 MB of bases, a 4 MB target)",
+        start as f64 / MB,
+        end as f64 / MB
+    );
+    assert!(
+        (end as f64) < start as f64 + 8.0 * MB,
+        "{:.0} MB -> {:.0} MB",
+        start as f64 / MB,
+        end as f64 / MB
+    );
 }

@@ -8,23 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use crate::common::{spawn_with, temp_database, vector};
+use crate::common::{malloc_report, settled_rss, spawn_with, temp_database, vector};
 use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
-
-fn rss() -> u64 {
-    crate::common::status_bytes("VmRSS:")
-}
-
-/// Resident memory once the allocator has handed back what it keeps free
-/// (glibc keeps freed pages; that is not a leak).
-fn settled_rss() -> u64 {
-    // SAFETY: malloc_trim only walks the allocator's own free lists.
-    unsafe {
-        libc::malloc_trim(0);
-    }
-    rss()
-}
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_mixed_hostile_load_leaves_the_service_healthy() {
@@ -247,13 +233,7 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
         state.spaces.usage(),
         state.compute.running()
     );
-    let mi = unsafe { libc::mallinfo2() };
-    eprintln!(
-        "malloc: in use {} MB, free {} MB, mmapped {} MB",
-        mi.uordblks >> 20,
-        mi.fordblks >> 20,
-        mi.hblkhd >> 20
-    );
+    eprintln!("{}", malloc_report());
     eprintln!(
         "RSS {:.0} MB at the start, {:.0} MB at the end",
         start_rss as f64 / 1048576.0,

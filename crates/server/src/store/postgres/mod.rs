@@ -19,7 +19,7 @@ use super::{Signal, StoreError, StoreResult};
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
 // that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `ENDS`,
-// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `BEGIN` and `TENANT_LOCK`.
+// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `BEGIN`, `TENANT_LOCK` and `BULKY_READ`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -46,6 +46,14 @@ type Db = sqlx::Postgres;
 const TENANT_LOCK: Option<&str> = Some("SELECT pg_advisory_xact_lock(hashtext($1))");
 /// Begins a write transaction.
 const BEGIN: &str = "BEGIN";
+/// A read of more bytes closes its connection instead of pooling it. The
+/// connection's read buffer grows to the largest message and stays
+/// allocated while any view of it lives, which pooling keeps for good:
+/// sqlx's `shrink_buffers` replaces only the buffer's spare capacity, and
+/// after a big row there is none. Reconnecting costs a few milliseconds,
+/// against the megabytes such a read moves, and it happens once per space
+/// per replica (its bases) or per job read back (its target).
+const BULKY_READ: Option<usize> = Some(1 << 20);
 type Backend = PgStore;
 /// An empty bytea literal.
 const EMPTY_BLOB: &str = "''::bytea";

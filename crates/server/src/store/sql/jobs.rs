@@ -497,14 +497,17 @@ pub(super) async fn claim(
 
 /// A job's target kept apart from its row, if it still has one.
 pub(super) async fn target(pool: &Pool, id: &str) -> StoreResult<Option<Vec<f64>>> {
-    sqlx::query_as::<_, (Vec<u8>, String)>(
+    let mut conn = pool.acquire().await?;
+    let row = sqlx::query_as::<_, (Vec<u8>, String)>(
         "SELECT data, encoding FROM job_targets WHERE job_id = $1",
     )
     .bind(id)
-    .fetch_optional(pool)
-    .await?
-    .map(|(data, encoding)| target_from_blob(&data, &encoding))
-    .transpose()
+    .fetch_optional(&mut *conn)
+    .await?;
+    super::transaction::after_read(&mut conn, row.as_ref().map_or(0, |(d, _)| d.len()));
+    drop(conn);
+    row.map(|(data, encoding)| target_from_blob(&data, &encoding))
+        .transpose()
 }
 
 /// Drops the targets kept apart of ended jobs: of job `id`, or of every

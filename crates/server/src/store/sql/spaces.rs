@@ -156,18 +156,24 @@ pub(super) async fn load(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Opt
     let Some(record) = get(pool, id, tenant).await? else {
         return Ok(None);
     };
+    let mut conn = pool.acquire().await?;
     let heavy: Heavy = sqlx::query_as(
         "SELECT shape, gram, projection, projection_evaluations FROM spaces WHERE id = $1",
     )
     .bind(id)
-    .fetch_optional(pool)
+    .fetch_optional(&mut *conn)
     .await?
     .ok_or(StoreError::NotFound)?;
     let blobs: Vec<(Vec<u8>,)> =
         sqlx::query_as("SELECT data FROM bases WHERE space_id = $1 ORDER BY idx")
             .bind(id)
-            .fetch_all(pool)
+            .fetch_all(&mut *conn)
             .await?;
+    let read = blobs.iter().map(|(b,)| b.len()).sum::<usize>()
+        + heavy.gram.as_ref().map_or(0, Vec::len)
+        + heavy.projection.as_ref().map_or(0, Vec::len);
+    super::transaction::after_read(&mut conn, read);
+    drop(conn);
     let bases = blobs
         .into_iter()
         .map(|(b,)| from_blob(&b))

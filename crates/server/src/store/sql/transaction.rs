@@ -19,7 +19,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use super::{Db, BEGIN};
+use super::{Db, BEGIN, BULKY_READ};
 use crate::store::{StoreError, StoreResult};
 use futures_util::future::BoxFuture;
 
@@ -32,6 +32,14 @@ pub const RACING: i64 = 1024;
 
 /// The backend's connection.
 pub type Conn = <Db as sqlx::Database>::Connection;
+
+/// Lets `conn` go back to the pool after a read of `bytes`, or closes it
+/// when they were more than the backend's `BULKY_READ`.
+pub fn after_read(conn: &mut sqlx::pool::PoolConnection<Db>, bytes: usize) {
+    if BULKY_READ.is_some_and(|most| bytes > most) {
+        conn.close_on_drop();
+    }
+}
 
 /// Marks a write as no longer wanted when its caller's future is dropped.
 struct Abandon(Arc<AtomicBool>);

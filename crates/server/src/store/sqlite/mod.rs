@@ -18,7 +18,7 @@ use super::{Signal, StoreError, StoreResult};
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
 // that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `ENDS`,
-// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `BEGIN` and `TENANT_LOCK`.
+// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `BEGIN`, `TENANT_LOCK` and `BULKY_READ`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -44,6 +44,10 @@ type Db = sqlx::Sqlite;
 const TENANT_LOCK: Option<&str> = None;
 /// Begins a write transaction taking the write lock up front, so a writer waits for it at the start rather than failing at its first write.
 const BEGIN: &str = "BEGIN IMMEDIATE";
+/// SQLite copies a blob out of its page cache, whose size is bounded by
+/// `cache_size`: a connection keeps nothing of a big read, and closing it
+/// would only drop that cache.
+const BULKY_READ: Option<usize> = None;
 type Backend = SqliteStore;
 /// An empty blob literal.
 const EMPTY_BLOB: &str = "X''";

@@ -351,6 +351,29 @@ pub fn floats(v: &Value) -> Vec<f64> {
 
 /// A `/proc/self/status` memory field (`VmRSS:`, `VmHWM:`) in bytes; 0
 /// where there is none.
+/// Resident memory once the allocator has handed back what it keeps free
+/// (glibc keeps freed pages; that is not a leak).
+pub fn settled_rss() -> u64 {
+    // SAFETY: malloc_trim only walks the allocator's own free lists.
+    unsafe {
+        libc::malloc_trim(0);
+    }
+    status_bytes("VmRSS:")
+}
+
+/// What glibc's allocator holds: in use, free, and mapped apart (the large
+/// blocks, each of which a live value holds).
+pub fn malloc_report() -> String {
+    // SAFETY: mallinfo2 only reads the allocator's counters.
+    let mi = unsafe { libc::mallinfo2() };
+    format!(
+        "malloc: in use {} MB, free {} MB, mmapped {} MB",
+        mi.uordblks >> 20,
+        mi.fordblks >> 20,
+        mi.hblkhd >> 20
+    )
+}
+
 pub fn status_bytes(key: &str) -> u64 {
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
     status
