@@ -105,6 +105,23 @@ fn linear(c: &mut Criterion) {
     g.bench_function("least_squares_off_space_png_levels", |b| {
         b.iter(|| least_squares(&png, black_box(&off)))
     });
+    // And a target of levels too (a PNG's, as the service reads it): the
+    // pass reads every stream as levels.
+    let level = |x: f64| (((x + 1.0) / 2.0 * 65535.0).round()) / 65535.0;
+    let png_off: Vec<f64> = off.iter().map(|&x| level(x.clamp(-1.0, 1.0))).collect();
+    let png_target = morphspace_core::levels::TargetLevels::of(&png_off).expect("levels");
+    g.bench_function("least_squares_png_levels_target", |b| {
+        b.iter(|| {
+            png.analyze_with_levels(
+                black_box(&png_off),
+                Some(&png_target),
+                Method::LeastSquares,
+                &Options::default(),
+                &Control::none(),
+            )
+            .unwrap()
+        })
+    });
     g.finish();
 }
 
