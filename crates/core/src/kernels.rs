@@ -160,21 +160,42 @@ pub(crate) fn difference_block(cd: &mut [f64], c: &[f64], b0: &[f64], max_abs: f
     all_within(c, max_abs)
 }
 
+/// How a pass's dot products per block make its `b`: `dots` sums per
+/// block, and `finish`, which turns a segment's sums into that segment's
+/// part of `b` (`d` values) before the segments are added in order.
+pub(crate) struct Dots<F> {
+    pub dots: usize,
+    pub finish: F,
+}
+
+impl Dots<fn(&mut Vec<f64>)> {
+    /// One dot per entry of `b`, taken as they are.
+    pub fn one_each(d: usize) -> Self {
+        Dots {
+            dots: d,
+            finish: |_| {},
+        }
+    }
+}
+
 /// b[i] = sum over blocks of `dot(i, C - B0, block)` for i in 0..d, and
 /// |C - B0|^2, over objects of `len` values: the least-squares pass, in one
 /// blocked sweep by segments (threaded when it reads `work` values or more)
 /// whose sums are added in order. `fill(cd, range)` writes the block of
 /// C - B0 for `range` and says whether its values were within bounds; the
 /// block stays in cache while `dot` reads each base's block against it.
+/// `dots` says how many dots a block takes and how a segment's sums make
+/// its part of `b` (`Dots::one_each`: one per entry, as they are).
 pub(crate) fn project_blocks(
     len: usize,
     d: usize,
     work: usize,
     fill: impl Fn(&mut [f64], std::ops::Range<usize>) -> bool + Sync,
     dot: impl Fn(usize, &[f64], std::ops::Range<usize>) -> f64 + Sync,
+    dots: Dots<impl Fn(&mut Vec<f64>) + Sync>,
 ) -> Pass {
     let parts = map_segments(len, work, |range| {
-        let mut b = vec![0.0; d];
+        let mut b = vec![0.0; dots.dots];
         let mut c2 = 0.0;
         let mut within = true;
         let mut cd = [0.0f64; BLOCK];
@@ -192,6 +213,8 @@ pub(crate) fn project_blocks(
                 },
             );
         }
+        (dots.finish)(&mut b);
+        debug_assert_eq!(b.len(), d);
         (b, c2, within)
     });
     let mut pass = Pass {

@@ -15,31 +15,78 @@
 //! the division done once per base. That is the quantity the f64 pass
 //! computes from rounded values, so the two agree to rounding (tested).
 //! The levels cost a quarter of the bases' memory, built once per space.
+//!
+//! They are stored block by block (the passes' `BLOCK` values): block j of
+//! every base in turn, then block j + 1. A pass reads one block of every
+//! base before the next block, so it reads the levels as one run of
+//! memory, front to back, instead of hopping between 15 arrays every 16
+//! KB, where the processor's prefetcher restarted at each hop.
 
-use crate::kernels::{difference_block, project_blocks, Pass};
+use std::ops::Range;
+
+use crate::kernels::{difference_block, project_blocks, Dots, Pass, BLOCK};
 
 /// The largest level: values are k / `LEVEL_MAX`, k in 0..=65535.
 pub const LEVEL_MAX: f64 = 65535.0;
 
-/// Every base as levels (see the module comment).
+/// Every base as levels, block by block (see the module comment).
 #[derive(Debug)]
 pub struct Levels {
-    bases: Vec<Vec<u16>>,
+    data: Vec<u16>,
+    /// Bases.
+    count: usize,
+    /// Values per base.
+    len: usize,
 }
 
 impl Levels {
-    /// The levels of `bases`, or `None` if any value is not exactly one.
+    /// The levels of `bases` (of one length, as a space's are), or `None`
+    /// if any value is not exactly one.
     pub fn of(bases: &[Vec<f64>]) -> Option<Levels> {
-        let bases = bases
-            .iter()
-            .map(|b| as_levels(b))
-            .collect::<Option<Vec<_>>>()?;
-        Some(Levels { bases })
+        let (count, len) = (bases.len(), bases.first().map_or(0, Vec::len));
+        if bases.iter().any(|b| b.len() != len) {
+            return None;
+        }
+        let mut levels = Levels {
+            data: vec![0; count * len],
+            count,
+            len,
+        };
+        // Written in place, block by block: no second copy of the levels.
+        let ok = crate::kernels::vectorized(
+            #[inline(always)]
+            || {
+                bases.iter().enumerate().all(|(i, b)| {
+                    (0..len).step_by(BLOCK).all(|start| {
+                        let r = start..(start + BLOCK).min(len);
+                        let at = levels.at(i, &r);
+                        levels_into(&mut levels.data[at..at + r.len()], &b[r])
+                    })
+                })
+            },
+        );
+        ok.then_some(levels)
     }
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.bases.iter().map(|b| 2 * b.len()).sum()
+        2 * self.data.len()
+    }
+
+    /// Where base `i`'s levels over the block `r` start in `data`.
+    #[inline(always)]
+    fn at(&self, i: usize, r: &Range<usize>) -> usize {
+        // Every block before `r`'s is full: BLOCK values of each base.
+        debug_assert!(r.start % BLOCK == 0 && (r.end == r.start + BLOCK || r.end == self.len));
+        r.start * self.count + i * r.len()
+    }
+
+    /// Base `i`'s levels over `r`, one block as the passes take them: from
+    /// a multiple of `BLOCK` to `BLOCK` values later, or to the end.
+    #[inline(always)]
+    fn block(&self, i: usize, r: Range<usize>) -> &[u16] {
+        let at = self.at(i, &r);
+        &self.data[at..at + r.len()]
     }
 }
 
@@ -79,17 +126,22 @@ impl TargetLevels {
 /// its submission, where a scalar loop with a division per value took
 /// longer than the pass that reads them.
 fn as_levels(values: &[f64]) -> Option<Vec<u16>> {
-    const CHUNK: usize = 64;
     let mut out = vec![0u16; values.len()];
     let ok = crate::kernels::vectorized(
         #[inline(always)]
-        || {
-            out.chunks_mut(CHUNK)
-                .zip(values.chunks(CHUNK))
-                .all(|(o, v)| level_chunk(o, v))
-        },
+        || levels_into(&mut out, values),
     );
     ok.then_some(out)
+}
+
+/// Writes the levels of `values` to `out` by chunks, and tells whether
+/// every value is exactly its level's double.
+#[inline(always)]
+fn levels_into(out: &mut [u16], values: &[f64]) -> bool {
+    const CHUNK: usize = 64;
+    out.chunks_mut(CHUNK)
+        .zip(values.chunks(CHUNK))
+        .all(|(o, v)| level_chunk(o, v))
 }
 
 /// Writes the nearest level of each value to `out`, and tells whether
@@ -113,8 +165,7 @@ fn level_chunk(out: &mut [u16], values: &[f64]) -> bool {
 /// `least_squares::project_differences`, reading B1.. as levels: `b0` is
 /// B0's doubles (the block of C - B0 is formed from them, as there).
 pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64], max_abs: f64) -> Pass {
-    let k = &levels.bases;
-    let d = k.len() - 1;
+    let d = levels.count - 1;
     let mut pass = project_blocks(
         c.len(),
         d,
@@ -122,7 +173,8 @@ pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64], max_ab
         #[inline(always)]
         |cd, r| difference_block(cd, &c[r.clone()], &b0[r], max_abs),
         #[inline(always)]
-        |i, cd, r| dot_level_difference(cd, &k[i + 1][r.clone()], &k[0][r]),
+        |i, cd, r| dot_level_difference(cd, levels.block(i + 1, r.clone()), levels.block(0, r)),
+        Dots::one_each(d),
     );
     for x in &mut pass.b {
         *x /= LEVEL_MAX;
@@ -137,28 +189,65 @@ pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64], max_ab
 /// values, beyond which only the segments' sum rounds): b and |C - B0|^2
 /// are the exact values' rounding, closer than the f64 pass's, and the
 /// same whatever the order. Levels are within every bound, so `within`.
+///
+/// Because every sum is exact, a segment's <C - B0, Bi - B0> is taken as
+/// <C - B0, Bi> - <C - B0, B0>, exactly the same integer: <C - B0, B0>
+/// once per block, and each base's levels read on their own instead of
+/// forming a difference with B0's for every base (a subtraction and a
+/// second stream per value and base fewer). With the block-by-block
+/// layout, the pass took 0.80-0.94x its former time (four alternating
+/// runs of the core's `lstsq_pass` example, 60-80 rounds each, medians of
+/// the rounds' ratios), with the same bits out.
 pub(crate) fn project_level_target(levels: &Levels, target: &TargetLevels) -> Pass {
-    let (k, kc) = (&levels.bases, &target.0);
-    let d = k.len() - 1;
+    let kc = &target.0;
+    let d = levels.count - 1;
     let mut pass = project_blocks(
         kc.len(),
         d,
         (2 + d).div_ceil(4) * kc.len(),
         #[inline(always)]
         |cd, r| {
-            for ((x, &c), &z) in cd.iter_mut().zip(&kc[r.clone()]).zip(&k[0][r]) {
+            for ((x, &c), &z) in cd.iter_mut().zip(&kc[r.clone()]).zip(levels.block(0, r)) {
                 *x = f64::from(i32::from(c) - i32::from(z));
             }
             true
         },
         #[inline(always)]
-        |i, cd, r| dot_level_difference(cd, &k[i + 1][r.clone()], &k[0][r]),
+        |i, cd, r| dot_level(cd, levels.block(i, r)),
+        Dots {
+            dots: d + 1,
+            finish: |b: &mut Vec<f64>| {
+                let on_b0 = b.remove(0);
+                for x in b.iter_mut() {
+                    *x -= on_b0;
+                }
+            },
+        },
     );
     for x in &mut pass.b {
         *x /= LEVEL_MAX * LEVEL_MAX;
     }
     pass.c2 /= LEVEL_MAX * LEVEL_MAX;
     pass
+}
+
+/// sum_j c[j] x[j] over levels, with eight accumulators.
+#[inline(always)]
+fn dot_level(c: &[f64], x: &[u16]) -> f64 {
+    const LANES: usize = 8;
+    let mut acc = [0.0f64; LANES];
+    let (cs, xs) = (c.chunks_exact(LANES), x.chunks_exact(LANES));
+    let (ct, xt) = (cs.remainder(), xs.remainder());
+    for (c, x) in cs.zip(xs) {
+        for l in 0..LANES {
+            acc[l] += c[l] * f64::from(x[l]);
+        }
+    }
+    let mut tail = 0.0;
+    for (c, &x) in ct.iter().zip(xt) {
+        tail += c * f64::from(x);
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 /// sum_j c[j] (x[j] - y[j]) over levels, the difference formed exactly as

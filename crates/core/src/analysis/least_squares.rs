@@ -6,7 +6,7 @@ use super::{Analysis, Method, PhaseReport, Solver, Stop};
 use crate::control::Control;
 use crate::error::Result;
 use crate::kernels::{
-    difference_block, dot_difference, map_segments, project_blocks, square_norm, Pass, BLOCK,
+    difference_block, dot_difference, map_segments, project_blocks, square_norm, Dots, Pass, BLOCK,
 };
 use crate::levels::TargetLevels;
 use crate::object::{check_values_from, MAX_ABS_VALUE};
@@ -103,6 +103,7 @@ pub(crate) fn project_differences(bases: &[Vec<f64>], c: &[f64], max_abs: f64) -
         |cd, r| difference_block(cd, &c[r.clone()], &bases[0][r], max_abs),
         #[inline(always)]
         |i, cd, r| dot_difference(cd, &bases[i + 1][r.clone()], &bases[0][r]),
+        Dots::one_each(d),
     )
 }
 
