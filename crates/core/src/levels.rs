@@ -35,8 +35,6 @@ pub struct Levels {
     data: Vec<u16>,
     /// Bases.
     count: usize,
-    /// Values per base.
-    len: usize,
 }
 
 impl Levels {
@@ -50,7 +48,6 @@ impl Levels {
         let mut levels = Levels {
             data: vec![0; count * len],
             count,
-            len,
         };
         // Written in place, block by block: no second copy of the levels.
         let ok = crate::kernels::vectorized(
@@ -77,7 +74,10 @@ impl Levels {
     #[inline(always)]
     fn at(&self, i: usize, r: &Range<usize>) -> usize {
         // Every block before `r`'s is full: BLOCK values of each base.
-        debug_assert!(r.start % BLOCK == 0 && (r.end == r.start + BLOCK || r.end == self.len));
+        debug_assert!(
+            r.start % BLOCK == 0
+                && (r.end == r.start + BLOCK || r.end * self.count == self.data.len())
+        );
         r.start * self.count + i * r.len()
     }
 

@@ -155,22 +155,6 @@ async fn peak_memory_stays_within_a_small_multiple_of_the_request() {
     eprintln!("resident at the end: {:.0} MB", now as f64 / MB);
 }
 
-/// POSTs the JSON `body` to `path`, asserting `status`, and returns the id
-/// of what it made.
-async fn created(app: &crate::common::TestApp, path: &str, body: Vec<u8>, status: u16) -> String {
-    let r = app
-        .client
-        .post(format!("{}{path}", app.url))
-        .header("content-type", "application/json")
-        .body(body)
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), status);
-    let v: Value = r.json().await.unwrap();
-    v["id"].as_str().unwrap().to_string()
-}
-
 /// Big bases and targets written and read through the store leave nothing
 /// resident once their spaces are gone: no cache (`cache_bytes` 0), so each
 /// request reads the bases again, and a fresh space each round, so the
@@ -195,15 +179,14 @@ async fn big_values_leave_nothing_resident_behind() {
             let bases: Vec<Value> = (0..4)
                 .map(|i| json!({"values": vec![(i + k) as f64 + 0.5; d]}))
                 .collect();
-            let body = serde_json::to_vec(&json!({"kind": "vector", "bases": bases})).unwrap();
-            drop(bases);
-            let id = created(app, "/v1/spaces", body, 201).await;
-            let target = serde_json::to_vec(
-                &json!({"object": {"values": vec![2.0 + k as f64; d]}, "method": "least_squares"}),
-            )
-            .unwrap();
-            let job = created(app, &format!("/v1/spaces/{id}/analyses"), target, 202).await;
-            let done = app.wait_job(&job).await;
+            let space = app
+                .create_space(json!({"kind": "vector", "bases": bases}))
+                .await;
+            let id = space["id"].as_str().unwrap();
+            let target =
+                json!({"object": {"values": vec![2.0 + k as f64; d]}, "method": "least_squares"});
+            let job = app.submit(id, target).await;
+            let done = app.wait_job(job["id"].as_str().unwrap()).await;
             assert_eq!(done["status"], "succeeded", "{done}");
             let r = app
                 .client
