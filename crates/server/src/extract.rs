@@ -52,7 +52,17 @@ where
             })?;
         let cost = Cost::new(bytes.len() * 8, json_parse_bytes(bytes.len()));
         let parsed = ComputePool::from_ref(state)
-            .run(cost, move |_| axum::Json::<T>::from_bytes(&bytes))
+            .run(cost, move |_| {
+                // axum's parse tracks the path to every value, to name where
+                // a body went wrong, which took half of parsing a batch of
+                // numbers; plain serde_json accepts exactly what it accepts
+                // (the same deserializer, trailing characters refused), so
+                // the path is tracked only to explain a failure.
+                match serde_json::from_slice::<T>(&bytes) {
+                    Ok(v) => Ok(axum::Json(v)),
+                    Err(_) => axum::Json::<T>::from_bytes(&bytes),
+                }
+            })
             .await?;
         match parsed {
             Ok(axum::Json(v)) => Ok(ApiJson(v)),

@@ -559,7 +559,11 @@ async fn run_batch(
                 per_entry = Some(t.elapsed() / (stop - i) as u32);
                 tally.add(took);
                 done += entries.len();
-                let chunk = Chunk { start: i, entries };
+                let chunk = Chunk {
+                    start: i,
+                    count: entries.len(),
+                    entries: entries.into_json(),
+                };
                 let progress = batch::progress_json(done, total, tally);
                 if !state
                     .store

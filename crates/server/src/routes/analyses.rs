@@ -23,7 +23,7 @@ use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::extract::ApiJson;
 use crate::jobs::batch;
 use crate::jobs::handoff::Handed;
-use crate::jobs::view::{job_json, result_json};
+use crate::jobs::view::{job_json, ResultView};
 use crate::router::AppS;
 use crate::state::AppState;
 use crate::store::{Batch, JobSpec, NewJob, Signal, INLINE_TARGET_MAX};
@@ -262,7 +262,9 @@ pub async fn analyze(
     );
     let body = state
         .compute
-        .run(cost, move |control| -> Result<Value, CoreError> {
+        // Serialised here too, off the runtime: a batch's answer is
+        // megabytes of numbers to print.
+        .run(cost, move |control| -> Result<Vec<u8>, CoreError> {
             Ok(match targets {
                 Targets::One(object) => {
                     // As a job reads it (see `Space::target_levels`).
@@ -270,7 +272,7 @@ pub async fn analyze(
                     let levels = space.target_levels(method, t);
                     let analysis =
                         space.analyze_with_levels(t, levels.as_ref(), method, &options, control)?;
-                    result_json(&analysis)
+                    serde_json::to_vec(&ResultView::of(&analysis)).expect("a result serialises")
                 }
                 Targets::Many { values, batch } => {
                     let (results, _) = batch::entries(
@@ -282,12 +284,12 @@ pub async fn analyze(
                         &options,
                         control,
                     )?;
-                    json!({ "results": results })
+                    results.into_object("results")
                 }
             })
         })
         .await??;
-    Ok(Json(body).into_response())
+    Ok(([(header::CONTENT_TYPE, "application/json")], body).into_response())
 }
 
 /// Handler: validates the object against the space, resolves `auto`, stores

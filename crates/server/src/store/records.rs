@@ -119,7 +119,9 @@ pub struct Batch {
 #[derive(Debug, Clone)]
 pub struct Chunk {
     pub start: usize,
-    pub entries: Vec<Value>,
+    pub count: usize,
+    /// The entries, as the text of a JSON array.
+    pub entries: String,
 }
 
 /// What the service keeps about a job, without its target.

@@ -739,8 +739,8 @@ pub(super) async fn write_chunk(
     progress: &Value,
 ) -> StoreResult<bool> {
     let (id, progress) = (id.to_string(), progress.to_string());
-    let (start, count) = (chunk.start as i64, chunk.entries.len() as i64);
-    let entries = serde_json::to_string(&chunk.entries).expect("JSON values serialise");
+    let (start, count) = (chunk.start as i64, chunk.count as i64);
+    let entries = chunk.entries.clone();
     super::transaction::write(pool, move |tx| {
         Box::pin(async move {
             let owned = sqlx::query(
