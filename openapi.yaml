@@ -661,6 +661,7 @@ paths:
       operationId: listJobs
       tags: [jobs]
       summary: Jobs, oldest first, filtered and paged.
+      description: A page holds at most `limit` jobs, and fewer where the results of its batch jobs pass 8 MiB (a page always holds one job); `next` then says where the next page begins.
       parameters:
         - name: status
           in: query

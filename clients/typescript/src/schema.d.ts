@@ -446,7 +446,10 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        /** Jobs, oldest first, filtered and paged. */
+        /**
+         * Jobs, oldest first, filtered and paged.
+         * @description A page holds at most `limit` jobs, and fewer where the results of its batch jobs pass 8 MiB (a page always holds one job); `next` then says where the next page begins.
+         */
         get: operations["listJobs"];
         put?: never;
         post?: never;

@@ -13,7 +13,7 @@ use crate::auth::Tenant;
 use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::jobs::view::job_json;
 use crate::router::AppS;
-use crate::routes::{only_params, page, paging};
+use crate::routes::{only_params, page_to, paging};
 use crate::state::AppState;
 use crate::store::{JobFilter, JobRecord, JobStatus, Signal};
 
@@ -61,12 +61,11 @@ pub async fn list(
         status,
         space_id: q.get("space_id").cloned(),
     };
-    let (rows, total) = state.store.jobs(&filter, from, limit + 1).await?;
-    let seqs: Vec<i64> = rows.iter().map(|r| r.seq).collect();
-    Ok(Json(page(
-        rows.iter().map(job_json).collect(),
-        &seqs,
-        total,
+    let jobs = state.store.jobs(&filter, from, limit).await?;
+    Ok(Json(page_to(
+        jobs.jobs.iter().map(job_json).collect(),
+        jobs.next,
+        jobs.total,
         limit,
         q.get("from"),
         &cursors,

@@ -210,11 +210,20 @@ pub fn page(
     cursors: &crate::cursor::Cursors,
 ) -> Value {
     // One more row than the page was fetched; its seq is the next cursor.
-    let next = if seqs.len() as i64 > limit {
-        Some(cursors.encode(seqs[limit as usize]))
-    } else {
-        None
-    };
+    let next = seqs.get(limit as usize).copied();
     let results: Vec<Value> = results.into_iter().take(limit as usize).collect();
+    page_to(results, next, total, limit, from, cursors)
+}
+
+/// A page of `results` whose next begins at sequence number `next`.
+pub fn page_to(
+    results: Vec<Value>,
+    next: Option<i64>,
+    total: i64,
+    limit: i64,
+    from: Option<&String>,
+    cursors: &crate::cursor::Cursors,
+) -> Value {
+    let next = next.map(|seq| cursors.encode(seq));
     json!({ "results": results, "total": total, "limit": limit, "from": from, "next": next })
 }

@@ -176,14 +176,10 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     ) -> Call<'_, Vec<StoreResult<Option<JobRecord>>>>;
     /// One job of `tenant` (`None` also for another tenant's).
     fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>>;
-    /// A page of jobs matching `filter` from sequence number `from`, and the
-    /// number of all matching jobs.
-    fn jobs<'a>(
-        &'a self,
-        filter: &'a JobFilter,
-        from: i64,
-        limit: i64,
-    ) -> Call<'a, (Vec<JobRecord>, i64)>;
+    /// A page of at most `limit` jobs matching `filter` from sequence
+    /// number `from`: fewer where their batch results pass
+    /// `PAGE_RESULT_BYTES`.
+    fn jobs<'a>(&'a self, filter: &'a JobFilter, from: i64, limit: i64) -> Call<'a, JobPage>;
     /// Jobs of every tenant by status (for metrics).
     fn job_counts(&self) -> Call<'_, Vec<(JobStatus, i64)>>;
     /// Leases up to `max` jobs to `owner` for `lease` seconds, in one

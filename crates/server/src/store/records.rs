@@ -124,6 +124,16 @@ pub struct Chunk {
     pub entries: String,
 }
 
+/// A page of jobs.
+#[derive(Debug, Clone)]
+pub struct JobPage {
+    pub jobs: Vec<JobRecord>,
+    /// The sequence number the next page begins at, if there is one.
+    pub next: Option<i64>,
+    /// How many jobs match, on every page.
+    pub total: i64,
+}
+
 /// What the service keeps about a job, without its target.
 #[derive(Debug, Clone)]
 pub struct JobRecord {

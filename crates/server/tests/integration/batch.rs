@@ -386,3 +386,90 @@ async fn a_canceled_batch_keeps_the_entries_it_wrote() {
     assert_eq!(later["results"], j["results"]);
     app.assert_queue_counted().await;
 }
+
+/// A page of the job list holds at most `limit` jobs, and fewer where the
+/// results of its batch jobs pass 8 MiB: a page of a thousand batch jobs
+/// of 10 000 entries each would otherwise read gigabytes. A page cut short
+/// still leads to the next, and the pages together list every job once.
+#[tokio::test]
+async fn a_page_of_batch_jobs_is_bounded_by_the_bytes_of_their_results() {
+    const BOUND: usize = 8 << 20;
+    let app = spawn_app(1).await;
+    let id = app
+        .create_space(vector_space(&random_bases(5, 8, 8), "l2"))
+        .await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let objects = |count: usize, seed: u64| -> Vec<Value> {
+        random_bases(seed, count, 8)
+            .into_iter()
+            .map(|o| json!({"values": o}))
+            .collect()
+    };
+    let mut ids = vec![];
+    for (k, count) in [100, 6000, 0, 100, 6000, 6000, 6000, 6000]
+        .into_iter()
+        .enumerate()
+    {
+        let body = if count == 0 {
+            json!({"object": objects(1, 50)[0]})
+        } else {
+            json!({"objects": objects(count, 50 + k as u64)})
+        };
+        let job = app.submit(&id, body).await;
+        ids.push(job["id"].as_str().unwrap().to_string());
+    }
+    // Each job's bytes of results, as the job itself serves them.
+    let mut size = std::collections::HashMap::new();
+    for job in &ids {
+        let done = app.wait_job(job).await;
+        assert_eq!(done["status"], "succeeded", "{done}");
+        let bytes = match &done["results"] {
+            Value::Null => 0,
+            r => r.to_string().len(),
+        };
+        size.insert(job.clone(), bytes);
+    }
+    let mut listed = vec![];
+    let mut cut_short = 0;
+    let mut path = format!("/v1/jobs?space_id={id}&limit=1000");
+    loop {
+        let (s, page) = app.get("/v1/jobs", &path).await;
+        assert_eq!(s, StatusCode::OK, "{page}");
+        let jobs: Vec<String> = page["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j["id"].as_str().unwrap().to_string())
+            .collect();
+        assert!(!jobs.is_empty());
+        let bytes: usize = jobs.iter().map(|j| size[j]).sum();
+        // Each entry's text is the same in the job and the page; the
+        // chunks' brackets and commas make the stored bytes a little more.
+        let slack = 4096;
+        assert!(
+            jobs.len() == 1 || bytes <= BOUND + slack,
+            "{bytes} bytes on a page"
+        );
+        assert_eq!(page["total"], ids.len());
+        listed.extend(jobs.iter().cloned());
+        match page["next"].as_str() {
+            Some(next) => {
+                if jobs.len() < 1000 {
+                    cut_short += 1;
+                    // Cut only where the next job would pass the bound.
+                    let following = &ids[listed.len()];
+                    assert!(
+                        bytes + size[following] > BOUND - slack,
+                        "cut at {bytes} bytes"
+                    );
+                }
+                path = format!("/v1/jobs?space_id={id}&limit=1000&from={next}");
+            }
+            None => break,
+        }
+    }
+    assert_eq!(listed, ids, "every job once, in order");
+    assert!(cut_short >= 2, "the pages were cut {cut_short} times");
+}

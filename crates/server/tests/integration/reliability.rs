@@ -109,8 +109,12 @@ async fn killed_mid_run_and_restarted_every_job_ends_with_one_result() {
         status: None,
         space_id: None,
     };
-    let (all, total) = store.jobs(&every, 0, 1000).await.unwrap();
-    assert_eq!((all.len(), total), (100, 100), "no job lost or duplicated");
+    let page = store.jobs(&every, 0, 1000).await.unwrap();
+    assert_eq!(
+        (page.jobs.len(), page.total),
+        (100, 100),
+        "no job lost or duplicated"
+    );
     eprintln!("{retried} jobs ran more than once (killed mid-run)");
     crate::common::database::assert_queue_counted(&db).await;
 }
@@ -319,7 +323,7 @@ async fn submissions_written_together_keep_the_limit_exact() {
         ],
         "tenant a's queue holds exactly {limit}"
     );
-    let (_, total) = store
+    let total = store
         .jobs(
             &JobFilter {
                 tenant: "a".into(),
@@ -330,7 +334,8 @@ async fn submissions_written_together_keep_the_limit_exact() {
             1,
         )
         .await
-        .unwrap();
+        .unwrap()
+        .total;
     assert_eq!(total, limit);
     let mut targets = std::collections::HashMap::new();
     loop {

@@ -14,8 +14,8 @@ use crate::store::format::{
     to_blob,
 };
 use crate::store::{
-    Batch, Chunk, ClaimedJob, End, JobFilter, JobRecord, JobSpec, JobStatus, NewJob, Outcome,
-    StoreError, StoreResult,
+    Batch, Chunk, ClaimedJob, End, JobFilter, JobPage, JobRecord, JobSpec, JobStatus, NewJob,
+    Outcome, StoreError, StoreResult,
 };
 
 /// The backend's pool (this file is compiled once per backend).
@@ -356,12 +356,38 @@ pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Opti
     record(pool, row).await
 }
 
+/// Bytes of batch results a page of jobs holds at most beyond its first
+/// job. Without it one page of 1000 batch jobs of 10 000 entries each read
+/// 7 GB of results, and held several times that as values; a page cut
+/// short by it has fewer than `limit` jobs and says where the next begins.
+pub const PAGE_RESULT_BYTES: i64 = 8 << 20;
+
+/// Bytes of the results each of the batch jobs `ids` has written.
+async fn result_bytes(
+    pool: &Pool,
+    ids: &[&str],
+) -> StoreResult<std::collections::HashMap<String, i64>> {
+    let mut q = QueryBuilder::<Db>::new(
+        "SELECT job_id, CAST(SUM(LENGTH(entries)) AS BIGINT) FROM job_chunks WHERE job_id IN (",
+    );
+    let mut list = q.separated(", ");
+    for id in ids {
+        list.push_bind(id.to_string());
+    }
+    q.push(") GROUP BY job_id");
+    Ok(q.build_query_as()
+        .fetch_all(pool)
+        .await?
+        .into_iter()
+        .collect())
+}
+
 pub(super) async fn page(
     pool: &Pool,
     filter: &JobFilter,
     from: i64,
     limit: i64,
-) -> StoreResult<(Vec<JobRecord>, i64)> {
+) -> StoreResult<JobPage> {
     fn filtered<'a>(q: &mut QueryBuilder<'a, Db>, f: &'a JobFilter) {
         q.push(" AND tenant = ").push_bind(&f.tenant);
         if let Some(s) = f.status {
@@ -374,12 +400,36 @@ pub(super) async fn page(
     let mut q = QueryBuilder::new(format!("SELECT {COLUMNS} FROM jobs WHERE seq >= "));
     q.push_bind(from);
     filtered(&mut q, filter);
-    q.push(" ORDER BY seq LIMIT ").push_bind(limit);
-    let rows: Vec<Row> = q.build_query_as().fetch_all(pool).await?;
+    // One row more than the page: its seq is where the next page begins.
+    q.push(" ORDER BY seq LIMIT ").push_bind(limit + 1);
+    let mut rows: Vec<Row> = q.build_query_as().fetch_all(pool).await?;
+    let mut next = rows.get(limit as usize).map(|r| r.seq);
+    rows.truncate(limit as usize);
+    let batches: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.batch_total.is_some())
+        .map(|r| r.id.as_str())
+        .collect();
+    if !batches.is_empty() {
+        let sizes = result_bytes(pool, &batches).await?;
+        let mut sum = 0;
+        let over = rows.iter().enumerate().position(|(i, r)| {
+            sum += sizes.get(&r.id).copied().unwrap_or(0);
+            i > 0 && sum > PAGE_RESULT_BYTES
+        });
+        if let Some(k) = over {
+            next = Some(rows[k].seq);
+            rows.truncate(k);
+        }
+    }
     let mut c = QueryBuilder::new("SELECT COUNT(*) FROM jobs WHERE 1 = 1");
     filtered(&mut c, filter);
     let total: i64 = c.build_query_scalar().fetch_one(pool).await?;
-    Ok((records(pool, rows).await?, total))
+    Ok(JobPage {
+        jobs: records(pool, rows).await?,
+        next,
+        total,
+    })
 }
 
 pub(super) async fn counts(pool: &Pool) -> StoreResult<Vec<(JobStatus, i64)>> {

@@ -11,9 +11,9 @@ use serde_json::Value;
 use super::Backend;
 use crate::problem::Problem;
 use crate::store::{
-    signals, Call, Chunk, ClaimedJob, DeliveryRecord, DueDelivery, End, JobFilter, JobRecord,
-    JobStatus, KeptResponse, NewJob, Outcome, Precomputed, Settled, Signal, SpaceRecord, Store,
-    StoreError, StoreResult, StoredResponse, StoredSpace, WebhookRecord,
+    signals, Call, Chunk, ClaimedJob, DeliveryRecord, DueDelivery, End, JobFilter, JobPage,
+    JobRecord, JobStatus, KeptResponse, NewJob, Outcome, Precomputed, Settled, Signal, SpaceRecord,
+    Store, StoreError, StoreResult, StoredResponse, StoredSpace, WebhookRecord,
 };
 
 impl Store for Backend {
@@ -88,12 +88,7 @@ impl Store for Backend {
         Box::pin(super::jobs::get(&self.pool, id, tenant))
     }
 
-    fn jobs<'a>(
-        &'a self,
-        filter: &'a JobFilter,
-        from: i64,
-        limit: i64,
-    ) -> Call<'a, (Vec<JobRecord>, i64)> {
+    fn jobs<'a>(&'a self, filter: &'a JobFilter, from: i64, limit: i64) -> Call<'a, JobPage> {
         Box::pin(super::jobs::page(&self.pool, filter, from, limit))
     }
 

@@ -120,6 +120,9 @@ def sync_detailed(
 ) -> Response[JobList | Problem]:
     """ Jobs, oldest first, filtered and paged.
 
+     A page holds at most `limit` jobs, and fewer where the results of its batch jobs pass 8 MiB (a page
+    always holds one job); `next` then says where the next page begins.
+
     Args:
         status (JobStatus | Unset):
         space_id (str | Unset):
@@ -160,6 +163,9 @@ def sync(
 ) -> JobList | Problem | None:
     """ Jobs, oldest first, filtered and paged.
 
+     A page holds at most `limit` jobs, and fewer where the results of its batch jobs pass 8 MiB (a page
+    always holds one job); `next` then says where the next page begins.
+
     Args:
         status (JobStatus | Unset):
         space_id (str | Unset):
@@ -194,6 +200,9 @@ async def asyncio_detailed(
 
 ) -> Response[JobList | Problem]:
     """ Jobs, oldest first, filtered and paged.
+
+     A page holds at most `limit` jobs, and fewer where the results of its batch jobs pass 8 MiB (a page
+    always holds one job); `next` then says where the next page begins.
 
     Args:
         status (JobStatus | Unset):
@@ -234,6 +243,9 @@ async def asyncio(
 
 ) -> JobList | Problem | None:
     """ Jobs, oldest first, filtered and paged.
+
+     A page holds at most `limit` jobs, and fewer where the results of its batch jobs pass 8 MiB (a page
+    always holds one job); `next` then says where the next page begins.
 
     Args:
         status (JobStatus | Unset):
