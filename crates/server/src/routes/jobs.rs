@@ -11,7 +11,7 @@ use serde_json::Value;
 
 use crate::auth::Tenant;
 use crate::error::{ApiError, ApiResult, ErrorCode};
-use crate::jobs::view::job_json;
+use crate::jobs::view::JobView;
 use crate::router::AppS;
 use crate::routes::{only_params, page_to, paging};
 use crate::state::AppState;
@@ -22,8 +22,9 @@ pub async fn get(
     State(state): AppS,
     tenant: Tenant,
     Path(id): Path<String>,
-) -> ApiResult<Json<Value>> {
-    Ok(Json(job_json(&tenant_job(&state, &tenant, &id).await?)))
+) -> ApiResult<Response> {
+    let job = tenant_job(&state, &tenant, &id).await?;
+    Ok(Json(JobView::of(&job)).into_response())
 }
 
 /// A job of the tenant, or 404 (also for another tenant's job).
@@ -40,7 +41,7 @@ pub async fn list(
     State(state): AppS,
     tenant: Tenant,
     Query(q): Query<HashMap<String, String>>,
-) -> ApiResult<Json<Value>> {
+) -> ApiResult<Response> {
     only_params(&q, &["status", "space_id", "limit", "from"])?;
     let cursors = state.cursors(&tenant);
     let (limit, from) = paging(&q, &cursors)?;
@@ -63,13 +64,19 @@ pub async fn list(
     };
     let jobs = state.store.jobs(&filter, from, limit).await?;
     Ok(Json(page_to(
-        jobs.jobs.iter().map(job_json).collect(),
+        jobs.jobs.iter().map(JobView::of).collect(),
         jobs.next,
         jobs.total,
         limit,
         q.get("from"),
         &cursors,
-    )))
+    ))
+    .into_response())
+}
+
+/// A job's view as the text of an event.
+fn view_text(job: &JobRecord) -> String {
+    serde_json::to_string(&JobView::of(job)).expect("a job view serialises")
 }
 
 /// How long an event stream waits for a signal before it looks at the job
@@ -128,15 +135,11 @@ pub async fn events(
                 };
                 let key = (row.status, row.progress.clone());
                 if row.status.is_finished() {
-                    let ev = Event::default()
-                        .event("end")
-                        .data(job_json(&row).to_string());
+                    let ev = Event::default().event("end").data(view_text(&row));
                     return Some((Ok(ev), (None, Some(key), true, signals)));
                 }
                 if last.as_ref() != Some(&key) {
-                    let ev = Event::default()
-                        .event("progress")
-                        .data(job_json(&row).to_string());
+                    let ev = Event::default().event("progress").data(view_text(&row));
                     return Some((Ok(ev), (None, Some(key), false, signals)));
                 }
             }
@@ -168,5 +171,5 @@ pub async fn cancel(
         ));
     }
     state.store.publish(Signal::Canceled(id));
-    Ok((StatusCode::ACCEPTED, Json(job_json(&row))).into_response())
+    Ok((StatusCode::ACCEPTED, Json(JobView::of(&row))).into_response())
 }

@@ -13,7 +13,8 @@ pub mod webhooks;
 
 use std::collections::HashMap;
 
-use serde_json::{json, Value};
+use serde::Serialize;
+use serde_json::Value;
 
 use crate::error::{ApiError, ApiResult};
 
@@ -199,31 +200,48 @@ pub fn only_params(q: &HashMap<String, String>, allowed: &[&str]) -> ApiResult<(
     }
 }
 
-/// The list envelope `{results, total, limit, from, next}`; rows carry their
-/// sequence number, which `next` hands out as an opaque cursor.
-pub fn page(
-    results: Vec<Value>,
+/// The list envelope `{results, total, limit, from, next}`, serialised as
+/// it stands (a page of jobs carries their batch results as text, which a
+/// `Value` would parse again).
+#[derive(Serialize)]
+pub struct Page<'a, T> {
+    from: Option<&'a String>,
+    limit: i64,
+    next: Option<String>,
+    results: Vec<T>,
+    total: i64,
+}
+
+/// The page of `results`; rows carry their sequence number, which `next`
+/// hands out as an opaque cursor.
+pub fn page<'a, T>(
+    mut results: Vec<T>,
     seqs: &[i64],
     total: i64,
     limit: i64,
-    from: Option<&String>,
+    from: Option<&'a String>,
     cursors: &crate::cursor::Cursors,
-) -> Value {
+) -> Page<'a, T> {
     // One more row than the page was fetched; its seq is the next cursor.
     let next = seqs.get(limit as usize).copied();
-    let results: Vec<Value> = results.into_iter().take(limit as usize).collect();
+    results.truncate(limit as usize);
     page_to(results, next, total, limit, from, cursors)
 }
 
 /// A page of `results` whose next begins at sequence number `next`.
-pub fn page_to(
-    results: Vec<Value>,
+pub fn page_to<'a, T>(
+    results: Vec<T>,
     next: Option<i64>,
     total: i64,
     limit: i64,
-    from: Option<&String>,
+    from: Option<&'a String>,
     cursors: &crate::cursor::Cursors,
-) -> Value {
-    let next = next.map(|seq| cursors.encode(seq));
-    json!({ "results": results, "total": total, "limit": limit, "from": from, "next": next })
+) -> Page<'a, T> {
+    Page {
+        from,
+        limit,
+        next: next.map(|seq| cursors.encode(seq)),
+        results,
+        total,
+    }
 }

@@ -309,7 +309,7 @@ pub async fn list(
     State(state): AppS,
     tenant: Tenant,
     Query(q): Query<HashMap<String, String>>,
-) -> ApiResult<Json<Value>> {
+) -> ApiResult<Response> {
     only_params(&q, &["limit", "from"])?;
     let cursors = state.cursors(&tenant);
     let (limit, from) = paging(&q, &cursors)?;
@@ -322,7 +322,8 @@ pub async fn list(
         limit,
         q.get("from"),
         &cursors,
-    )))
+    ))
+    .into_response())
 }
 
 /// `GET /v1/spaces/{id}`.

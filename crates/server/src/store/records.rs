@@ -6,6 +6,7 @@ use std::sync::Arc;
 use morphspace_core::align::Alignment;
 use morphspace_core::analysis::Options;
 use morphspace_core::{Distance, Kind, Method, Morph, Quality, Shape};
+use serde_json::value::RawValue;
 use serde_json::Value;
 
 use crate::problem::Problem;
@@ -151,8 +152,9 @@ pub struct JobRecord {
     pub error: Option<Problem>,
     /// A batch job's object count.
     pub batch_total: Option<i64>,
-    /// A batch job's results written so far, in input order.
-    pub results: Option<Vec<Value>>,
+    /// A batch job's results written so far, in input order, each as the
+    /// text it was stored as.
+    pub results: Option<Vec<Box<RawValue>>>,
     pub attempts: i64,
     pub enqueued_at: String,
     pub started_at: Option<String>,

@@ -2,6 +2,7 @@
 //! outcomes.
 
 use morphspace_core::Method;
+use serde_json::value::RawValue;
 use serde_json::Value;
 use sqlx::QueryBuilder;
 
@@ -106,9 +107,10 @@ async fn records(pool: &Pool, rows: Vec<Row>) -> StoreResult<Vec<JobRecord>> {
     }
     q.push(") ORDER BY job_id, start");
     let chunks: Vec<(String, String)> = q.build_query_as().fetch_all(pool).await?;
-    let mut by_job: std::collections::HashMap<String, Vec<Value>> = Default::default();
+    let mut by_job: std::collections::HashMap<String, Vec<Box<RawValue>>> = Default::default();
     for (id, entries) in chunks {
-        let entries: Vec<Value> =
+        // Each entry kept as its text, checked but not parsed into a tree.
+        let entries: Vec<Box<RawValue>> =
             serde_json::from_str(&entries).map_err(|_| corrupt(&id, "chunk of results"))?;
         by_job.entry(id).or_default().extend(entries);
     }
