@@ -86,6 +86,25 @@ impl TryFrom<Row> for JobRecord {
     }
 }
 
+/// Stored results of more than this many bytes are checked off the async
+/// runtime: 7 MB (a batch of 10 000) take 25-30 ms to check, which would
+/// hold up every other request on that runtime thread.
+const OFF_RUNTIME_RESULT_BYTES: usize = 1 << 20;
+
+/// Each chunk's entries, by job, in the chunks' order. Each entry is kept
+/// as its text, checked but not parsed into a tree.
+fn entries_by_job(
+    chunks: Vec<(String, String)>,
+) -> StoreResult<std::collections::HashMap<String, Vec<Box<RawValue>>>> {
+    let mut by_job: std::collections::HashMap<String, Vec<Box<RawValue>>> = Default::default();
+    for (id, entries) in chunks {
+        let entries: Vec<Box<RawValue>> =
+            serde_json::from_str(&entries).map_err(|_| corrupt(&id, "chunk of results"))?;
+        by_job.entry(id).or_default().extend(entries);
+    }
+    Ok(by_job)
+}
+
 /// The records of `rows`, with the results batch jobs have written so far.
 async fn records(pool: &Pool, rows: Vec<Row>) -> StoreResult<Vec<JobRecord>> {
     let mut jobs: Vec<JobRecord> = rows
@@ -107,13 +126,14 @@ async fn records(pool: &Pool, rows: Vec<Row>) -> StoreResult<Vec<JobRecord>> {
     }
     q.push(") ORDER BY job_id, start");
     let chunks: Vec<(String, String)> = q.build_query_as().fetch_all(pool).await?;
-    let mut by_job: std::collections::HashMap<String, Vec<Box<RawValue>>> = Default::default();
-    for (id, entries) in chunks {
-        // Each entry kept as its text, checked but not parsed into a tree.
-        let entries: Vec<Box<RawValue>> =
-            serde_json::from_str(&entries).map_err(|_| corrupt(&id, "chunk of results"))?;
-        by_job.entry(id).or_default().extend(entries);
-    }
+    let bytes: usize = chunks.iter().map(|(_, e)| e.len()).sum();
+    let mut by_job = if bytes > OFF_RUNTIME_RESULT_BYTES {
+        tokio::task::spawn_blocking(move || entries_by_job(chunks))
+            .await
+            .map_err(|e| StoreError::Internal(format!("reading results: {e}")))??
+    } else {
+        entries_by_job(chunks)?
+    };
     for job in jobs.iter_mut().filter(|j| j.batch_total.is_some()) {
         job.results = Some(by_job.remove(&job.id).unwrap_or_default());
     }
