@@ -215,8 +215,11 @@ paths:
         at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance between two bases.
         A property holds where its residual is at most its `tolerance`; the space is neat (5.14) where linearity and
         distributivity hold. `at` says where the residual was largest: the triple and the parameters, enough to
-        recompute it with /v1/morph. Computed once per space, in the compute pool, and kept.
+        recompute it with /v1/morph. Computed once per space however many ask, in at most half of the compute pool, and kept; a request
+        waits --derived-wait seconds for it, then answers 202 (ask again at Location after Retry-After, which
+        joins the same computation). A computation nobody asks for in --derived-linger seconds is canceled.
       responses:
+        '202': { $ref: '#/components/responses/Computing' }
         '200':
           description: The checks.
           content:
@@ -241,8 +244,9 @@ paths:
         largest magnitude positive). Modes below rounding are left out, so at most n - 1 remain. Exact for a linear
         space (`exact`), whose points are the mean plus a combination of the directions; for a non-linear morph the
         space is curved and the modes are those of its bases as points, a linear approximation near their mean.
-        Computed once per space and kept.
+        Computed once per space and kept, as the properties are (202 while it runs past --derived-wait).
       responses:
+        '202': { $ref: '#/components/responses/Computing' }
         '200':
           description: The modes.
           content:
@@ -250,6 +254,7 @@ paths:
               schema: { $ref: '#/components/schemas/SpaceModes' }
         '401': { $ref: '#/components/responses/Problem' }
         '404': { $ref: '#/components/responses/Problem' }
+        '422': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
         '503': { $ref: '#/components/responses/Problem' }
   /v1/spaces/{id}/synthesize:
@@ -709,8 +714,9 @@ paths:
       summary: Server-sent events of a job's progress, ending with its final state.
       description: |
         Each `progress` event carries the Job (as JSON) when its status or
-        progress changed; the `end` event carries the finished Job, after
-        which the stream closes. Progress is written at most every 0.5 s.
+        progress changed, with `results` null: a batch's entries come once,
+        in the `end` event, which carries the finished Job with all of them,
+        after which the stream closes. Progress is written at most every 0.5 s.
       responses:
         '401': { $ref: '#/components/responses/Problem' }
         '429': { $ref: '#/components/responses/Limited' }
@@ -897,6 +903,16 @@ components:
       description: Cursor, the `next` of the previous page (opaque, tenant-local, stable across restarts); absent for the first page.
       schema: { type: string, pattern: '^[A-Za-z0-9_-]{10}[AEIMQUYcgkosw048]$' }
   responses:
+    Computing:
+      description: The view is being computed; ask again at Location (this same URL) after Retry-After seconds.
+      headers:
+        Location:
+          schema: { type: string }
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Computing' }
     Limited:
       description: The tenant's rate limit (--rate-limit) is reached (code rate_limited); retry after the Retry-After seconds.
       headers:
@@ -918,6 +934,12 @@ components:
             code: invalid_field
             field: object.values
   schemas:
+    Computing:
+      type: object
+      required: [status, detail]
+      properties:
+        status: { type: string, const: computing }
+        detail: { type: string }
     Health:
       type: object
       required: [status]
@@ -928,8 +950,8 @@ components:
       enum: [pending, delivered, failed]
     SubmittedWebhook:
       type: object
-      required: [url, secret]
-      description: 'In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown here only.'
+      required: [url]
+      description: 'In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown in this answer only (an idempotent replay of it omits `secret`).'
       properties:
         url: { type: string }
         secret: { type: string }
@@ -952,8 +974,8 @@ components:
         detail: { type: string }
         code:
           type: string
-          description: "Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, webhook_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, not_acceptable 406, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503."
-          enum: [bad_request, malformed_json, unauthorized, space_quota_exceeded, webhook_quota_exceeded, not_found, route_not_found, method_not_allowed, not_acceptable, canceled, space_deleted, job_finished, request_in_progress, payload_too_large, too_many_values, too_much_memory, unsupported_media_type, invalid_body, invalid_field, idempotency_key_reused, method_not_applicable, morph_failed, non_finite_result, use_jobs, rate_limited, queue_full, internal, storage_unavailable, request_timeout, compute_busy]
+          description: "Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, webhook_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, not_acceptable 406, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, computation_too_long 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503."
+          enum: [bad_request, malformed_json, unauthorized, space_quota_exceeded, webhook_quota_exceeded, not_found, route_not_found, method_not_allowed, not_acceptable, canceled, space_deleted, job_finished, request_in_progress, payload_too_large, too_many_values, too_much_memory, unsupported_media_type, invalid_body, invalid_field, idempotency_key_reused, method_not_applicable, morph_failed, non_finite_result, use_jobs, computation_too_long, rate_limited, queue_full, internal, storage_unavailable, request_timeout, compute_busy]
         field: { type: string, description: 'The offending input, such as bases[3].values.' }
     PngBytes:
       type: string
@@ -1678,7 +1700,7 @@ components:
       type: object
       additionalProperties: false
       required: [url]
-      description: 'A submission''s own endpoint, told of the job''s end (any of the three events), signed with `secret` (whsec_ and base64; one is made and answered in the 202 when absent). Only for jobs.'
+      description: 'A submission''s own endpoint, told of the job''s end (any of the three events), signed with `secret` (whsec_ and the base64 of at least 24 random bytes; one of 32 is made and answered in the 202 when absent). Only for jobs.'
       properties:
         url: { type: string, maxLength: 2048 }
         secret: { type: [string, 'null'], pattern: '^whsec_' }

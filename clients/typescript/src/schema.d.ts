@@ -141,7 +141,7 @@ export interface paths {
         };
         /**
          * The morph's properties on this space (seed 5.1, 5.12 to 5.14), checked on sampled triples.
-         * @description The identities m(A, B, 0) = A and m(A, B, 1) = B, linearity (5.12), distributivity (5.13) and compositionability (5.6, 5.7), each as the largest residual over 24 seeded triples of bases and syntheses at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance between two bases. A property holds where its residual is at most its `tolerance`; the space is neat (5.14) where linearity and distributivity hold. `at` says where the residual was largest: the triple and the parameters, enough to recompute it with /v1/morph. Computed once per space, in the compute pool, and kept.
+         * @description The identities m(A, B, 0) = A and m(A, B, 1) = B, linearity (5.12), distributivity (5.13) and compositionability (5.6, 5.7), each as the largest residual over 24 seeded triples of bases and syntheses at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance between two bases. A property holds where its residual is at most its `tolerance`; the space is neat (5.14) where linearity and distributivity hold. `at` says where the residual was largest: the triple and the parameters, enough to recompute it with /v1/morph. Computed once per space however many ask, in at most half of the compute pool, and kept; a request waits --derived-wait seconds for it, then answers 202 (ask again at Location after Retry-After, which joins the same computation). A computation nobody asks for in --derived-linger seconds is canceled.
          */
         get: operations["getProperties"];
         put?: never;
@@ -163,7 +163,7 @@ export interface paths {
         };
         /**
          * The principal modes of the space's bases (seed 5.6), as menpo's and scalismo's shape models give them.
-         * @description The PCA of the bases' values about their mean: the thin SVD of the centred bases, variances s_k^2 / (n - 1) largest first (numpy's and scikit-learn's convention), each mode's fraction of the total and the cumulative fraction, and each mode's unit direction as an object of the space's kind (the sign makes its entry of largest magnitude positive). Modes below rounding are left out, so at most n - 1 remain. Exact for a linear space (`exact`), whose points are the mean plus a combination of the directions; for a non-linear morph the space is curved and the modes are those of its bases as points, a linear approximation near their mean. Computed once per space and kept.
+         * @description The PCA of the bases' values about their mean: the thin SVD of the centred bases, variances s_k^2 / (n - 1) largest first (numpy's and scikit-learn's convention), each mode's fraction of the total and the cumulative fraction, and each mode's unit direction as an object of the space's kind (the sign makes its entry of largest magnitude positive). Modes below rounding are left out, so at most n - 1 remain. Exact for a linear space (`exact`), whose points are the mean plus a combination of the directions; for a non-linear morph the space is curved and the modes are those of its bases as points, a linear approximation near their mean. Computed once per space and kept, as the properties are (202 while it runs past --derived-wait).
          */
         get: operations["getModes"];
         put?: never;
@@ -490,8 +490,9 @@ export interface paths {
         /**
          * Server-sent events of a job's progress, ending with its final state.
          * @description Each `progress` event carries the Job (as JSON) when its status or
-         *     progress changed; the `end` event carries the finished Job, after
-         *     which the stream closes. Progress is written at most every 0.5 s.
+         *     progress changed, with `results` null: a batch's entries come once,
+         *     in the `end` event, which carries the finished Job with all of them,
+         *     after which the stream closes. Progress is written at most every 0.5 s.
          */
         get: operations["jobEvents"];
         put?: never;
@@ -606,16 +607,21 @@ export interface webhooks {
 }
 export interface components {
     schemas: {
+        Computing: {
+            /** @constant */
+            status: "computing";
+            detail: string;
+        };
         Health: {
             /** @constant */
             status: "ok";
         };
         /** @enum {string} */
         DeliveryStatus: "pending" | "delivered" | "failed";
-        /** @description In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown here only. */
+        /** @description In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown in this answer only (an idempotent replay of it omits `secret`). */
         SubmittedWebhook: {
             url: string;
-            secret: string;
+            secret?: string;
         };
         /** @description One frame of an animation. */
         Frame: {
@@ -630,10 +636,10 @@ export interface components {
             status: number;
             detail: string;
             /**
-             * @description Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, webhook_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, not_acceptable 406, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503.
+             * @description Stable machine-readable error code; each has one HTTP status: bad_request 400, malformed_json 400, unauthorized 401, space_quota_exceeded 403, webhook_quota_exceeded 403, not_found 404, route_not_found 404, method_not_allowed 405, not_acceptable 406, canceled 409, space_deleted 409, job_finished 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413, unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422, method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, computation_too_long 422, rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503.
              * @enum {string}
              */
-            code: "bad_request" | "malformed_json" | "unauthorized" | "space_quota_exceeded" | "webhook_quota_exceeded" | "not_found" | "route_not_found" | "method_not_allowed" | "not_acceptable" | "canceled" | "space_deleted" | "job_finished" | "request_in_progress" | "payload_too_large" | "too_many_values" | "too_much_memory" | "unsupported_media_type" | "invalid_body" | "invalid_field" | "idempotency_key_reused" | "method_not_applicable" | "morph_failed" | "non_finite_result" | "use_jobs" | "rate_limited" | "queue_full" | "internal" | "storage_unavailable" | "request_timeout" | "compute_busy";
+            code: "bad_request" | "malformed_json" | "unauthorized" | "space_quota_exceeded" | "webhook_quota_exceeded" | "not_found" | "route_not_found" | "method_not_allowed" | "not_acceptable" | "canceled" | "space_deleted" | "job_finished" | "request_in_progress" | "payload_too_large" | "too_many_values" | "too_much_memory" | "unsupported_media_type" | "invalid_body" | "invalid_field" | "idempotency_key_reused" | "method_not_applicable" | "morph_failed" | "non_finite_result" | "use_jobs" | "computation_too_long" | "rate_limited" | "queue_full" | "internal" | "storage_unavailable" | "request_timeout" | "compute_busy";
             /** @description The offending input, such as bases[3].values. */
             field?: string;
         };
@@ -1196,7 +1202,7 @@ export interface components {
                 finished_at: string;
             };
         };
-        /** @description A submission's own endpoint, told of the job's end (any of the three events), signed with `secret` (whsec_ and base64; one is made and answered in the 202 when absent). Only for jobs. */
+        /** @description A submission's own endpoint, told of the job's end (any of the three events), signed with `secret` (whsec_ and the base64 of at least 24 random bytes; one of 32 is made and answered in the 202 when absent). Only for jobs. */
         OneOffWebhook: {
             url: string;
             secret?: string | null;
@@ -1239,6 +1245,17 @@ export interface components {
         };
     };
     responses: {
+        /** @description The view is being computed; ask again at Location (this same URL) after Retry-After seconds. */
+        Computing: {
+            headers: {
+                Location?: string;
+                "Retry-After"?: number;
+                [name: string]: unknown;
+            };
+            content: {
+                "application/json": components["schemas"]["Computing"];
+            };
+        };
         /** @description The tenant's rate limit (--rate-limit) is reached (code rate_limited); retry after the Retry-After seconds. */
         Limited: {
             headers: {
@@ -1590,6 +1607,7 @@ export interface operations {
                     "application/json": components["schemas"]["SpaceProperties"];
                 };
             };
+            202: components["responses"]["Computing"];
             401: components["responses"]["Problem"];
             404: components["responses"]["Problem"];
             422: components["responses"]["Problem"];
@@ -1617,8 +1635,10 @@ export interface operations {
                     "application/json": components["schemas"]["SpaceModes"];
                 };
             };
+            202: components["responses"]["Computing"];
             401: components["responses"]["Problem"];
             404: components["responses"]["Problem"];
+            422: components["responses"]["Problem"];
             429: components["responses"]["Limited"];
             503: components["responses"]["Problem"];
         };

@@ -20,22 +20,58 @@ use crate::keyed::Keyed;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Tenant(pub String);
 
-/// Failed authentications per client IP: 10 a minute with a burst of 20,
-/// then 429 until the bucket refills. Always on when keys are configured,
-/// so that keys cannot be guessed at line rate.
-pub type AuthFailures = Keyed<std::net::IpAddr>;
+/// Failed authentications, bounded twice: per client address, 10 a minute
+/// with a burst of 20 (an IPv6 client counted by its /64, the block one
+/// host is given), and over all addresses, 60 a minute with a burst of 100,
+/// so that a guesser spread over many addresses is slowed as much as one.
+/// Then 429 until the buckets refill. Always on when keys are configured,
+/// so that keys cannot be guessed at line rate; valid keys are never
+/// counted, so the global bound costs other tenants nothing.
+pub struct AuthFailures {
+    per_address: Keyed<std::net::IpAddr>,
+    global: Keyed<()>,
+}
 
 impl Default for AuthFailures {
     fn default() -> Self {
-        Keyed::with_quota(
-            governor::Quota::per_minute(NonZeroU32::new(10).expect("10"))
-                .allow_burst(NonZeroU32::new(20).expect("20")),
-        )
+        let quota = |per_minute: u32, burst: u32| {
+            governor::Quota::per_minute(NonZeroU32::new(per_minute).expect("positive"))
+                .allow_burst(NonZeroU32::new(burst).expect("positive"))
+        };
+        AuthFailures {
+            per_address: Keyed::with_quota(quota(10, 20)),
+            global: Keyed::with_quota(quota(60, 100)),
+        }
     }
 }
 
-/// What the auth middleware needs: the keys, and the limit on failed
-/// authentications per client IP.
+impl AuthFailures {
+    /// Counts a failed authentication from `ip`, or the seconds to wait
+    /// and whose bound it passed.
+    pub fn take(&self, ip: Option<std::net::IpAddr>) -> Result<(), (u32, &'static str)> {
+        if let Some(ip) = ip {
+            self.per_address
+                .take(&address_block(ip))
+                .map_err(|w| (w, "from this address"))?;
+        }
+        self.global.take(&()).map_err(|w| (w, "to this service"))
+    }
+}
+
+/// The block an address's failures are counted by: the address for IPv4,
+/// its /64 for IPv6.
+fn address_block(ip: std::net::IpAddr) -> std::net::IpAddr {
+    match ip {
+        std::net::IpAddr::V6(v6) if v6.to_ipv4_mapped().is_none() => {
+            let bits = u128::from(v6) & !((1u128 << 64) - 1);
+            std::net::IpAddr::V6(bits.into())
+        }
+        other => other,
+    }
+}
+
+/// What the auth middleware needs: the keys, and the limits on failed
+/// authentications.
 #[derive(Clone, Default)]
 pub struct Gate {
     pub keys: Arc<Keys>,
@@ -131,8 +167,10 @@ pub async fn authenticate(State(gate): State<Gate>, mut req: Request, next: Next
                     .extensions()
                     .get::<axum::extract::ConnectInfo<std::net::SocketAddr>>()
                     .map(|c| c.0.ip());
-                if let Some(wait) = ip.and_then(|ip| gate.failures.take(&ip).err()) {
-                    return ApiError::new(ErrorCode::RateLimited, format!("too many failed authentications from this address; retry after {wait} s"),
+                if let Err((wait, whom)) = gate.failures.take(ip) {
+                    return ApiError::new(
+                        ErrorCode::RateLimited,
+                        format!("too many failed authentications {whom}; retry after {wait} s"),
                     )
                     .retry_after(wait)
                     .into_response();
@@ -178,5 +216,29 @@ mod tests {
         assert!(Keys::parse(Some(" , ")).is_err());
         assert!(Keys::parse(None).unwrap().is_open());
         assert!(!Keys::parse(Some("a,b")).unwrap().is_open());
+    }
+
+    #[test]
+    fn failures_are_bounded_per_address_block_and_over_all() {
+        let f = AuthFailures::default();
+        let v6 = |s: &str| Some(s.parse::<std::net::IpAddr>().unwrap());
+        // One /64: its addresses share a bucket of 20.
+        for i in 0..20 {
+            assert!(f.take(v6(&format!("2001:db8::{i:x}"))).is_ok());
+        }
+        assert_eq!(
+            f.take(v6("2001:db8::ffff")).unwrap_err().1,
+            "from this address"
+        );
+        // Many addresses: the global bucket of 100 (20 taken above).
+        let mut passed = 0;
+        for i in 0..200u32 {
+            let ip = std::net::Ipv4Addr::from(0x0a00_0000 + i);
+            match f.take(Some(ip.into())) {
+                Ok(()) => passed += 1,
+                Err((_, whom)) => assert_eq!(whom, "to this service"),
+            }
+        }
+        assert!((80..=81).contains(&passed), "{passed}");
     }
 }

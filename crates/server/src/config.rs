@@ -130,6 +130,15 @@ pub struct Config {
     /// Longest `max_seconds` an analysis may ask for; beyond, 422.
     #[arg(long, env = "MORPHSPACE_MAX_JOB_SECONDS", default_value_t = 3600.0)]
     pub max_job_seconds: f64,
+    /// Seconds a request for a derived view (`/properties`, `/modes`) waits
+    /// for its computation before it answers 202 with `Location` and
+    /// `Retry-After`; the computation goes on, and asking again joins it.
+    #[arg(long, env = "MORPHSPACE_DERIVED_WAIT", default_value_t = 20.0)]
+    pub derived_wait: f64,
+    /// Seconds a derived view's computation goes on with no request waiting
+    /// for it or asking again; then it is canceled.
+    #[arg(long, env = "MORPHSPACE_DERIVED_LINGER", default_value_t = 30.0)]
+    pub derived_linger: f64,
     /// Seconds a connection may take to send a request's headers.
     #[arg(long, env = "MORPHSPACE_HEADER_TIMEOUT", default_value_t = 10.0)]
     pub header_timeout: f64,
@@ -210,6 +219,8 @@ impl Config {
             compute_queue: 64,
             max_inflight_bytes: 8 << 30,
             max_job_seconds: 3600.0,
+            derived_wait: 20.0,
+            derived_linger: 30.0,
             header_timeout: 10.0,
             idle_timeout: 60.0,
             max_connections: None,

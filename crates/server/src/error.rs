@@ -9,7 +9,7 @@ pub use crate::problem::{core_code, ErrorCode, Problem};
 use crate::store::StoreError;
 
 /// An error answered to a client.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum ApiError {
     /// A problem the client can act on (a 4xx, or a 503 to retry).
     #[error("{detail}")]

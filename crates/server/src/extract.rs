@@ -58,12 +58,20 @@ where
                 // numbers; plain serde_json accepts exactly what it accepts
                 // (the same deserializer, trailing characters refused), so
                 // the path is tracked only to explain a failure.
-                match serde_json::from_slice::<T>(&bytes) {
+                let parsed = match serde_json::from_slice::<T>(&bytes) {
                     Ok(v) => Ok(axum::Json(v)),
                     Err(_) => axum::Json::<T>::from_bytes(&bytes),
-                }
+                };
+                (parsed, crate::nul::field_with_nul(&bytes))
             })
             .await?;
+        let (parsed, nul) = parsed;
+        if let (Ok(_), Some(field)) = (&parsed, nul) {
+            return Err(ApiError::invalid(
+                field,
+                "a NUL character is not accepted in any text",
+            ));
+        }
         match parsed {
             Ok(axum::Json(v)) => Ok(ApiJson(v)),
             Err(rej) => Err(match rej {

@@ -44,6 +44,11 @@ impl Idempotency {
     }
 }
 
+/// A response's extension: the body to keep for replays in place of the
+/// one sent, for an answer that shows a secret once.
+#[derive(Clone, Debug)]
+pub struct ReplayBody(pub Vec<u8>);
+
 /// Header names.
 const KEY: &str = "idempotency-key";
 const REPLAYED: &str = "idempotent-replayed";
@@ -79,13 +84,31 @@ impl Drop for ReleaseOnDrop {
     }
 }
 
+/// Frees the key, retrying a few times over about two seconds: a key left
+/// `in_progress` answers 409 until it is stale.
 fn release(store: SharedStore, key: String) {
     tokio::spawn(async move {
-        if let Err(e) = store.idempotency_release(&key).await {
-            tracing::warn!(error = %e, "could not release an idempotency key; it expires on its own");
+        let mut wait = std::time::Duration::from_millis(100);
+        for attempt in 1..=5 {
+            match store.idempotency_release(&key).await {
+                Ok(()) => return,
+                Err(e) if attempt == 5 => {
+                    tracing::warn!(error = %e, "could not release an idempotency key; it is taken over when stale")
+                }
+                Err(_) => {
+                    tokio::time::sleep(wait).await;
+                    wait *= 2;
+                }
+            }
         }
     });
 }
+
+/// A request's extension: its `Idempotency-Key`, scoped by tenant, for a
+/// handler that commits it with what it creates (a job), so that a retry
+/// after an unknown outcome finds that and no second one is made.
+#[derive(Clone, Debug)]
+pub struct ScopedKey(pub String);
 
 /// Seconds a key may stay `in_progress` before another request with it
 /// takes it over: longer than any request may run (the request timeout),
@@ -191,6 +214,12 @@ async fn handle(state: Idempotency, req: Request, next: Next) -> Result<Response
             ));
         }
         let Some(kept) = kept.response else {
+            // A job committed under the key (its response not kept: the
+            // database went away after the commit, or the request is still
+            // on its way out) is the answer.
+            if let Some(job) = store.idempotency_job(&key).await? {
+                return Ok(job_replay(&job));
+            }
             return Err(ApiError::new(
                 ErrorCode::RequestInProgress,
                 "a request with this Idempotency-Key is still being handled; retry later",
@@ -212,19 +241,23 @@ async fn handle(state: Idempotency, req: Request, next: Next) -> Result<Response
         hs.insert(REPLAYED, HeaderValue::from_static("true"));
         return Ok(r);
     }
-    let resp = next
-        .run(Request::from_parts(parts, Body::from(bytes)))
-        .await;
+    let mut req = Request::from_parts(parts, Body::from(bytes));
+    req.extensions_mut().insert(ScopedKey(key.clone()));
+    let resp = next.run(req).await;
     if resp.status().is_server_error() {
         // Not kept, so that the client may retry at once.
         store.idempotency_release(&key).await?;
         guard.disarm();
         return Ok(resp);
     }
-    let (rparts, rbody) = resp.into_parts();
+    let (mut rparts, rbody) = resp.into_parts();
     let rbytes = to_bytes(rbody, usize::MAX)
         .await
         .map_err(|e| ApiError::Internal(format!("reading the response: {e}")))?;
+    let kept_body = match rparts.extensions.remove::<ReplayBody>() {
+        Some(ReplayBody(b)) => b,
+        None => rbytes.to_vec(),
+    };
     let hv = |n: header::HeaderName| {
         rparts
             .headers
@@ -239,10 +272,24 @@ async fn handle(state: Idempotency, req: Request, next: Next) -> Result<Response
                 status: rparts.status.as_u16(),
                 location: hv(header::LOCATION),
                 content_type: hv(header::CONTENT_TYPE),
-                body: rbytes.to_vec(),
+                body: kept_body,
             },
         )
         .await?;
     guard.disarm();
     Ok(Response::from_parts(rparts, Body::from(rbytes)))
+}
+
+/// The replay of a submission whose job committed but whose response was
+/// not kept: 202 with the job as it is now.
+fn job_replay(job: &crate::store::JobRecord) -> Response {
+    let mut r = (
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, format!("/v1/jobs/{}", job.id))],
+        axum::Json(crate::jobs::view::JobView::of(job)),
+    )
+        .into_response();
+    r.headers_mut()
+        .insert(REPLAYED, HeaderValue::from_static("true"));
+    r
 }

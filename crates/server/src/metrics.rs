@@ -66,6 +66,7 @@ struct Inner {
     jobs: BTreeMap<(String, String), Histogram>,
     morphs: BTreeMap<&'static str, u64>,
     targets: BTreeMap<&'static str, u64>,
+    derived: BTreeMap<(&'static str, &'static str), u64>,
 }
 
 impl Metrics {
@@ -101,6 +102,20 @@ impl Metrics {
             .expect("metrics lock")
             .targets
             .entry(source)
+            .or_default() += 1;
+    }
+}
+
+impl Metrics {
+    /// Counts an event of a derived view's computation (`started`,
+    /// `computed`, `failed`, `canceled`).
+    pub fn derived(&self, view: &'static str, event: &'static str) {
+        *self
+            .inner
+            .lock()
+            .expect("metrics lock")
+            .derived
+            .entry((view, event))
             .or_default() += 1;
     }
 }
@@ -177,6 +192,13 @@ impl Metrics {
                 "Job attempts by where their target came from.",
                 &m.targets,
             );
+            out.push_str("# HELP morphspace_derived_views_total Computations of derived views (properties, modes) by event.\n# TYPE morphspace_derived_views_total counter\n");
+            for ((view, event), n) in &m.derived {
+                let _ = writeln!(
+                    out,
+                    "morphspace_derived_views_total{{view=\"{view}\",event=\"{event}\"}} {n}"
+                );
+            }
         }
         out.push_str("# HELP morphspace_jobs Jobs by status.\n# TYPE morphspace_jobs gauge\n");
         for status in JobStatus::ALL {

@@ -69,6 +69,7 @@ codes! {
     MorphFailed = ("morph_failed", 422, "Unprocessable Entity"),
     NonFiniteResult = ("non_finite_result", 422, "Unprocessable Entity"),
     UseJobs = ("use_jobs", 422, "Unprocessable Entity"),
+    ComputationTooLong = ("computation_too_long", 422, "Unprocessable Entity"),
     RateLimited = ("rate_limited", 429, "Too Many Requests"),
     QueueFull = ("queue_full", 429, "Too Many Requests"),
     Internal = ("internal", 500, "Internal Server Error"),

@@ -211,6 +211,7 @@ pub fn router_and_routes(state: Arc<AppState>) -> (Router, Vec<Route>) {
             state.clone(),
             limits::timeout,
         ))
+        .layer(middleware::from_fn(crate::nul::refuse_nul))
         .layer(middleware::from_fn(log_request))
         .with_state(state);
     (router, table)

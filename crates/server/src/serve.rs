@@ -134,17 +134,32 @@ impl Drop for Handling {
 
 /// The open connections, so that a new one at the cap can evict the one
 /// that has been idle longest.
+///
+/// An evicted connection leaves `open` at once, not when its task ends:
+/// left in, it stayed the idlest, and a burst of new connections all
+/// "evicted" the same one while the count grew past the cap (1100 idle
+/// sockets took every descriptor under a cap of 500). Until its task has
+/// closed its socket it is counted in `closing`: open sockets stay within
+/// the cap and the `EVICTING_MOST` being closed (the default cap leaves a
+/// reserve of 128 descriptors below the limit).
 #[derive(Default)]
 struct Registry {
     next: u64,
     open: std::collections::HashMap<u64, Arc<Handle>>,
+    closing: usize,
 }
 
 /// What the accept loop holds of a connection.
 struct Handle {
     activity: Arc<Activity>,
     close: tokio::sync::Notify,
+    /// Taken out of the registry's `open` to make room (see [`Registry`]).
+    evicted: std::sync::atomic::AtomicBool,
 }
+
+/// Evicted connections still closing at most: beyond, a new connection is
+/// closed at once rather than pushing the count of sockets past the cap.
+const EVICTING_MOST: usize = 64;
 
 /// Serves `router` on `listener` until `stop` turns true, then lets open
 /// connections finish their requests (graceful shutdown) and returns.
@@ -182,20 +197,29 @@ pub async fn serve(
         let handle = Arc::new(Handle {
             activity: activity.clone(),
             close: tokio::sync::Notify::new(),
+            evicted: Default::default(),
         });
         let id = {
             let mut reg = registry.lock().expect("connection registry");
-            if reg.open.len() >= limits.max_connections.max(1) {
-                let victim = reg
-                    .open
-                    .values()
-                    .filter(|h| h.activity.handlers.load(Ordering::Relaxed) == 0)
-                    .max_by_key(|h| h.activity.quiet_for())
-                    .cloned();
-                match victim {
-                    Some(v) => v.close.notify_one(),
+            let max = limits.max_connections.max(1);
+            if reg.open.len() + reg.closing >= max {
+                let victim = (reg.closing < EVICTING_MOST)
+                    .then(|| {
+                        reg.open
+                            .iter()
+                            .filter(|(_, h)| h.activity.handlers.load(Ordering::Relaxed) == 0)
+                            .max_by_key(|(_, h)| h.activity.quiet_for())
+                            .map(|(id, _)| *id)
+                    })
+                    .flatten();
+                match victim.and_then(|v| reg.open.remove(&v)) {
+                    Some(v) => {
+                        v.evicted.store(true, Ordering::SeqCst);
+                        reg.closing += 1;
+                        v.close.notify_one();
+                    }
                     None => {
-                        tracing::warn!(%peer, max = limits.max_connections, "every connection is busy; closing a new one");
+                        tracing::warn!(%peer, max, "every connection is busy or closing; closing a new one");
                         continue;
                     }
                 }
@@ -210,12 +234,14 @@ pub async fn serve(
         let stop = stop.clone();
         let (registry, closed) = (registry.clone(), closed.clone());
         tokio::spawn(async move {
-            connection(stream, peer, router, limits, stop, handle).await;
-            registry
-                .lock()
-                .expect("connection registry")
-                .open
-                .remove(&id);
+            connection(stream, peer, router, limits, stop, handle.clone()).await;
+            let mut reg = registry.lock().expect("connection registry");
+            if handle.evicted.load(Ordering::SeqCst) {
+                reg.closing -= 1;
+            } else {
+                reg.open.remove(&id);
+            }
+            drop(reg);
             closed.notify_waiters();
         });
     }
@@ -227,7 +253,7 @@ pub async fn serve(
         let wait = closed.notified();
         {
             let reg = registry.lock().expect("connection registry");
-            if reg.open.is_empty() {
+            if reg.open.is_empty() && reg.closing == 0 {
                 return;
             }
             if Instant::now() >= deadline {

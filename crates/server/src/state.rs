@@ -6,6 +6,7 @@
 
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
+use std::time::Duration;
 
 use axum::extract::FromRef;
 use morphspace_core::{Object, Space};
@@ -15,6 +16,7 @@ use crate::cache::{LoadedSpace, SpaceCache};
 use crate::compute::{ComputePool, Cost};
 use crate::config::Config;
 use crate::cursor::{CursorKey, Cursors};
+use crate::derived::Derived;
 use crate::error::{ApiError, ApiResult};
 use crate::idempotency::Idempotency;
 use crate::jobs::Running;
@@ -42,6 +44,8 @@ pub struct AppState {
     pub compute: ComputePool,
     /// Replays of requests with an `Idempotency-Key`.
     pub idempotency: Idempotency,
+    /// Derived views (properties, modes) in flight.
+    pub derived: Arc<Derived>,
     cursor_key: CursorKey,
 }
 
@@ -53,6 +57,7 @@ impl AppState {
             config.compute_queue,
             config.max_inflight_bytes,
         );
+        let metrics = Metrics::default();
         AppState {
             cursor_key: CursorKey(cursor_key),
             spaces: Spaces {
@@ -64,7 +69,14 @@ impl AppState {
             store,
             running: Running::default(),
             instance: uuid::Uuid::new_v4().to_string(),
-            metrics: Default::default(),
+            derived: Arc::new(Derived::new(
+                config.compute_thread_count(),
+                Duration::from_secs_f64(config.derived_wait.max(0.0)),
+                Duration::from_secs_f64(config.derived_linger.max(0.1)),
+                Duration::from_secs_f64(config.max_job_seconds.max(1.0)),
+                metrics.clone(),
+            )),
+            metrics,
             gate,
             limits: RequestLimits::new(&config),
             compute,

@@ -185,4 +185,9 @@ impl Space {
         self.modes
             .get_or_init(|| crate::modes::principal_modes(self.bases()))
     }
+
+    /// Whether the modes are kept already (a read costs nothing).
+    pub fn modes_ready(&self) -> bool {
+        self.modes.get().is_some()
+    }
 }

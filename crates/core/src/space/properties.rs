@@ -5,6 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::Space;
+use crate::control::{Control, Progress};
 use crate::error::Result;
 use crate::line;
 use crate::properties::{record, Drawn, Evidence, PropertyReport, NEAT_TOL, SAMPLES, SEED};
@@ -13,16 +14,38 @@ impl Space {
     /// [`Space::check_properties`] with [`SAMPLES`] and [`SEED`], computed
     /// on the first call and kept: a space never changes.
     pub fn properties(&self) -> Result<&PropertyReport> {
+        self.properties_with(&Control::none())
+    }
+
+    /// [`Space::properties`], stopping with `Canceled` at the first morph
+    /// after `control` is canceled; nothing is kept then.
+    pub fn properties_with(&self, control: &Control) -> Result<&PropertyReport> {
         if let Some(r) = self.properties.get() {
             return Ok(r);
         }
-        let r = self.check_properties(SAMPLES, SEED)?;
+        let r = self.check_properties_with(SAMPLES, SEED, control)?;
         Ok(self.properties.get_or_init(|| r))
+    }
+
+    /// Whether the property report is kept already (a read costs nothing).
+    pub fn properties_ready(&self) -> bool {
+        self.properties.get().is_some()
     }
 
     /// Tests the space's morph on `samples` random triples (bases and random
     /// in-between objects) with parameters drawn from [-0.5, 1.5], seeded.
     pub fn check_properties(&self, samples: usize, seed: u64) -> Result<PropertyReport> {
+        self.check_properties_with(samples, seed, &Control::none())
+    }
+
+    /// [`Space::check_properties`], polling `control` before each morph.
+    pub fn check_properties_with(
+        &self,
+        samples: usize,
+        seed: u64,
+        control: &Control,
+    ) -> Result<PropertyReport> {
+        let idle = Progress::default();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let n = self.base_count();
         let mut scale = 0.0f64;
@@ -33,7 +56,10 @@ impl Space {
         }
         let scale = if scale > 0.0 { scale } else { 1.0 };
         let d = |a: &[f64], b: &[f64]| self.distance().distance(a, b) / scale;
-        let m = |a: &[f64], b: &[f64], t: f64| self.morph().morph(self.shape(), a, b, t);
+        let m = |a: &[f64], b: &[f64], t: f64| {
+            control.poll(&idle)?;
+            self.morph().morph(self.shape(), a, b, t)
+        };
         let mut r = PropertyReport {
             identity: 0.0,
             linearity: 0.0,

@@ -21,6 +21,7 @@ use crate::codec::wire::ObjectJson;
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::extract::ApiJson;
+use crate::idempotency::{ReplayBody, ScopedKey};
 use crate::jobs::batch;
 use crate::jobs::handoff::Handed;
 use crate::jobs::view::{job_json, ResultView};
@@ -58,12 +59,8 @@ impl OneOffWebhook {
         let url = crate::routes::webhooks::checked_url(state, &self.url, "webhook.url")?;
         let secret = match self.secret {
             Some(s) => {
-                if !s.starts_with("whsec_") || standardwebhooks::Webhook::new(&s).is_err() {
-                    return Err(ApiError::invalid(
-                        "webhook.secret",
-                        "expected `whsec_` and the base64 of a key",
-                    ));
-                }
+                crate::webhooks::check_secret(&s)
+                    .map_err(|why| ApiError::invalid("webhook.secret", why))?;
                 s
             }
             None => crate::webhooks::new_secret(),
@@ -298,6 +295,7 @@ pub async fn submit(
     State(state): AppS,
     tenant: Tenant,
     Path(id): Path<String>,
+    key: Option<axum::Extension<ScopedKey>>,
     ApiJson(mut body): ApiJson<SubmitAnalysis>,
 ) -> ApiResult<Response> {
     let webhook = body.webhook.take().map(|w| w.checked(&state)).transpose()?;
@@ -349,6 +347,7 @@ pub async fn submit(
         webhook: webhook
             .as_ref()
             .map(|(url, secret)| json!({"url": url, "secret": secret}).to_string()),
+        idempotency_key: key.map(|k| k.0 .0),
     };
     let full = || {
         ApiError::new(
@@ -361,20 +360,30 @@ pub async fn submit(
         .retry_after(5)
     };
     let inserted = crate::jobs::submit::enqueue(&state, job).await;
-    if handed && !matches!(inserted, Ok(Some(_))) {
+    if handed && !matches!(&inserted, Ok(Some(r)) if r.id == job_id) {
         state.running.handoff.take(&job_id);
     }
     let row = inserted?.ok_or_else(full)?;
     state.store.publish(Signal::Enqueued);
     let mut view = job_json(&row);
-    // The one-off endpoint's secret, shown here only.
+    // The one-off endpoint's secret, shown in this answer only: an
+    // idempotent replay of it keeps the endpoint without its secret.
+    let mut replay = None;
     if let Some((url, secret)) = webhook {
-        view["webhook"] = json!({"url": url, "secret": secret});
+        view["webhook"] = json!({"url": url});
+        replay = Some(ReplayBody(view.to_string().into_bytes()));
+        view["webhook"]["secret"] = json!(secret);
     }
-    Ok((
+    // The row's id: a job committed earlier under the same
+    // Idempotency-Key is the answer, not the id made here.
+    let mut response = (
         StatusCode::ACCEPTED,
-        [(header::LOCATION, format!("/v1/jobs/{job_id}"))],
+        [(header::LOCATION, format!("/v1/jobs/{}", row.id))],
         Json(view),
     )
-        .into_response())
+        .into_response();
+    if let Some(r) = replay {
+        response.extensions_mut().insert(r);
+    }
+    Ok(response)
 }

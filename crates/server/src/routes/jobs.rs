@@ -84,8 +84,10 @@ fn view_text(job: &JobRecord) -> String {
 const EVENT_FALLBACK: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// `GET /v1/jobs/{id}/events`: server-sent events. `progress` carries the
-/// job each time its status or progress changes; `end` carries the final job,
-/// after which the stream closes. A comment line every 15 s keeps proxies open.
+/// job each time its status or progress changes, without a batch's results
+/// (`results` null: an 8 MB batch resent at every step drew 50 MB per
+/// client); `end` carries the final job with every result, after which the
+/// stream closes. A comment line every 15 s keeps proxies open.
 /// The stream looks at the job when a signal says it changed, from whichever
 /// replica runs it, so it keeps the cadence of the job's progress writes.
 pub async fn events(
@@ -95,7 +97,11 @@ pub async fn events(
 ) -> ApiResult<Sse<impl futures_util::Stream<Item = Result<Event, std::convert::Infallible>>>> {
     // Subscribed before the first read, so no change after it is missed.
     let signals = state.store.subscribe();
-    let first = tenant_job(&state, &tenant, &id).await?;
+    let first = state
+        .store
+        .job_state(&id, &tenant.0)
+        .await?
+        .ok_or_else(|| ApiError::not_found("job", &id))?;
     // State: (the job to send next, if any; what was sent last; finished;
     // the signals).
     let init = (
@@ -126,7 +132,7 @@ pub async fn events(
                             std::future::pending::<()>().await
                         })
                         .await;
-                        match state.store.job(&id, &tenant.0).await {
+                        match state.store.job_state(&id, &tenant.0).await {
                             Ok(Some(r)) => r,
                             // Gone or unreadable: end the stream.
                             _ => return None,
@@ -135,6 +141,11 @@ pub async fn events(
                 };
                 let key = (row.status, row.progress.clone());
                 if row.status.is_finished() {
+                    // The results, read once, for the end.
+                    let row = match state.store.job(&id, &tenant.0).await {
+                        Ok(Some(r)) => r,
+                        _ => return None,
+                    };
                     let ev = Event::default().event("end").data(view_text(&row));
                     return Some((Ok(ev), (None, Some(key), true, signals)));
                 }

@@ -51,6 +51,7 @@ pub fn paging(
 /// An encoded body with its media type: formats are encoded on the
 /// computation's thread (PNG compression, glTF and large JSON cost as much as
 /// the synthesis), and only handed to the runtime as bytes.
+#[derive(Clone)]
 pub struct Encoded {
     pub content_type: &'static str,
     pub bytes: Vec<u8>,

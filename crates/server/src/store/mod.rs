@@ -176,6 +176,9 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     ) -> Call<'_, Vec<StoreResult<Option<JobRecord>>>>;
     /// One job of `tenant` (`None` also for another tenant's).
     fn job<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>>;
+    /// The same job without a batch's results (`results` is `None`): its
+    /// status and progress, read without its chunks.
+    fn job_state<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>>;
     /// A page of at most `limit` jobs matching `filter` from sequence
     /// number `from`: fewer where their batch results pass
     /// `PAGE_RESULT_BYTES`.
@@ -288,6 +291,8 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     fn idempotency_done<'a>(&'a self, key: &'a str, response: StoredResponse) -> Call<'a, ()>;
     /// Frees `key` while it is still in progress.
     fn idempotency_release<'a>(&'a self, key: &'a str) -> Call<'a, ()>;
+    /// The job submitted with the (tenant-scoped) key, if one committed.
+    fn idempotency_job<'a>(&'a self, key: &'a str) -> Call<'a, Option<JobRecord>>;
     /// Forgets every key taken before `before`.
     fn idempotency_expire(&self, before: f64) -> Call<'_, u64>;
 

@@ -103,6 +103,9 @@ pub struct NewJob {
     /// A one-off endpoint told of the job's end, as the outbox trigger
     /// reads it: `{"url": ..., "secret": ...}`.
     pub webhook: Option<String>,
+    /// The submission's `Idempotency-Key`, scoped by tenant: committed
+    /// with the job, and at most one job has it.
+    pub idempotency_key: Option<String>,
 }
 
 /// What a batch job holds beside its targets: how many objects it has, and

@@ -6,7 +6,7 @@
 //! by the redirect policy. So a name that resolves to 127.0.0.1, or a
 //! public endpoint that redirects to 169.254.169.254, is refused.
 
-use std::net::{IpAddr, Ipv4Addr, SocketAddr};
+use std::net::{IpAddr, Ipv4Addr, Ipv6Addr, SocketAddr};
 
 use reqwest::dns::{Addrs, Name, Resolve, Resolving};
 use reqwest::Url;
@@ -14,32 +14,47 @@ use reqwest::Url;
 /// Longest URL accepted.
 pub const MAX_URL: usize = 2048;
 
-/// Whether `ip` is a public unicast address: not loopback, private,
-/// shared (CGNAT), link-local (which holds the cloud metadata address
-/// 169.254.169.254), unspecified, documentation, benchmarking, multicast
-/// or reserved; IPv4 inside IPv6 (mapped, NAT64) is judged as IPv4.
+/// Whether `ip` is a public unicast address: outside every range of
+/// IANA's IPv4 and IPv6 Special-Purpose Address Registries that is not
+/// globally reachable (loopback, private, shared, link-local with the cloud
+/// metadata address 169.254.169.254, documentation, benchmarking, discard,
+/// translation, 6to4, Teredo, ORCHID and the rest of 2001::/23), and not
+/// multicast or reserved. IPv6 must also lie in 2000::/3, the only range
+/// IANA allocates as global unicast; the one exception is NAT64's
+/// well-known prefix 64:ff9b::/96 and the IPv4-mapped ::ffff:0:0/96, each
+/// judged by the IPv4 address it carries.
+/// Ranges that are globally reachable but special (AS112, AMT) are refused
+/// too: no webhook receiver lives there, and refusing is the safe side.
 pub fn is_public(ip: IpAddr) -> bool {
     match ip {
         IpAddr::V4(v4) => public_v4(v4),
-        IpAddr::V6(v6) => {
-            if let Some(v4) = v6.to_ipv4_mapped() {
-                return public_v4(v4);
-            }
-            let s = v6.segments();
-            if s[0] == 0x64 && s[1] == 0xff9b && s[2..6] == [0, 0, 0, 0] {
-                let [a, b] = s[6].to_be_bytes();
-                let [c, d] = s[7].to_be_bytes();
-                return public_v4(Ipv4Addr::new(a, b, c, d));
-            }
-            !(v6.is_unspecified()
-                || v6.is_loopback()
-                || v6.is_multicast()
-                || (s[0] & 0xfe00) == 0xfc00 // unique local
-                || (s[0] & 0xffc0) == 0xfe80 // link-local
-                || (s[0] == 0x2001 && s[1] == 0x0db8) // documentation
-                || (s[0..6] == [0, 0, 0, 0, 0, 0])) // IPv4-compatible, deprecated
-        }
+        IpAddr::V6(v6) => public_v6(v6),
     }
+}
+
+fn public_v6(v6: Ipv6Addr) -> bool {
+    // ::ffff:0:0/96, IPv4-mapped: the IPv4 address it stands for.
+    if let Some(v4) = v6.to_ipv4_mapped() {
+        return public_v4(v4);
+    }
+    let s = v6.segments();
+    // 64:ff9b::/96, RFC 6052: the IPv4 address is the last 32 bits.
+    if s[0..6] == [0x64, 0xff9b, 0, 0, 0, 0] {
+        return public_v4(Ipv4Addr::from(((s[6] as u32) << 16) | s[7] as u32));
+    }
+    let bits = u128::from(v6);
+    let within = |prefix: u128, len: u32| bits >> (128 - len) == prefix >> (128 - len);
+    // Global unicast is 2000::/3; everything else (::/8 with loopback,
+    // IPv4-mapped and -translated forms, 100::/64 discard, 5f00::/16 SRv6,
+    // fc00::/7, fe80::/10, ff00::/8) is not a receiver's address.
+    if !within(0x2000 << 112, 3) {
+        return false;
+    }
+    !(within(0x2001 << 112, 23) // IETF protocol assignments: Teredo, benchmarking, ORCHID, ...
+        || within(0x2001_0db8 << 96, 32) // documentation
+        || within(0x2002 << 112, 16) // 6to4, which embeds any IPv4 address
+        || within(0x2620_004f_8000 << 80, 48) // AS112 direct delegation
+        || within(0x3fff << 112, 20)) // documentation, RFC 9637
 }
 
 fn public_v4(ip: Ipv4Addr) -> bool {
@@ -54,6 +69,10 @@ fn public_v4(ip: Ipv4Addr) -> bool {
         || a == 0
         || (a == 100 && (64..128).contains(&b)) // shared, RFC 6598
         || (a == 192 && b == 0 && c == 0) // IETF protocol assignments
+        || (a == 192 && b == 31 && c == 196) // AS112-v4
+        || (a == 192 && b == 52 && c == 193) // AMT
+        || (a == 192 && b == 88 && c == 99) // 6to4 relay anycast, deprecated
+        || (a == 192 && b == 175 && c == 48) // AS112 direct delegation
         || (a == 198 && (b == 18 || b == 19)) // benchmarking
         || a >= 240) // reserved
 }
@@ -95,8 +114,40 @@ fn refused(ip: IpAddr) -> String {
     format!("{ip} is not a public address (loopback, private, link-local or reserved); --webhook-allow-private lifts this")
 }
 
+/// A delivery the guard refused: its address is not public, and will not
+/// be on a retry. Its text names no address, so that a tenant does not
+/// learn how the service's names resolve.
+#[derive(Debug, Clone, Copy)]
+pub struct Refused;
+
+impl Refused {
+    /// What a delivery's `last_error` says of it.
+    pub const TEXT: &'static str =
+        "refused: a private address (loopback, private, link-local or reserved); --webhook-allow-private lifts this";
+}
+
+impl std::fmt::Display for Refused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(Self::TEXT)
+    }
+}
+
+impl std::error::Error for Refused {}
+
+/// Whether the guard's refusal is among the causes of `e`.
+pub fn refused_in(e: &(dyn std::error::Error + 'static)) -> bool {
+    let mut cause = Some(e);
+    while let Some(c) = cause {
+        if c.is::<Refused>() {
+            return true;
+        }
+        cause = c.source();
+    }
+    false
+}
+
 /// The delivery client's resolver: the system's, keeping only public
-/// addresses, and failing when none is left.
+/// addresses, and failing with [`Refused`] when none is left.
 #[derive(Debug, Clone, Copy)]
 pub struct PublicOnly;
 
@@ -108,11 +159,10 @@ impl Resolve for PublicOnly {
             let public: Vec<SocketAddr> =
                 all.iter().copied().filter(|a| is_public(a.ip())).collect();
             if public.is_empty() {
-                let why = match all.first() {
-                    Some(a) => format!("{host} resolves to {}: {}", a.ip(), refused(a.ip())),
-                    None => format!("{host} resolves to no address"),
-                };
-                return Err(why.into());
+                if all.is_empty() {
+                    return Err(format!("{host} resolves to no address").into());
+                }
+                return Err(Box::new(Refused) as Box<dyn std::error::Error + Send + Sync>);
             }
             let addrs: Addrs = Box::new(public.into_iter());
             Ok(addrs)
@@ -151,6 +201,22 @@ mod tests {
             "::ffff:10.0.0.1",
             "64:ff9b::a9fe:a9fe",
             "2001:db8::1",
+            // IPv4 loopback embedded in IPv6 forms other than the mapped one.
+            "::ffff:0:127.0.0.1",
+            "::127.0.0.1",
+            "2002:7f00:1::",
+            "64:ff9b:1::7f00:1",
+            // Reserved or special-purpose IPv6 ranges.
+            "2001::1",
+            "2001:2::1",
+            "2001:20::1",
+            "100::1",
+            "5f00::1",
+            "3fff::1",
+            "4000::1",
+            "::2",
+            "192.88.99.1",
+            "192.31.196.1",
         ] {
             assert!(!is_public(ip.parse().unwrap()), "{ip} is not public");
         }
@@ -163,6 +229,8 @@ mod tests {
             "2606:4700::1111",
             "::ffff:8.8.8.8",
             "64:ff9b::808:808",
+            "2a00:1450:4001::200e",
+            "2001:4860:4860::8888",
         ] {
             assert!(is_public(ip.parse().unwrap()), "{ip} is public");
         }

@@ -38,24 +38,51 @@ const IDLE_POLL: Duration = Duration::from_secs(5);
 /// An attempt's time limit; the lease outlasts it.
 const ATTEMPT_TIMEOUT: Duration = Duration::from_secs(10);
 const LEASE_SECONDS: f64 = 60.0;
-/// Redirects followed (each one's target checked by the guard).
+/// Redirects followed (each one's target checked by the guard); the next
+/// one ends the attempt.
 const MAX_REDIRECTS: usize = 3;
 /// Backoff of the first retry; it doubles, up to `MAX_BACKOFF`, each with
 /// a jitter of +-50% so that retries of many deliveries spread out.
 const FIRST_BACKOFF: f64 = 1.0;
 const MAX_BACKOFF: f64 = 3600.0;
 
-/// A new signing secret: `whsec_` and the base64 of 32 random bytes
-/// (two version-4 UUIDs, 244 bits from the OS's random source).
+/// Bytes of a signing key: what the service makes, and the least it takes.
+const SECRET_BYTES: usize = 32;
+const MIN_SECRET_BYTES: usize = 24;
+
+/// A new signing secret: `whsec_` and the base64 of 32 bytes from the
+/// OS's random source.
 pub fn new_secret() -> String {
     use base64::Engine;
-    let mut key = Vec::with_capacity(32);
-    key.extend_from_slice(uuid::Uuid::new_v4().as_bytes());
-    key.extend_from_slice(uuid::Uuid::new_v4().as_bytes());
+    use rand::RngCore;
+    let mut key = [0u8; SECRET_BYTES];
+    rand::rngs::OsRng.fill_bytes(&mut key);
     format!(
         "whsec_{}",
         base64::engine::general_purpose::STANDARD.encode(key)
     )
+}
+
+/// Checks a secret a client gives: `whsec_` and the base64 of a key of at
+/// least 24 bytes, not one byte repeated. Randomness cannot be seen in a
+/// key; these refuse the keys that are plainly not random.
+pub fn check_secret(s: &str) -> Result<(), String> {
+    use base64::Engine;
+    let key = s
+        .strip_prefix("whsec_")
+        .and_then(|k| base64::engine::general_purpose::STANDARD.decode(k).ok())
+        .filter(|_| Webhook::new(s).is_ok())
+        .ok_or("expected `whsec_` and the base64 of a key")?;
+    if key.len() < MIN_SECRET_BYTES {
+        return Err(format!(
+            "the key is {} bytes; give at least {MIN_SECRET_BYTES} random bytes (or none, and one is made)",
+            key.len()
+        ));
+    }
+    if key.iter().all(|&b| b == key[0]) {
+        return Err("the key is one byte repeated; give random bytes".into());
+    }
+    Ok(())
 }
 
 /// The delivery client: no proxy from the environment, redirects bounded
@@ -63,8 +90,14 @@ pub fn new_secret() -> String {
 /// resolved through the guard.
 fn client(allow_private: bool) -> reqwest::Result<reqwest::Client> {
     let policy = redirect::Policy::custom(move |attempt| {
-        match redirect_refusal(attempt.url(), attempt.previous().len(), allow_private) {
+        // `previous` holds every URL requested so far, the first one too.
+        let followed = attempt.previous().len().saturating_sub(1);
+        match redirect_refusal(attempt.url(), followed, allow_private) {
             None => attempt.follow(),
+            Some(why) if guard::check_host(attempt.url(), allow_private).is_err() => {
+                tracing::debug!(%why, "webhook redirect refused");
+                attempt.error(guard::Refused)
+            }
             Some(why) => attempt.error(why),
         }
     });
@@ -80,7 +113,8 @@ fn client(allow_private: bool) -> reqwest::Result<reqwest::Client> {
     b.build()
 }
 
-/// Why a redirect to `to`, after `hops` redirects, is not followed. A
+/// Why a redirect to `to`, after `hops` redirects were followed, is not
+/// followed. A
 /// name in it is checked when it resolves (by the guard's resolver).
 fn redirect_refusal(to: &reqwest::Url, hops: usize, allow_private: bool) -> Option<String> {
     if hops >= MAX_REDIRECTS {
@@ -91,7 +125,7 @@ fn redirect_refusal(to: &reqwest::Url, hops: usize, allow_private: bool) -> Opti
     }
     guard::check_host(to, allow_private)
         .err()
-        .map(|why| format!("redirected to a refused address: {why}"))
+        .map(|_| "redirected to a non-public address".to_string())
 }
 
 /// Delivers due deliveries until `stop` turns true. Attempts in flight
@@ -161,16 +195,20 @@ pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
 /// One attempt at a delivery, and its record; the time of its retry, if
 /// one is due.
 async fn attempt(state: Arc<AppState>, client: reqwest::Client, d: DueDelivery) -> Option<f64> {
-    let (code, error) = match guard::check_url(&d.url, state.config.webhook_allow_private) {
+    let sent = match guard::check_url(&d.url, state.config.webhook_allow_private) {
         // Checked again here: an endpoint registered under
         // --webhook-allow-private keeps its URL after the flag is dropped.
-        Err(why) => (None, Some(why)),
+        Err(_) => Sent::Refused,
         Ok(_) => post(&client, &d).await,
     };
-    let settled = match (code, error) {
-        (Some(c), None) => Settled::Delivered { code: c },
-        (code, error) => {
-            let error = error.unwrap_or_default();
+    let settled = match sent {
+        Sent::Delivered(code) => Settled::Delivered { code },
+        // What the guard refuses it refuses on every retry: failed at once.
+        Sent::Refused => Settled::Failed {
+            code: None,
+            error: guard::Refused::TEXT.into(),
+        },
+        Sent::NotDelivered { code, error } => {
             let at = unix_now() + backoff(d.attempts + 1);
             if at > d.created_unix + state.config.webhook_retry_seconds {
                 Settled::Failed { code, error }
@@ -198,14 +236,28 @@ async fn attempt(state: Arc<AppState>, client: reqwest::Client, d: DueDelivery) 
     retry
 }
 
-/// POSTs the delivery, signed: the answer's status when it is a 2xx, or
-/// the status (if any) and why it did not count.
-async fn post(client: &reqwest::Client, d: &DueDelivery) -> (Option<i64>, Option<String>) {
+/// How an attempt's POST ended.
+enum Sent {
+    /// A 2xx answer, with its status.
+    Delivered(i64),
+    /// Another answer (its status) or none, and why it did not count.
+    NotDelivered { code: Option<i64>, error: String },
+    /// The guard refused the address (after DNS, or a redirect's).
+    Refused,
+}
+
+/// POSTs the delivery, signed.
+async fn post(client: &reqwest::Client, d: &DueDelivery) -> Sent {
     let ts = unix_now() as i64;
     let signature = Webhook::new(&d.secret).and_then(|w| w.sign(&d.id, ts, d.payload.as_bytes()));
     let signature = match signature {
         Ok(s) => s,
-        Err(e) => return (None, Some(format!("the signing secret does not read: {e}"))),
+        Err(e) => {
+            return Sent::NotDelivered {
+                code: None,
+                error: format!("the signing secret does not read: {e}"),
+            }
+        }
     };
     let sent = client
         .post(&d.url)
@@ -217,12 +269,16 @@ async fn post(client: &reqwest::Client, d: &DueDelivery) -> (Option<i64>, Option
         .send()
         .await;
     match sent {
-        Ok(r) if r.status().is_success() => (Some(r.status().as_u16() as i64), None),
-        Ok(r) => (
-            Some(r.status().as_u16() as i64),
-            Some(format!("answered {}", r.status())),
-        ),
-        Err(e) => (None, Some(error_chain(&e))),
+        Ok(r) if r.status().is_success() => Sent::Delivered(r.status().as_u16() as i64),
+        Ok(r) => Sent::NotDelivered {
+            code: Some(r.status().as_u16() as i64),
+            error: format!("answered {}", r.status()),
+        },
+        Err(e) if guard::refused_in(&e) => Sent::Refused,
+        Err(e) => Sent::NotDelivered {
+            code: None,
+            error: error_chain(&e),
+        },
     }
 }
 
@@ -275,6 +331,32 @@ mod tests {
             assert!(redirect_refusal(&url(to), hops, false).is_some(), "{to}");
         }
         assert_eq!(redirect_refusal(&url("http://127.0.0.1/"), 0, true), None);
+    }
+
+    #[test]
+    fn weak_secrets_are_refused() {
+        use base64::Engine;
+        let b64 = |k: &[u8]| {
+            format!(
+                "whsec_{}",
+                base64::engine::general_purpose::STANDARD.encode(k)
+            )
+        };
+        for weak in [
+            "whsec_".to_string(),
+            "whsec_AA==".into(),
+            "whsec_not base64!".into(),
+            "nope".into(),
+            b64(&[7; 23]),
+            b64(&[0; 32]),
+        ] {
+            assert!(check_secret(&weak).is_err(), "{weak}");
+        }
+        let mut key: Vec<u8> = (0..24).collect();
+        assert!(check_secret(&b64(&key)).is_ok());
+        key.truncate(23);
+        assert!(check_secret(&b64(&key)).is_err());
+        assert!(check_secret(&new_secret()).is_ok());
     }
 
     #[test]

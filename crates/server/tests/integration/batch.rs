@@ -473,3 +473,59 @@ async fn a_page_of_batch_jobs_is_bounded_by_the_bytes_of_their_results() {
     assert_eq!(listed, ids, "every job once, in order");
     assert!(cut_short >= 2, "the pages were cut {cut_short} times");
 }
+
+/// A batch job's event stream sends its progress without its results,
+/// which come once, in the `end` event: resending every entry so far at
+/// each step drew 50 MB per client for an 8 MB result.
+#[tokio::test]
+async fn progress_events_of_a_batch_carry_progress_and_the_end_carries_the_results() {
+    let app = spawn_app(1).await;
+    let space = app.create_space(crate::reliability::mesh_space()).await;
+    let sid = space["id"].as_str().unwrap().to_string();
+    let (_, target) = app
+        .post(
+            "/v1/spaces/{id}/synthesize",
+            &format!("/v1/spaces/{sid}/synthesize"),
+            &json!({"weights": [0.2, 0.5, 0.3]}),
+        )
+        .await;
+    // Chunks of 8 entries, then of about a second's worth (10): three.
+    let objects = vec![target["object"].clone(); 24];
+    let job = app
+        .submit(
+            &sid,
+            json!({"objects": objects, "method": "annealing",
+                "options": {"max_seconds": 0.1, "refine": false}}),
+        )
+        .await;
+    let id = job["id"].as_str().unwrap().to_string();
+    let text = app
+        .client
+        .get(format!("{}/v1/jobs/{id}/events", app.url))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let mut events = vec![];
+    for block in text.split("\n\n") {
+        let kind = block.lines().find_map(|l| l.strip_prefix("event: "));
+        let data = block.lines().find_map(|l| l.strip_prefix("data: "));
+        if let (Some(k), Some(d)) = (kind, data) {
+            events.push((k.to_string(), serde_json::from_str::<Value>(d).unwrap()));
+        }
+    }
+    let (last, progress) = events.split_last().expect("events");
+    assert_eq!(last.0, "end", "{text}");
+    assert_eq!(last.1["results"].as_array().map(Vec::len), Some(24));
+    let after_a_chunk = progress
+        .iter()
+        .filter(|(_, j)| j["progress"]["done"].as_u64().unwrap_or(0) >= 8)
+        .count();
+    assert!(after_a_chunk >= 1, "no progress after a chunk: {text}");
+    for (kind, j) in progress {
+        assert_eq!(kind, "progress");
+        assert_eq!(j["results"], Value::Null, "{j}");
+    }
+}

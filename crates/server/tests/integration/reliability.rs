@@ -279,6 +279,7 @@ async fn submissions_written_together_keep_the_limit_exact() {
         target: std::sync::Arc::new(target),
         batch: None,
         webhook: None,
+        idempotency_key: None,
     };
     // Above `RACING` (1024) the group statement serves tenants far below.
     let limit = 1030;

@@ -181,3 +181,50 @@ async fn api_keys_make_tenants_that_see_only_their_own() {
     assert_eq!(r.status(), 200);
     server.shutdown().await;
 }
+
+/// Guessing keys from many addresses is bounded as from one: 1000 wrong
+/// keys from 50 loopback addresses (20 each, within each address's own
+/// burst) mostly meet 429, and a valid key still passes.
+#[tokio::test]
+async fn failed_authentications_are_bounded_over_all_addresses() {
+    let (dir, db) = crate::common::temp_database();
+    let app = crate::common::spawn_with(dir, db, |c| c.api_keys = Some("right-key".into())).await;
+    let (mut unauthorized, mut limited) = (0, 0);
+    let start = std::time::Instant::now();
+    for a in 0..50u8 {
+        let client = reqwest::Client::builder()
+            .local_address(std::net::IpAddr::from([127, 0, 1, a + 1]))
+            .build()
+            .unwrap();
+        for k in 0..20 {
+            let r = client
+                .get(format!("{}/v1/spaces", app.url))
+                .header("Authorization", format!("Bearer guess-{a}-{k}"))
+                .send()
+                .await
+                .unwrap();
+            match r.status().as_u16() {
+                401 => unauthorized += 1,
+                429 => {
+                    assert!(r.headers().contains_key("retry-after"));
+                    limited += 1
+                }
+                s => panic!("a wrong key got {s}"),
+            }
+        }
+    }
+    // The global bucket holds 100 and refills at 1 a second.
+    let seconds = start.elapsed().as_secs_f64();
+    assert!(
+        unauthorized <= 101 + seconds.ceil() as usize,
+        "{unauthorized} of 1000 wrong keys were answered 401 (the rest 429: {limited})"
+    );
+    let r = app
+        .client
+        .get(format!("{}/v1/spaces", app.url))
+        .header("Authorization", "Bearer right-key")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200, "a valid key is not limited");
+}

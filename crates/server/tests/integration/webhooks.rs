@@ -309,12 +309,12 @@ async fn deliveries_go_only_to_public_addresses_unless_allowed() {
         assert!(Instant::now() < deadline, "no attempt: {log}");
         tokio::time::sleep(Duration::from_millis(50)).await;
     };
-    assert_eq!(d["status"], "pending", "retried: DNS may change");
+    assert_eq!(d["status"], "failed", "refused for good: {d}");
     assert!(
         d["last_error"]
             .as_str()
             .unwrap()
-            .contains("not a public address"),
+            .starts_with("refused: a private address"),
         "{d}"
     );
     assert_eq!(inbox.len(), 0);

@@ -12,6 +12,7 @@ from .annealing_options import AnnealingOptions
 from .auto_analysis import AutoAnalysis
 from .auto_method import AutoMethod
 from .auto_options import AutoOptions
+from .computing import Computing
 from .create_image_space import CreateImageSpace
 from .create_mesh_space import CreateMeshSpace
 from .create_polygon_space import CreatePolygonSpace
@@ -98,6 +99,7 @@ __all__ = (
     "AutoAnalysis",
     "AutoMethod",
     "AutoOptions",
+    "Computing",
     "CreateImageSpace",
     "CreateMeshSpace",
     "CreatePolygonSpace",

@@ -50,7 +50,7 @@ class Job:
             started_at (datetime.datetime | None):
             finished_at (datetime.datetime | None):
             webhook (SubmittedWebhook | Unset): In the 202 of a submission with a one-off `webhook` only: its endpoint and
-                signing secret, shown here only.
+                signing secret, shown in this answer only (an idempotent replay of it omits `secret`).
      """
 
     id: str

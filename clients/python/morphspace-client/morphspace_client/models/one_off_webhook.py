@@ -22,8 +22,8 @@ T = TypeVar("T", bound="OneOffWebhook")
 
 @_attrs_define
 class OneOffWebhook:
-    """ A submission's own endpoint, told of the job's end (any of the three events), signed with `secret` (whsec_ and
-    base64; one is made and answered in the 202 when absent). Only for jobs.
+    """ A submission's own endpoint, told of the job's end (any of the three events), signed with `secret` (whsec_ and the
+    base64 of at least 24 random bytes; one of 32 is made and answered in the 202 when absent). Only for jobs.
 
         Attributes:
             url (str):

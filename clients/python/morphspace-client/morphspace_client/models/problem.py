@@ -35,8 +35,8 @@ class Problem:
                 route_not_found 404, method_not_allowed 405, not_acceptable 406, canceled 409, space_deleted 409, job_finished
                 409, request_in_progress 409, payload_too_large 413, too_many_values 413, too_much_memory 413,
                 unsupported_media_type 415, invalid_body 422, invalid_field 422, idempotency_key_reused 422,
-                method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, rate_limited 429, queue_full
-                429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503.
+                method_not_applicable 422, morph_failed 422, non_finite_result 422, use_jobs 422, computation_too_long 422,
+                rate_limited 429, queue_full 429, internal 500, storage_unavailable 503, request_timeout 503, compute_busy 503.
             field (str | Unset): The offending input, such as bases[3].values.
      """
 

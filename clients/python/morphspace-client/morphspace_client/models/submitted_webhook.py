@@ -8,6 +8,7 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
+from ..types import UNSET, Unset
 
 
 
@@ -20,15 +21,16 @@ T = TypeVar("T", bound="SubmittedWebhook")
 
 @_attrs_define
 class SubmittedWebhook:
-    """ In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown here only.
+    """ In the 202 of a submission with a one-off `webhook` only: its endpoint and signing secret, shown in this answer only
+    (an idempotent replay of it omits `secret`).
 
         Attributes:
             url (str):
-            secret (str):
+            secret (str | Unset):
      """
 
     url: str
-    secret: str
+    secret: str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -45,8 +47,9 @@ class SubmittedWebhook:
         field_dict.update(self.additional_properties)
         field_dict.update({
             "url": url,
-            "secret": secret,
         })
+        if secret is not UNSET:
+            field_dict["secret"] = secret
 
         return field_dict
 
@@ -57,7 +60,7 @@ class SubmittedWebhook:
         d = dict(src_dict)
         url = d.pop("url")
 
-        secret = d.pop("secret")
+        secret = d.pop("secret", UNSET)
 
         submitted_webhook = cls(
             url=url,

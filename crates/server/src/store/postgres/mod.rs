@@ -64,7 +64,8 @@ const ENDS: &str = "json_to_recordset($1::json)
 /// The rows of new jobs, `v`, from `$1`, a JSON array of objects (see
 /// `jobs::insert_many`), and the bytes of a row's hexadecimal target.
 const NEW_JOBS: &str = "json_to_recordset($1::json) AS v(id text, space_id text, method text,
-    options text, target text, tenant text, batch_total bigint, batch_invalid text, webhook text)";
+    options text, target text, tenant text, batch_total bigint, batch_invalid text, webhook text,
+    idempotency_key text)";
 const UNHEX: &str = "decode(v.target, 'hex')";
 /// The ends' test that a job is still processing (SQLite's needs a hint).
 const PROCESSING: &str = "jobs.status = 'processing'";

@@ -75,20 +75,34 @@ pub(super) async fn done(pool: &Pool, key: &str, r: StoredResponse) -> StoreResu
     Ok(())
 }
 
+/// Frees a key whose request kept no response, unless a job was committed
+/// under it: then the key stays, so that a retry finds that job (and a
+/// different request with the key is still refused).
 pub(super) async fn release(pool: &Pool, key: &str) -> StoreResult<()> {
-    sqlx::query("DELETE FROM idempotency WHERE key = $1 AND state = 'in_progress'")
-        .bind(key)
-        .execute(pool)
-        .await?;
+    sqlx::query(
+        "DELETE FROM idempotency WHERE key = $1 AND state = 'in_progress'
+           AND NOT EXISTS (SELECT 1 FROM jobs WHERE idempotency_key = $1)",
+    )
+    .bind(key)
+    .execute(pool)
+    .await?;
     Ok(())
 }
 
+/// Forgets the keys older than `before`, and those of jobs enqueued before
+/// it (so that a key may make a new job after its retention, as it may
+/// make any other request again).
 pub(super) async fn expire(pool: &Pool, before: f64) -> StoreResult<u64> {
-    Ok(
-        sqlx::query("DELETE FROM idempotency WHERE created_unix < $1")
-            .bind(before)
-            .execute(pool)
-            .await?
-            .rows_affected(),
+    let n = sqlx::query("DELETE FROM idempotency WHERE created_unix < $1")
+        .bind(before)
+        .execute(pool)
+        .await?
+        .rows_affected();
+    sqlx::query(
+        "UPDATE jobs SET idempotency_key = NULL WHERE idempotency_key IS NOT NULL AND enqueued_at < $1",
     )
+    .bind(crate::clock::iso(before))
+    .execute(pool)
+    .await?;
+    Ok(n)
 }

@@ -162,14 +162,33 @@ fn unfinished(tenant: &str) -> String {
     format!("(SELECT COALESCE(SUM(unfinished), 0) FROM tenant_queue WHERE tenant = {tenant})")
 }
 
+/// A job whose Idempotency-Key another job has is not inserted: the
+/// insert returns no row, and [`keyed`] finds the job that has it.
+const ON_KEY: &str = "ON CONFLICT (idempotency_key) WHERE idempotency_key IS NOT NULL DO NOTHING";
+
+/// The job that has the (tenant-scoped) Idempotency-Key `key`.
+pub(super) async fn keyed<'e, E>(executor: E, key: &str) -> StoreResult<Option<JobRecord>>
+where
+    E: sqlx::Executor<'e, Database = Db>,
+{
+    let row: Option<Row> = sqlx::query_as(&format!(
+        "SELECT {COLUMNS} FROM jobs WHERE idempotency_key = $1"
+    ))
+    .bind(key)
+    .fetch_optional(executor)
+    .await?;
+    row.map(JobRecord::try_from).transpose()
+}
+
 /// The insert, if the tenant has fewer than `$8` jobs unfinished.
 fn insert_below() -> &'static str {
     static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     SQL.get_or_init(|| {
         format!(
-            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook)
-         SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7, $9, $10, $11
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook, idempotency_key)
+         SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7, $9, $10, $11, $12
          WHERE {} < $8
+         {ON_KEY}
          RETURNING {COLUMNS}",
             unfinished("$7")
         )
@@ -230,6 +249,7 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
                 .bind(batch_total(job))
                 .bind(batch_invalid(job))
                 .bind(job.webhook.clone())
+                .bind(job.idempotency_key.clone())
                 .persistent(job.target.len() <= CACHED_TARGET)
         };
     let sql = insert_below();
@@ -257,6 +277,7 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
             return Ok(Some(row.try_into()?));
         }
     }
+    let key = job.idempotency_key.clone();
     let row: Option<Row> = super::transaction::write(pool, move |tx| {
         Box::pin(async move {
             if let Some(lock) = TENANT_LOCK {
@@ -281,7 +302,13 @@ pub(super) async fn insert(pool: &Pool, job: NewJob, limit: i64) -> StoreResult<
         })
     })
     .await?;
-    row.map(JobRecord::try_from).transpose()
+    match (row, key) {
+        (Some(row), _) => Ok(Some(row.try_into()?)),
+        // Not inserted: the tenant's queue is full, or a job has this key
+        // already (committed by an earlier attempt of the same request).
+        (None, Some(key)) => keyed(pool, &key).await,
+        (None, None) => Ok(None),
+    }
 }
 
 /// Enqueues `jobs`, each exactly as [`insert`] would. Those with small
@@ -325,14 +352,16 @@ pub(super) async fn insert_many(
                     "batch_total": batch_total(j),
                     "batch_invalid": batch_invalid(j),
                     "webhook": j.webhook,
+                    "idempotency_key": j.idempotency_key,
                 })
             })
             .collect();
         let inserted: StoreResult<Vec<Row>> = sqlx::query_as(&format!(
-            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook)
-             SELECT v.id, v.space_id, 'enqueued', v.method, v.options, {UNHEX}, $2, v.tenant, v.batch_total, v.batch_invalid, v.webhook
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook, idempotency_key)
+             SELECT v.id, v.space_id, 'enqueued', v.method, v.options, {UNHEX}, $2, v.tenant, v.batch_total, v.batch_invalid, v.webhook, v.idempotency_key
              FROM {NEW_JOBS}
              WHERE {} < $3
+             {ON_KEY}
              RETURNING {COLUMNS}",
             unfinished("v.tenant")
         ))
@@ -376,6 +405,25 @@ pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Opti
     .fetch_optional(pool)
     .await?;
     record(pool, row).await
+}
+
+pub(super) async fn get_state(
+    pool: &Pool,
+    id: &str,
+    tenant: &str,
+) -> StoreResult<Option<JobRecord>> {
+    let row: Option<Row> = sqlx::query_as(&format!(
+        "SELECT {COLUMNS} FROM jobs WHERE id = $1 AND tenant = $2"
+    ))
+    .bind(id)
+    .bind(tenant)
+    .fetch_optional(pool)
+    .await?;
+    let mut job = row.map(JobRecord::try_from).transpose()?;
+    if let Some(j) = &mut job {
+        j.results = None;
+    }
+    Ok(job)
 }
 
 /// Bytes of batch results a page of jobs holds at most beyond its first

@@ -88,6 +88,10 @@ impl Store for Backend {
         Box::pin(super::jobs::get(&self.pool, id, tenant))
     }
 
+    fn job_state<'a>(&'a self, id: &'a str, tenant: &'a str) -> Call<'a, Option<JobRecord>> {
+        Box::pin(super::jobs::get_state(&self.pool, id, tenant))
+    }
+
     fn jobs<'a>(&'a self, filter: &'a JobFilter, from: i64, limit: i64) -> Call<'a, JobPage> {
         Box::pin(super::jobs::page(&self.pool, filter, from, limit))
     }
@@ -238,6 +242,10 @@ impl Store for Backend {
 
     fn idempotency_release<'a>(&'a self, key: &'a str) -> Call<'a, ()> {
         Box::pin(super::idempotency::release(&self.pool, key))
+    }
+
+    fn idempotency_job<'a>(&'a self, key: &'a str) -> Call<'a, Option<JobRecord>> {
+        Box::pin(super::jobs::keyed(&self.pool, key))
     }
 
     fn idempotency_expire(&self, before: f64) -> Call<'_, u64> {

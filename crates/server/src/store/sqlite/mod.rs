@@ -64,7 +64,8 @@ const NEW_JOBS: &str = "(SELECT json_extract(value, '$.id') AS id, json_extract(
         json_extract(value, '$.method') AS method, json_extract(value, '$.options') AS options,
         json_extract(value, '$.target') AS target, json_extract(value, '$.tenant') AS tenant,
         json_extract(value, '$.batch_total') AS batch_total,
-        json_extract(value, '$.batch_invalid') AS batch_invalid, json_extract(value, '$.webhook') AS webhook
+        json_extract(value, '$.batch_invalid') AS batch_invalid, json_extract(value, '$.webhook') AS webhook,
+        json_extract(value, '$.idempotency_key') AS idempotency_key
     FROM json_each($1)) AS v";
 const UNHEX: &str = "unhex(v.target)";
 /// The ends' test that a job is still processing. The unary `+` keeps

@@ -105,8 +105,9 @@ def sync_detailed(
     """ Server-sent events of a job's progress, ending with its final state.
 
      Each `progress` event carries the Job (as JSON) when its status or
-    progress changed; the `end` event carries the finished Job, after
-    which the stream closes. Progress is written at most every 0.5 s.
+    progress changed, with `results` null: a batch's entries come once,
+    in the `end` event, which carries the finished Job with all of them,
+    after which the stream closes. Progress is written at most every 0.5 s.
 
     Args:
         id (str):
@@ -140,8 +141,9 @@ def sync(
     """ Server-sent events of a job's progress, ending with its final state.
 
      Each `progress` event carries the Job (as JSON) when its status or
-    progress changed; the `end` event carries the finished Job, after
-    which the stream closes. Progress is written at most every 0.5 s.
+    progress changed, with `results` null: a batch's entries come once,
+    in the `end` event, which carries the finished Job with all of them,
+    after which the stream closes. Progress is written at most every 0.5 s.
 
     Args:
         id (str):
@@ -170,8 +172,9 @@ async def asyncio_detailed(
     """ Server-sent events of a job's progress, ending with its final state.
 
      Each `progress` event carries the Job (as JSON) when its status or
-    progress changed; the `end` event carries the finished Job, after
-    which the stream closes. Progress is written at most every 0.5 s.
+    progress changed, with `results` null: a batch's entries come once,
+    in the `end` event, which carries the finished Job with all of them,
+    after which the stream closes. Progress is written at most every 0.5 s.
 
     Args:
         id (str):
@@ -205,8 +208,9 @@ async def asyncio(
     """ Server-sent events of a job's progress, ending with its final state.
 
      Each `progress` event carries the Job (as JSON) when its status or
-    progress changed; the `end` event carries the finished Job, after
-    which the stream closes. Progress is written at most every 0.5 s.
+    progress changed, with `results` null: a batch's entries come once,
+    in the `end` event, which carries the finished Job with all of them,
+    after which the stream closes. Progress is written at most every 0.5 s.
 
     Args:
         id (str):

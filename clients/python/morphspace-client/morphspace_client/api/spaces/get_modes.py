@@ -8,6 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.computing import Computing
 from ...models.problem import Problem
 from ...models.space_modes import SpaceModes
 from typing import cast
@@ -34,13 +35,20 @@ def _get_kwargs(
 
 
 
-def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Problem | SpaceModes | None:
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Computing | Problem | SpaceModes | None:
     if response.status_code == 200:
         response_200 = SpaceModes.from_dict(response.json())
 
 
 
         return response_200
+
+    if response.status_code == 202:
+        response_202 = Computing.from_dict(response.json())
+
+
+
+        return response_202
 
     if response.status_code == 401:
         response_401 = Problem.from_dict(response.json())
@@ -55,6 +63,13 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
 
         return response_404
+
+    if response.status_code == 422:
+        response_422 = Problem.from_dict(response.json())
+
+
+
+        return response_422
 
     if response.status_code == 429:
         response_429 = Problem.from_dict(response.json())
@@ -76,7 +91,7 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
         return None
 
 
-def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Problem | SpaceModes]:
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Computing | Problem | SpaceModes]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -90,7 +105,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Response[Problem | SpaceModes]:
+) -> Response[Computing | Problem | SpaceModes]:
     """ The principal modes of the space's bases (seed 5.6), as menpo's and scalismo's shape models give
     them.
 
@@ -100,7 +115,8 @@ def sync_detailed(
     makes its entry of largest magnitude positive). Modes below rounding are left out, so at most n - 1
     remain. Exact for a linear space (`exact`), whose points are the mean plus a combination of the
     directions; for a non-linear morph the space is curved and the modes are those of its bases as
-    points, a linear approximation near their mean. Computed once per space and kept.
+    points, a linear approximation near their mean. Computed once per space and kept, as the properties
+    are (202 while it runs past --derived-wait).
 
     Args:
         id (str):
@@ -110,7 +126,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | SpaceModes]
+        Response[Computing | Problem | SpaceModes]
      """
 
 
@@ -130,7 +146,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Problem | SpaceModes | None:
+) -> Computing | Problem | SpaceModes | None:
     """ The principal modes of the space's bases (seed 5.6), as menpo's and scalismo's shape models give
     them.
 
@@ -140,7 +156,8 @@ def sync(
     makes its entry of largest magnitude positive). Modes below rounding are left out, so at most n - 1
     remain. Exact for a linear space (`exact`), whose points are the mean plus a combination of the
     directions; for a non-linear morph the space is curved and the modes are those of its bases as
-    points, a linear approximation near their mean. Computed once per space and kept.
+    points, a linear approximation near their mean. Computed once per space and kept, as the properties
+    are (202 while it runs past --derived-wait).
 
     Args:
         id (str):
@@ -150,7 +167,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | SpaceModes
+        Computing | Problem | SpaceModes
      """
 
 
@@ -165,7 +182,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Response[Problem | SpaceModes]:
+) -> Response[Computing | Problem | SpaceModes]:
     """ The principal modes of the space's bases (seed 5.6), as menpo's and scalismo's shape models give
     them.
 
@@ -175,7 +192,8 @@ async def asyncio_detailed(
     makes its entry of largest magnitude positive). Modes below rounding are left out, so at most n - 1
     remain. Exact for a linear space (`exact`), whose points are the mean plus a combination of the
     directions; for a non-linear morph the space is curved and the modes are those of its bases as
-    points, a linear approximation near their mean. Computed once per space and kept.
+    points, a linear approximation near their mean. Computed once per space and kept, as the properties
+    are (202 while it runs past --derived-wait).
 
     Args:
         id (str):
@@ -185,7 +203,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | SpaceModes]
+        Response[Computing | Problem | SpaceModes]
      """
 
 
@@ -205,7 +223,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Problem | SpaceModes | None:
+) -> Computing | Problem | SpaceModes | None:
     """ The principal modes of the space's bases (seed 5.6), as menpo's and scalismo's shape models give
     them.
 
@@ -215,7 +233,8 @@ async def asyncio(
     makes its entry of largest magnitude positive). Modes below rounding are left out, so at most n - 1
     remain. Exact for a linear space (`exact`), whose points are the mean plus a combination of the
     directions; for a non-linear morph the space is curved and the modes are those of its bases as
-    points, a linear approximation near their mean. Computed once per space and kept.
+    points, a linear approximation near their mean. Computed once per space and kept, as the properties
+    are (202 while it runs past --derived-wait).
 
     Args:
         id (str):
@@ -225,7 +244,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | SpaceModes
+        Computing | Problem | SpaceModes
      """
 
 

@@ -8,6 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.computing import Computing
 from ...models.problem import Problem
 from ...models.space_properties import SpaceProperties
 from typing import cast
@@ -34,13 +35,20 @@ def _get_kwargs(
 
 
 
-def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Problem | SpaceProperties | None:
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Computing | Problem | SpaceProperties | None:
     if response.status_code == 200:
         response_200 = SpaceProperties.from_dict(response.json())
 
 
 
         return response_200
+
+    if response.status_code == 202:
+        response_202 = Computing.from_dict(response.json())
+
+
+
+        return response_202
 
     if response.status_code == 401:
         response_401 = Problem.from_dict(response.json())
@@ -83,7 +91,7 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
         return None
 
 
-def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Problem | SpaceProperties]:
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Computing | Problem | SpaceProperties]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -97,7 +105,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Response[Problem | SpaceProperties]:
+) -> Response[Computing | Problem | SpaceProperties]:
     """ The morph's properties on this space (seed 5.1, 5.12 to 5.14), checked on sampled triples.
 
      The identities m(A, B, 0) = A and m(A, B, 1) = B, linearity (5.12), distributivity (5.13) and
@@ -105,8 +113,10 @@ def sync_detailed(
     syntheses at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance
     between two bases. A property holds where its residual is at most its `tolerance`; the space is neat
     (5.14) where linearity and distributivity hold. `at` says where the residual was largest: the triple
-    and the parameters, enough to recompute it with /v1/morph. Computed once per space, in the compute
-    pool, and kept.
+    and the parameters, enough to recompute it with /v1/morph. Computed once per space however many ask,
+    in at most half of the compute pool, and kept; a request waits --derived-wait seconds for it, then
+    answers 202 (ask again at Location after Retry-After, which joins the same computation). A
+    computation nobody asks for in --derived-linger seconds is canceled.
 
     Args:
         id (str):
@@ -116,7 +126,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | SpaceProperties]
+        Response[Computing | Problem | SpaceProperties]
      """
 
 
@@ -136,7 +146,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Problem | SpaceProperties | None:
+) -> Computing | Problem | SpaceProperties | None:
     """ The morph's properties on this space (seed 5.1, 5.12 to 5.14), checked on sampled triples.
 
      The identities m(A, B, 0) = A and m(A, B, 1) = B, linearity (5.12), distributivity (5.13) and
@@ -144,8 +154,10 @@ def sync(
     syntheses at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance
     between two bases. A property holds where its residual is at most its `tolerance`; the space is neat
     (5.14) where linearity and distributivity hold. `at` says where the residual was largest: the triple
-    and the parameters, enough to recompute it with /v1/morph. Computed once per space, in the compute
-    pool, and kept.
+    and the parameters, enough to recompute it with /v1/morph. Computed once per space however many ask,
+    in at most half of the compute pool, and kept; a request waits --derived-wait seconds for it, then
+    answers 202 (ask again at Location after Retry-After, which joins the same computation). A
+    computation nobody asks for in --derived-linger seconds is canceled.
 
     Args:
         id (str):
@@ -155,7 +167,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | SpaceProperties
+        Computing | Problem | SpaceProperties
      """
 
 
@@ -170,7 +182,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Response[Problem | SpaceProperties]:
+) -> Response[Computing | Problem | SpaceProperties]:
     """ The morph's properties on this space (seed 5.1, 5.12 to 5.14), checked on sampled triples.
 
      The identities m(A, B, 0) = A and m(A, B, 1) = B, linearity (5.12), distributivity (5.13) and
@@ -178,8 +190,10 @@ async def asyncio_detailed(
     syntheses at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance
     between two bases. A property holds where its residual is at most its `tolerance`; the space is neat
     (5.14) where linearity and distributivity hold. `at` says where the residual was largest: the triple
-    and the parameters, enough to recompute it with /v1/morph. Computed once per space, in the compute
-    pool, and kept.
+    and the parameters, enough to recompute it with /v1/morph. Computed once per space however many ask,
+    in at most half of the compute pool, and kept; a request waits --derived-wait seconds for it, then
+    answers 202 (ask again at Location after Retry-After, which joins the same computation). A
+    computation nobody asks for in --derived-linger seconds is canceled.
 
     Args:
         id (str):
@@ -189,7 +203,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | SpaceProperties]
+        Response[Computing | Problem | SpaceProperties]
      """
 
 
@@ -209,7 +223,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
 
-) -> Problem | SpaceProperties | None:
+) -> Computing | Problem | SpaceProperties | None:
     """ The morph's properties on this space (seed 5.1, 5.12 to 5.14), checked on sampled triples.
 
      The identities m(A, B, 0) = A and m(A, B, 1) = B, linearity (5.12), distributivity (5.13) and
@@ -217,8 +231,10 @@ async def asyncio(
     syntheses at random weights, with parameters drawn from [-0.5, 1.5], divided by the largest distance
     between two bases. A property holds where its residual is at most its `tolerance`; the space is neat
     (5.14) where linearity and distributivity hold. `at` says where the residual was largest: the triple
-    and the parameters, enough to recompute it with /v1/morph. Computed once per space, in the compute
-    pool, and kept.
+    and the parameters, enough to recompute it with /v1/morph. Computed once per space however many ask,
+    in at most half of the compute pool, and kept; a request waits --derived-wait seconds for it, then
+    answers 202 (ask again at Location after Retry-After, which joins the same computation). A
+    computation nobody asks for in --derived-linger seconds is canceled.
 
     Args:
         id (str):
@@ -228,7 +244,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | SpaceProperties
+        Computing | Problem | SpaceProperties
      """
 
 
