@@ -182,6 +182,14 @@ pub struct Config {
         default_value_t = 86_400.0
     )]
     pub webhook_retry_seconds: f64,
+    /// Seconds a settled (delivered or failed) delivery and its event are
+    /// kept for the delivery log before they are deleted.
+    #[arg(
+        long,
+        env = "MORPHSPACE_WEBHOOK_RETENTION",
+        default_value_t = 259_200.0
+    )]
+    pub webhook_retention: f64,
     /// Fault injection for tests: every analysis panics.
     #[arg(skip)]
     #[doc(hidden)]
@@ -229,6 +237,7 @@ impl Config {
             webhook_allow_private: false,
             webhook_disable_after: 100,
             webhook_retry_seconds: 86_400.0,
+            webhook_retention: 259_200.0,
             demo: false,
             api_keys: None,
             log_format: LogFormat::Text,

@@ -265,6 +265,9 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     /// epoch), for one attempt each; an expired lease is taken over (a
     /// replica that died mid-attempt), so delivery is at least once.
     fn claim_deliveries(&self, until: f64, max: usize) -> Call<'_, Vec<DueDelivery>>;
+    /// Deletes deliveries settled before `before` (seconds since the
+    /// epoch) and the events left with none; the count deleted.
+    fn prune_deliveries(&self, before: f64) -> Call<'_, u64>;
     /// Records an attempt's end, and its endpoint's run of failures: at
     /// `disable_after` failed attempts in a row the endpoint is disabled,
     /// saying why, and its pending deliveries fail.

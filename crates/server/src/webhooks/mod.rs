@@ -25,8 +25,9 @@ use crate::store::{DueDelivery, Settled, Signal};
 
 /// Events an endpoint may subscribe to.
 pub const EVENTS: [&str; 3] = ["job.succeeded", "job.failed", "job.canceled"];
-/// Attempts in flight per replica.
-const IN_FLIGHT: usize = 16;
+/// Attempts in flight per replica; one tenant holds at most half of them,
+/// and one endpoint four (`store::sql::webhooks`'s lease).
+pub const IN_FLIGHT: usize = 16;
 /// How often the loop looks for due deliveries while there are some: a
 /// job's end is signalled (by any replica), and this replica's retries
 /// fall due at known times, but another replica's retries and lost signals
@@ -140,6 +141,9 @@ pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
     };
     let mut signals = state.store.subscribe();
     let mut attempts = JoinSet::new();
+    // A short retention (tests) is pruned as often as it makes sense to.
+    let every = Duration::from_secs_f64((state.config.webhook_retention / 4.0).clamp(0.5, 60.0));
+    let mut prune = tokio::time::interval(every);
     let mut wait = POLL;
     let mut signalled = true;
     // The earliest retry this replica scheduled (seconds since the epoch).
@@ -184,6 +188,14 @@ pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
                     Some(Signal::Changed(_) | Signal::Canceled(_) | Signal::Resync) => wait = POLL,
                     Some(_) => {}
                     None => signalled = false,
+                }
+            }
+            _ = prune.tick() => {
+                let before = unix_now() - state.config.webhook_retention;
+                match state.store.prune_deliveries(before).await {
+                    Ok(n) if n > 0 => tracing::debug!(pruned = n, "settled webhook deliveries deleted"),
+                    Ok(_) => {}
+                    Err(e) => tracing::warn!(error = %e, "could not prune webhook deliveries"),
                 }
             }
             _ = stop.changed() => {}

@@ -32,5 +32,6 @@ mod storage_faults;
 mod tenants;
 mod warp;
 mod web;
+mod webhook_fairness;
 mod webhook_guard;
 mod webhooks;

@@ -123,15 +123,6 @@ const CLAIM: &str = "WITH RECURSIVE tenants AS (
      WHERE seq IN (SELECT seq FROM next)
      RETURNING id, space_id, method, options, target, attempts, tenant, seq, batch_total, batch_invalid";
 
-/// Leases due webhook deliveries (see `store/sql/webhooks.rs`); rows
-/// another replica is leasing are skipped, not waited for.
-const DELIVERY_CLAIM: &str = "UPDATE deliveries SET lease_expires = $2
-     WHERE seq IN (SELECT seq FROM deliveries
-                   WHERE status = 'pending' AND next_at <= $1 AND (lease_expires IS NULL OR lease_expires < $1)
-                   ORDER BY next_at LIMIT $3
-                   FOR UPDATE SKIP LOCKED)
-     RETURNING id, webhook_id, url, secret, payload, attempts, created_unix";
-
 /// The PostgreSQL store.
 #[derive(Debug, Clone)]
 pub struct PgStore {

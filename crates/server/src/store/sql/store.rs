@@ -204,6 +204,10 @@ impl Store for Backend {
         Box::pin(super::webhooks::claim(&self.pool, until, max))
     }
 
+    fn prune_deliveries(&self, before: f64) -> Call<'_, u64> {
+        Box::pin(super::webhooks::prune(&self.pool, before))
+    }
+
     fn settle_delivery<'a>(
         &'a self,
         delivery: &'a DueDelivery,

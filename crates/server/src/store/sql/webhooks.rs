@@ -1,9 +1,13 @@
 //! The webhooks aggregate: a tenant's endpoints, and the outbox of
 //! deliveries. The outbox rows are written by the `jobs_outbox` trigger in
-//! the transaction that ends a job (see the migrations); this file leases
-//! them to the delivery loop and records how each attempt ended.
+//! the transaction that ends a job (see the migrations): the event once in
+//! `webhook_events`, a delivery row per endpoint. This file leases them to
+//! the delivery loop, fairly, records how each attempt ended, and prunes
+//! what was settled long ago.
 
-use super::{Db, DELIVERY_CLAIM, TENANT_LOCK};
+use sqlx::QueryBuilder;
+
+use super::{Db, TENANT_LOCK};
 
 use crate::clock::{now, unix_now};
 use crate::store::{DeliveryRecord, DueDelivery, Settled, StoreError, StoreResult, WebhookRecord};
@@ -152,12 +156,40 @@ pub(super) async fn deliveries(
         .collect())
 }
 
+/// Attempts in flight at once for one endpoint, over all replicas: a slow
+/// receiver holds at most this many of the delivery slots.
+pub const PER_ENDPOINT: i64 = 4;
+/// Attempts in flight at once for one tenant, over all replicas: half of
+/// one replica's slots (`webhooks::IN_FLIGHT`), so that one tenant's slow
+/// receivers always leave the other half to everyone else.
+pub const PER_TENANT: i64 = 8;
+
+/// Leases due deliveries, fairly: each tenant's due deliveries are ranked
+/// by when they fell due, and the lease takes the first of every tenant
+/// before the second of any, within `PER_ENDPOINT` and `PER_TENANT`
+/// attempts in flight (the leased rows count). The ranking reads every due
+/// delivery, which is the backlog of retries due now; the index on due
+/// rows keeps the rest out. The outer conditions recheck each row as the
+/// update finds it, so two replicas racing never lease one row twice.
+const CLAIM: &str = "UPDATE deliveries SET lease_expires = $2
+     WHERE seq IN (SELECT seq FROM (
+                       SELECT seq, next_at, leased,
+                           ROW_NUMBER() OVER (PARTITION BY COALESCE(webhook_id, id) ORDER BY leased DESC, next_at, seq) AS in_endpoint,
+                           ROW_NUMBER() OVER (PARTITION BY tenant ORDER BY leased DESC, next_at, seq) AS in_tenant
+                       FROM (SELECT seq, id, webhook_id, tenant, next_at,
+                                    (lease_expires IS NOT NULL AND lease_expires >= $1) AS leased
+                             FROM deliveries WHERE status = 'pending' AND next_at <= $1) AS due) AS ranked
+                   WHERE NOT leased AND in_endpoint <= $4 AND in_tenant <= $5
+                   ORDER BY in_tenant, next_at LIMIT $3)
+       AND status = 'pending' AND (lease_expires IS NULL OR lease_expires < $1)
+     RETURNING seq";
+
 #[derive(sqlx::FromRow)]
 struct Due {
     id: String,
     webhook_id: Option<String>,
-    url: String,
-    secret: String,
+    url: Option<String>,
+    secret: Option<String>,
     payload: String,
     attempts: i64,
     created_unix: f64,
@@ -177,24 +209,62 @@ pub(super) async fn claim(pool: &Pool, until: f64, max: usize) -> StoreResult<Ve
     if due.is_none() {
         return Ok(vec![]);
     }
-    let rows: Vec<Due> = sqlx::query_as(DELIVERY_CLAIM)
+    let leased: Vec<i64> = sqlx::query_scalar(CLAIM)
         .bind(t)
         .bind(until)
         .bind(max as i64)
+        .bind(PER_ENDPOINT)
+        .bind(PER_TENANT)
         .fetch_all(pool)
         .await?;
+    if leased.is_empty() {
+        return Ok(vec![]);
+    }
+    // The event and the endpoint's address, read as they are now.
+    let mut q = QueryBuilder::<Db>::new(
+        "SELECT d.id, d.webhook_id, COALESCE(w.url, e.url) AS url, COALESCE(w.secret, e.secret) AS secret,
+                e.payload, d.attempts, d.created_unix
+         FROM deliveries d JOIN webhook_events e ON e.id = d.event_id
+              LEFT JOIN webhooks w ON w.id = d.webhook_id
+         WHERE d.seq IN (",
+    );
+    let mut seqs = q.separated(", ");
+    for s in leased {
+        seqs.push_bind(s);
+    }
+    q.push(") ORDER BY d.seq");
+    let rows: Vec<Due> = q.build_query_as().fetch_all(pool).await?;
     Ok(rows
         .into_iter()
         .map(|d| DueDelivery {
             id: d.id,
             webhook_id: d.webhook_id,
-            url: d.url,
-            secret: d.secret,
+            url: d.url.unwrap_or_default(),
+            secret: d.secret.unwrap_or_default(),
             payload: d.payload,
             attempts: d.attempts,
             created_unix: d.created_unix,
         })
         .collect())
+}
+
+/// Deletes the deliveries settled (delivered or failed) before `before`,
+/// and the events no delivery names any more. Pending ones stay, however
+/// old: they are retried until `--webhook-retry-seconds`.
+pub(super) async fn prune(pool: &Pool, before: f64) -> StoreResult<u64> {
+    let n = sqlx::query("DELETE FROM deliveries WHERE status <> 'pending' AND created_unix < $1")
+        .bind(before)
+        .execute(pool)
+        .await?
+        .rows_affected();
+    sqlx::query(
+        "DELETE FROM webhook_events WHERE created_unix < $1
+           AND NOT EXISTS (SELECT 1 FROM deliveries d WHERE d.event_id = webhook_events.id)",
+    )
+    .bind(before)
+    .execute(pool)
+    .await?;
+    Ok(n)
 }
 
 /// The attempt and its endpoint's run of failures in one transaction.
