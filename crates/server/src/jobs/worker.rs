@@ -90,6 +90,11 @@ pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
     let workers = state.config.worker_count();
     let lease = state.config.lease_seconds;
     let slots = Arc::new(Semaphore::new(workers));
+    // One slot beyond the workers', for jobs whose cost is bounded before
+    // they start: while long jobs hold every worker slot, a least-squares
+    // job still starts at once instead of waiting up to --max-job-seconds.
+    let reserve = Arc::new(Semaphore::new(usize::from(workers > 0)));
+    let mut reserve_drained = false;
     let pace = Arc::new(Pace(AtomicU64::new(u64::MAX)));
     let mut ahead: VecDeque<(ClaimedJob, Instant)> = VecDeque::new();
     let mut jobs = JoinSet::new();
@@ -100,7 +105,33 @@ pub async fn run(state: Arc<AppState>, mut stop: watch::Receiver<bool>) {
             break;
         }
         let first = tokio::select! {
+            biased;
             p = slots.clone().acquire_owned() => p.expect("the slots are never closed"),
+            r = reserve.clone().acquire_owned(), if !reserve_drained => {
+                let r = r.expect("the reserve is never closed");
+                match state.store.claim_short(&me, lease).await {
+                    Ok(Some(job)) => {
+                        state.store.publish(Signal::Changed(job.id.clone()));
+                        jobs.spawn(run_and_log(state.clone(), job, r, pace.clone()));
+                    }
+                    Ok(None) => reserve_drained = true,
+                    Err(e) => {
+                        tracing::warn!(error = %e, "could not claim a short job");
+                        reserve_drained = true;
+                    }
+                }
+                continue;
+            }
+            _ = state.running.wake.notified(), if reserve_drained => {
+                // The wake was for the slots' claim too.
+                reserve_drained = false;
+                drained = false;
+                continue;
+            }
+            _ = tokio::time::sleep(IDLE_POLL), if reserve_drained => {
+                reserve_drained = false;
+                continue;
+            }
             changed = stop.changed() => {
                 if changed.is_err() {
                     break;

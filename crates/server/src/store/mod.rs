@@ -191,6 +191,10 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     /// one with the fewest running first), first in, first out within a
     /// tenant; an expired lease is taken over. In queue order.
     fn claim<'a>(&'a self, owner: &'a str, lease: f64, max: usize) -> Call<'a, Vec<ClaimedJob>>;
+    /// Claims one job whose cost is bounded before it starts (a single
+    /// least-squares or projection analysis), as [`Store::claim`] does,
+    /// for the worker slot reserved for them.
+    fn claim_short<'a>(&'a self, owner: &'a str, lease: f64) -> Call<'a, Option<ClaimedJob>>;
     /// A job's target kept apart from its row (`ClaimedJob::target` is
     /// `None`), while the job has not ended.
     fn job_target<'a>(&'a self, id: &'a str) -> Call<'a, Option<Vec<f64>>>;

@@ -25,6 +25,7 @@ mod postgres;
 mod queue;
 mod reliability;
 mod renditions;
+mod reserve;
 mod schemathesis;
 mod soak;
 mod spaces;

@@ -87,7 +87,13 @@ const PROCESSING: &str = "jobs.status = 'processing'";
 /// that join is a handful of primary-key probes (joined whole, the planner
 /// hashed every unfinished row: 1.9 ms a claim at 2000 waiting, against
 /// 0.3 ms).
-const CLAIM: &str = "WITH RECURSIVE tenants AS (
+/// The claim, with a filter on its candidates (the waiting jobs `j`, and
+/// the processing ones taken over): none for the workers' slots, or
+/// `SHORT` for the reserved one.
+macro_rules! claim_sql {
+    ($waiting:literal, $taken:literal) => {
+        concat!(
+            "WITH RECURSIVE tenants AS (
          (SELECT tenant FROM jobs WHERE status = 'enqueued' ORDER BY tenant LIMIT 1)
          UNION ALL
          SELECT (SELECT j.tenant FROM jobs j WHERE j.status = 'enqueued' AND j.tenant > t.tenant
@@ -100,12 +106,16 @@ const CLAIM: &str = "WITH RECURSIVE tenants AS (
          SELECT w.seq, w.tenant, w.k FROM tenants t CROSS JOIN LATERAL (
              SELECT j.seq, j.tenant, ROW_NUMBER() OVER (ORDER BY j.seq) AS k FROM jobs j
              WHERE j.status = 'enqueued' AND j.tenant = t.tenant
-               AND (j.not_before IS NULL OR j.not_before <= $1)
+               AND (j.not_before IS NULL OR j.not_before <= $1)",
+            $waiting,
+            "
              ORDER BY j.seq LIMIT $5 + 64) w
          WHERE t.tenant IS NOT NULL
          UNION ALL
          SELECT seq, tenant, 0 FROM jobs
-         WHERE status = 'processing' AND (lease_expires IS NULL OR lease_expires < $1)),
+         WHERE status = 'processing' AND (lease_expires IS NULL OR lease_expires < $1)",
+            $taken,
+            "),
      ranked AS (
          SELECT w.seq, COALESCE(r.n, 0) + w.k AS rank FROM waiting w
          LEFT JOIN running r ON r.tenant = w.tenant
@@ -121,7 +131,17 @@ const CLAIM: &str = "WITH RECURSIVE tenants AS (
      UPDATE jobs SET status = 'processing', started_at = $2, attempts = attempts + 1,
          lease_owner = $3, lease_expires = $4
      WHERE seq IN (SELECT seq FROM next)
-     RETURNING id, space_id, method, options, target, attempts, tenant, seq, batch_total, batch_invalid";
+     RETURNING id, space_id, method, options, target, attempts, tenant, seq, batch_total, batch_invalid"
+        )
+    };
+}
+const CLAIM: &str = claim_sql!("", "");
+/// The reserved slot's claim: only jobs whose cost is bounded before they
+/// start (single least-squares or projection analyses).
+const CLAIM_SHORT: &str = claim_sql!(
+    " AND j.method IN ('least_squares', 'projection') AND j.batch_total IS NULL",
+    " AND method IN ('least_squares', 'projection') AND batch_total IS NULL"
+);
 
 /// The PostgreSQL store.
 #[derive(Debug, Clone)]

@@ -6,7 +6,7 @@ use serde_json::value::RawValue;
 use serde_json::Value;
 use sqlx::QueryBuilder;
 
-use super::{Db, CLAIM, EMPTY_BLOB, ENDS, NEW_JOBS, PROCESSING, TENANT_LOCK, UNHEX};
+use super::{Db, CLAIM, CLAIM_SHORT, EMPTY_BLOB, ENDS, NEW_JOBS, PROCESSING, TENANT_LOCK, UNHEX};
 
 use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
@@ -544,13 +544,15 @@ pub(super) async fn claim(
     owner: &str,
     lease: f64,
     max: usize,
+    short_only: bool,
 ) -> StoreResult<Vec<ClaimedJob>> {
     if max == 0 {
         return Ok(vec![]);
     }
+    let sql = if short_only { CLAIM_SHORT } else { CLAIM };
     loop {
         let t = unix_now();
-        let mut rows: Vec<Claimed> = sqlx::query_as(CLAIM)
+        let mut rows: Vec<Claimed> = sqlx::query_as(sql)
             .bind(t)
             .bind(now())
             .bind(owner)

@@ -101,7 +101,15 @@ impl Store for Backend {
     }
 
     fn claim<'a>(&'a self, owner: &'a str, lease: f64, max: usize) -> Call<'a, Vec<ClaimedJob>> {
-        Box::pin(super::jobs::claim(&self.relaxed, owner, lease, max))
+        Box::pin(super::jobs::claim(&self.relaxed, owner, lease, max, false))
+    }
+
+    fn claim_short<'a>(&'a self, owner: &'a str, lease: f64) -> Call<'a, Option<ClaimedJob>> {
+        Box::pin(async move {
+            Ok(super::jobs::claim(&self.relaxed, owner, lease, 1, true)
+                .await?
+                .pop())
+        })
     }
 
     fn job_target<'a>(&'a self, id: &'a str) -> Call<'a, Option<Vec<f64>>> {

@@ -89,7 +89,13 @@ const PROCESSING: &str = "+jobs.status = 'processing'";
 /// queues). `INDEXED BY`, because the planner otherwise reads every
 /// enqueued job by the status index to find the least tenant; the
 /// repeated `status IN` is what lets it use that partial index.
-const CLAIM: &str = "WITH RECURSIVE tenants(tenant) AS (
+/// The claim, with a filter on its candidates (the waiting jobs `w`, and
+/// the processing ones taken over): none for the workers' slots, or
+/// `SHORT` for the reserved one.
+macro_rules! claim_sql {
+    ($waiting:literal, $taken:literal) => {
+        concat!(
+            "WITH RECURSIVE tenants(tenant) AS (
          SELECT (SELECT tenant FROM jobs INDEXED BY jobs_unfinished
                  WHERE status IN ('enqueued', 'processing') AND status = 'enqueued'
                  ORDER BY tenant LIMIT 1)
@@ -106,19 +112,33 @@ const CLAIM: &str = "WITH RECURSIVE tenants(tenant) AS (
              SELECT j.seq, j.tenant FROM tenants t JOIN jobs j ON j.seq IN (
                  SELECT w.seq FROM jobs w INDEXED BY jobs_unfinished
                  WHERE w.status IN ('enqueued', 'processing') AND w.status = 'enqueued'
-                   AND w.tenant = t.tenant AND (w.not_before IS NULL OR w.not_before <= $1)
+                   AND w.tenant = t.tenant AND (w.not_before IS NULL OR w.not_before <= $1)",
+            $waiting,
+            "
                  ORDER BY w.seq LIMIT $5)
              WHERE t.tenant IS NOT NULL
              UNION ALL
              SELECT seq, tenant FROM jobs
-             WHERE status = 'processing' AND (lease_expires IS NULL OR lease_expires < $1))),
+             WHERE status = 'processing' AND (lease_expires IS NULL OR lease_expires < $1)",
+            $taken,
+            ")),
      next AS (
          SELECT waiting.seq FROM waiting LEFT JOIN running ON running.tenant = waiting.tenant
          ORDER BY COALESCE(running.n, 0) + waiting.k, waiting.seq LIMIT $5)
      UPDATE jobs SET status = 'processing', started_at = $2, attempts = attempts + 1,
          lease_owner = $3, lease_expires = $4
      WHERE seq IN (SELECT seq FROM next)
-     RETURNING id, space_id, method, options, target, attempts, tenant, seq, batch_total, batch_invalid";
+     RETURNING id, space_id, method, options, target, attempts, tenant, seq, batch_total, batch_invalid"
+        )
+    };
+}
+const CLAIM: &str = claim_sql!("", "");
+/// The reserved slot's claim: only jobs whose cost is bounded before they
+/// start (single least-squares or projection analyses).
+const CLAIM_SHORT: &str = claim_sql!(
+    " AND w.method IN ('least_squares', 'projection') AND w.batch_total IS NULL",
+    " AND method IN ('least_squares', 'projection') AND batch_total IS NULL"
+);
 
 /// The log filter that keeps the driver's per-statement logs out of the
 /// service's default `info` level (slow-statement warnings stay).
