@@ -113,9 +113,10 @@ pub struct Config {
     pub max_space_values: usize,
     /// Bytes of bases and precomputation the in-memory space cache keeps;
     /// the least recently used spaces beyond it are dropped (and reloaded
-    /// from the database when asked for).
-    #[arg(long, env = "MORPHSPACE_CACHE_BYTES", default_value_t = 4 << 30)]
-    pub cache_bytes: usize,
+    /// from the database when asked for). Default: a quarter of the memory
+    /// the process may use (its cgroup's limit, or the machine's).
+    #[arg(long, env = "MORPHSPACE_CACHE_BYTES")]
+    pub cache_bytes: Option<usize>,
     /// Request-time computations run at once (default: the number of cores).
     #[arg(long, env = "MORPHSPACE_COMPUTE_THREADS")]
     pub compute_threads: Option<usize>,
@@ -124,9 +125,10 @@ pub struct Config {
     pub compute_queue: usize,
     /// Estimated working memory, in bytes, of all request-time computations
     /// at once; a request waits for its share, and one larger than all of it
-    /// is refused 413.
-    #[arg(long, env = "MORPHSPACE_MAX_INFLIGHT_BYTES", default_value_t = 8 << 30)]
-    pub max_inflight_bytes: usize,
+    /// is refused 413. Default: half of the memory the process may use (its
+    /// cgroup's limit, or the machine's).
+    #[arg(long, env = "MORPHSPACE_MAX_INFLIGHT_BYTES")]
+    pub max_inflight_bytes: Option<usize>,
     /// Longest `max_seconds` an analysis may ask for; beyond, 422.
     #[arg(long, env = "MORPHSPACE_MAX_JOB_SECONDS", default_value_t = 3600.0)]
     pub max_job_seconds: f64,
@@ -222,10 +224,10 @@ impl Config {
             max_object_values: 1 << 25,
             max_space_values: 1 << 27,
             max_batch: 10_000,
-            cache_bytes: 4 << 30,
+            cache_bytes: None,
             compute_threads: None,
             compute_queue: 64,
-            max_inflight_bytes: 8 << 30,
+            max_inflight_bytes: None,
             max_job_seconds: 3600.0,
             derived_wait: 20.0,
             derived_linger: 30.0,
@@ -251,6 +253,20 @@ impl Config {
         } else {
             self.rate_burst
         }
+    }
+
+    /// Bytes the space cache keeps (`--cache-bytes`, or a quarter of the
+    /// process's memory).
+    pub fn cache_byte_count(&self) -> usize {
+        self.cache_bytes
+            .unwrap_or_else(|| (crate::machine::memory_bytes() / 4) as usize)
+    }
+
+    /// Working memory of request-time computations at once
+    /// (`--max-inflight-bytes`, or half of the process's memory).
+    pub fn inflight_byte_count(&self) -> usize {
+        self.max_inflight_bytes
+            .unwrap_or_else(|| (crate::machine::memory_bytes() / 2) as usize)
     }
 
     /// Request-time computations run at once.

@@ -25,6 +25,7 @@ pub mod idempotency;
 pub mod jobs;
 pub mod keyed;
 pub mod limits;
+pub mod machine;
 pub mod metrics;
 pub mod negotiate;
 pub mod nul;

@@ -55,14 +55,14 @@ impl AppState {
         let compute = ComputePool::new(
             config.compute_thread_count(),
             config.compute_queue,
-            config.max_inflight_bytes,
+            config.inflight_byte_count(),
         );
         let metrics = Metrics::default();
         AppState {
             cursor_key: CursorKey(cursor_key),
             spaces: Spaces {
                 store: store.clone(),
-                cache: SpaceCache::new(config.cache_bytes),
+                cache: SpaceCache::new(config.cache_byte_count()),
                 compute: compute.clone(),
             },
             idempotency: Idempotency::new(store.clone(), &config),

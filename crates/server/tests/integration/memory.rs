@@ -37,7 +37,7 @@ async fn peak_memory_stays_within_a_small_multiple_of_the_request() {
     let (dir, db) = temp_database();
     let app = spawn_with(dir, db, |c| {
         c.workers = Some(0);
-        c.cache_bytes = 0; // measure the request, not what the cache keeps
+        c.cache_bytes = Some(0); // measure the request, not what the cache keeps
     })
     .await;
     let mut report = Vec::new();
@@ -169,7 +169,7 @@ async fn big_values_leave_nothing_resident_behind() {
     let (dir, db) = temp_database();
     let app = spawn_with(dir, db, |c| {
         c.workers = Some(1);
-        c.cache_bytes = 0;
+        c.cache_bytes = Some(0);
     })
     .await;
     let d = 1 << 19;
