@@ -134,7 +134,9 @@ def finding_1(binary):
     """Two GETs of /properties on a slow warp space, cut off by the client
     after 2 s: computations started, and the CPU the service spends in the
     10 s after both clients left."""
-    s = Service(binary, flags=["--demo", "--derived-linger", "2"])
+    help_text = subprocess.run([binary, "serve", "--help"], capture_output=True, text=True).stdout
+    linger = ["--derived-linger", "2"] if "--derived-linger" in help_text else []
+    s = Service(binary, flags=["--demo", *linger])
     try:
         c = httpx.Client(timeout=30)
         faces = [sp for sp in c.get(s.url + "/v1/spaces").json()["results"] if sp["morph"] == "warp"][0]

@@ -117,7 +117,10 @@ pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error +
             .map_err(|e| format!("registering the demo spaces: {e:?}"))?;
         tracing::info!(added, "demo spaces registered");
     }
-    let expiry = tokio::spawn(idempotency::expire_keys(state.idempotency.clone()));
+    let (idem, store) = (state.idempotency.clone(), state.store.clone());
+    let expiry = tokio::spawn(async move {
+        tokio::join!(idempotency::expire_keys(idem), sweep_base_parts(store));
+    });
     let (router, routes) = router::router_and_routes(state.clone());
     let fd_limit = serve::raise_fd_limit();
     let limits = serve::ConnLimits {
@@ -243,5 +246,16 @@ impl Server {
         let _ = ctrl_c.await;
         tracing::info!("shutting down");
         self.shutdown().await;
+    }
+}
+
+/// Deletes orphaned parts of bases every ten minutes, until the process ends.
+async fn sweep_base_parts(store: store::SharedStore) {
+    let mut every = tokio::time::interval(std::time::Duration::from_secs(600));
+    loop {
+        every.tick().await;
+        if let Err(e) = store.sweep_base_parts().await {
+            tracing::warn!(error = %e, "could not sweep orphaned parts of bases");
+        }
     }
 }

@@ -203,6 +203,9 @@ pub trait Store: Send + Sync + std::fmt::Debug {
     /// value costs SQLite tens of milliseconds, which that commit, and so
     /// the job's end, would wait for.
     fn drop_targets<'a>(&'a self, id: Option<&'a str>) -> Call<'a, u64>;
+    /// Deletes the stored parts of bases whose space's row never came (a
+    /// registration cut off between them), an hour after they were written.
+    fn sweep_base_parts(&self) -> Call<'_, u64>;
     /// Extends an attempt's lease; false when the attempt no longer owns its
     /// job (canceled, or reclaimed after its lease expired).
     fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool>;

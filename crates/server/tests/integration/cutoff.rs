@@ -143,7 +143,7 @@ async fn cut_off_registrations_leave_no_lock_and_no_half_written_space() {
     use crate::common::database::{integrity, sql};
     let half = sql(
         &db,
-        "SELECT CAST(COUNT(*) AS TEXT) FROM spaces s WHERE s.base_count != (SELECT COUNT(*) FROM bases b WHERE b.space_id = s.id)",
+        "SELECT CAST(COUNT(*) AS TEXT) FROM spaces s WHERE s.base_count != (SELECT COUNT(DISTINCT b.idx) FROM base_parts b WHERE b.space_id = s.id)",
         &[],
     )
     .await;

@@ -5,6 +5,7 @@
 mod animate;
 mod architecture;
 mod batch;
+mod big_writes;
 mod clients;
 mod common;
 mod contract;

@@ -190,16 +190,20 @@ async fn outbox_bytes(app: &TestApp) -> f64 {
     app.sql(sql, &[]).await[0].parse().unwrap()
 }
 
-#[tokio::test]
-async fn an_event_is_stored_once_and_settled_deliveries_are_pruned() {
+async fn outbox_app(retention: f64) -> TestApp {
     let (dir, db) = temp_database();
-    let app = spawn_with(dir, db, |c| {
+    spawn_with(dir, db, |c| {
         c.api_keys = Some("alpha-key".into());
         c.webhook_allow_private = true;
         c.workers = Some(1);
-        c.webhook_retention = 2.0;
+        c.webhook_retention = retention;
     })
-    .await;
+    .await
+}
+
+#[tokio::test]
+async fn an_event_is_stored_once_however_many_endpoints_take_it() {
+    let app = outbox_app(259_200.0).await;
     let (url, rx) = receiver(Duration::ZERO).await;
     let sid = space(&app, "alpha-key").await;
     // 40 endpoints with 2 KB URLs.
@@ -223,7 +227,21 @@ async fn an_event_is_stored_once_and_settled_deliveries_are_pruned() {
         per_job < 40_000.0,
         "{per_job} bytes of outbox a job for 40 endpoints"
     );
-    // Delivered, and older than the retention: deleted, with their events.
+    eprintln!("{per_job:.0} bytes of outbox a job for 40 endpoints with 2 KB URLs");
+}
+
+#[tokio::test]
+async fn settled_deliveries_and_their_events_are_pruned_after_the_retention() {
+    let app = outbox_app(2.0).await;
+    let (url, rx) = receiver(Duration::ZERO).await;
+    let sid = space(&app, "alpha-key").await;
+    for k in 0..3 {
+        register(&app, "alpha-key", &format!("{url}/{k}")).await;
+    }
+    for _ in 0..3 {
+        job(&app, "alpha-key", &sid).await;
+    }
+    wait_for(&rx, 9, Duration::from_secs(60)).await;
     let deadline = Instant::now() + Duration::from_secs(30);
     loop {
         let left = app
@@ -241,7 +259,4 @@ async fn an_event_is_stored_once_and_settled_deliveries_are_pruned() {
         );
         tokio::time::sleep(Duration::from_millis(200)).await;
     }
-    eprintln!(
-        "{per_job:.0} bytes of outbox a job for 40 endpoints with 2 KB URLs; pruned after 2 s"
-    );
 }

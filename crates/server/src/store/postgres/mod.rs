@@ -54,6 +54,12 @@ const BEGIN: &str = "BEGIN";
 /// against the megabytes such a read moves, and it happens once per space
 /// per replica (its bases) or per job read back (its target).
 const BULKY_READ: Option<usize> = Some(1 << 20);
+
+/// PostgreSQL's writers take row locks, not one lock for the database:
+/// no turn to wait for (see the SQLite backend's).
+fn write_turn(_: &PgPool) -> Option<std::sync::Arc<tokio::sync::Mutex<()>>> {
+    None
+}
 type Backend = PgStore;
 /// An empty bytea literal.
 const EMPTY_BLOB: &str = "''::bytea";

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use morphspace_core::{Kind, Space};
 
 use super::{Backend, Db, EMPTY_BLOB, TENANT_LOCK};
-use crate::clock::now;
+use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
 use crate::store::format::{
     alignment_from_doc, alignment_to_doc, blob_view, from_blob, quality_from_doc, quality_to_doc,
@@ -61,9 +61,20 @@ impl TryFrom<Row> for SpaceRecord {
     }
 }
 
-/// Stores a space and its bases in one transaction, if its tenant keeps
-/// fewer than `limit` spaces (exactly, across replicas: near the limit
-/// under `TENANT_LOCK`, as for jobs); false when it keeps that many.
+/// Bytes of one stored part of a base: the most one write transaction
+/// holds the write lock for while a space's bases are written.
+const PART_BYTES: usize = 4 << 20;
+
+/// Stores a space, if its tenant keeps fewer than `limit` spaces (exactly,
+/// across replicas: near the limit under `TENANT_LOCK`, as for jobs); false
+/// when it keeps that many.
+///
+/// The bases go first, in parts of `PART_BYTES`, each its own short write,
+/// so that other writers take turns with a registration of hundreds of MB
+/// instead of waiting behind it; then one small transaction counts the
+/// tenant's spaces and inserts the space's row, which is what makes the
+/// space exist. Parts whose row never came are deleted (at once where the
+/// insert is refused; by [`sweep_parts`] where the process died).
 ///
 /// Statements that bind large blobs are not kept in the connection's
 /// statement cache (`persistent(false)`): sqlx clears a cached statement's
@@ -76,7 +87,34 @@ pub(super) async fn insert(
     space: Arc<Space>,
     limit: i64,
 ) -> StoreResult<bool> {
-    super::transaction::write(&store.pool, move |tx| {
+    let created = unix_now();
+    for i in 0..space.base_count() {
+        let bytes = space.base(i).len() * 8;
+        for (part, start) in (0..bytes.max(1)).step_by(PART_BYTES).enumerate() {
+            let (id, space) = (r.id.clone(), space.clone());
+            super::transaction::write(&store.pool, move |tx| {
+                Box::pin(async move {
+                    let blob = blob_view(space.base(i));
+                    let end = (start + PART_BYTES).min(blob.len());
+                    sqlx::query(
+                        "INSERT INTO base_parts (space_id, idx, part, data, created_unix) VALUES ($1, $2, $3, $4, $5)",
+                    )
+                    .bind(&id)
+                    .bind(i as i64)
+                    .bind(part as i64)
+                    .bind(&blob[start.min(end)..end])
+                    .bind(created)
+                    .persistent(false)
+                    .execute(&mut *tx)
+                    .await?;
+                    Ok(())
+                })
+            })
+            .await?;
+        }
+    }
+    let id = r.id.clone();
+    let inserted = super::transaction::write(&store.pool, move |tx| {
             Box::pin(async move {
                 let count = "SELECT COUNT(*) FROM spaces WHERE tenant = $1";
                 let mut kept: i64 = sqlx::query_scalar(count)
@@ -118,19 +156,32 @@ pub(super) async fn insert(
                 .persistent(false)
                 .execute(&mut *tx)
                 .await?;
-                for (i, b) in space.bases().iter().enumerate() {
-                    sqlx::query("INSERT INTO bases (space_id, idx, data) VALUES ($1, $2, $3)")
-                        .bind(&r.id)
-                        .bind(i as i64)
-                        .bind(blob_view(b).as_ref())
-                        .persistent(false)
-                        .execute(&mut *tx)
-                        .await?;
-                }
                 Ok(true)
             })
         })
-        .await
+        .await;
+    if !matches!(inserted, Ok(true)) {
+        // Refused, or failed: the parts belong to no space.
+        let _ = sqlx::query("DELETE FROM base_parts WHERE space_id = $1")
+            .bind(&id)
+            .execute(&store.pool)
+            .await;
+    }
+    inserted
+}
+
+/// Deletes the parts of bases whose space never came (a registration cut
+/// off, or a process that died, between its parts and its row), once they
+/// are an hour old; the count deleted.
+pub(super) async fn sweep_parts(pool: &Pool) -> StoreResult<u64> {
+    Ok(sqlx::query(
+        "DELETE FROM base_parts WHERE created_unix < $1
+           AND NOT EXISTS (SELECT 1 FROM spaces s WHERE s.id = base_parts.space_id)",
+    )
+    .bind(unix_now() - 3600.0)
+    .execute(pool)
+    .await?
+    .rows_affected())
 }
 
 pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<SpaceRecord>> {
@@ -164,11 +215,25 @@ pub(super) async fn load(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Opt
     .fetch_optional(&mut *conn)
     .await?
     .ok_or(StoreError::NotFound)?;
-    let blobs: Vec<(Vec<u8>,)> =
-        sqlx::query_as("SELECT data FROM bases WHERE space_id = $1 ORDER BY idx")
+    let parts: Vec<(i64, Vec<u8>)> =
+        sqlx::query_as("SELECT idx, data FROM base_parts WHERE space_id = $1 ORDER BY idx, part")
             .bind(id)
             .fetch_all(&mut *conn)
             .await?;
+    let mut blobs: Vec<(Vec<u8>,)> = Vec::with_capacity(record.base_count);
+    for (idx, data) in parts {
+        match blobs.len() as i64 - 1 {
+            last if last == idx => blobs.last_mut().expect("a base").0.extend_from_slice(&data),
+            _ => blobs.push((data,)),
+        }
+    }
+    if blobs.len() != record.base_count {
+        return Err(StoreError::Corrupt(format!(
+            "space {id}: {} of its {} bases",
+            blobs.len(),
+            record.base_count
+        )));
+    }
     let read = blobs.iter().map(|(b,)| b.len()).sum::<usize>()
         + heavy.gram.as_ref().map_or(0, Vec::len)
         + heavy.projection.as_ref().map_or(0, Vec::len);
@@ -265,6 +330,10 @@ pub(super) async fn delete(
                 if gone == 0 {
                     return Ok(None);
                 }
+                sqlx::query("DELETE FROM base_parts WHERE space_id = $1")
+                    .bind(&id)
+                    .execute(&mut *tx)
+                    .await?;
                 let canceled: Vec<(String,)> = sqlx::query_as(&format!(
                     "UPDATE jobs SET status = 'canceled', finished_at = $1, target = {EMPTY_BLOB}, error = $2
                      WHERE space_id = $3 AND status IN ('enqueued', 'processing') RETURNING id",

@@ -122,6 +122,10 @@ impl Store for Backend {
         Box::pin(super::jobs::drop_targets(&self.relaxed, id))
     }
 
+    fn sweep_base_parts(&self) -> Call<'_, u64> {
+        Box::pin(super::spaces::sweep_parts(&self.pool))
+    }
+
     fn heartbeat<'a>(&'a self, id: &'a str, attempt: i64, lease: f64) -> Call<'a, bool> {
         Box::pin(super::jobs::heartbeat(&self.relaxed, id, attempt, lease))
     }

@@ -19,7 +19,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use super::{Db, BEGIN, BULKY_READ};
+use super::{write_turn, Db, BEGIN, BULKY_READ};
 use crate::store::{StoreError, StoreResult};
 use futures_util::future::BoxFuture;
 
@@ -58,7 +58,12 @@ pub async fn write<T: Send + 'static>(
     let pool = pool.clone();
     let wanted = Arc::new(AtomicBool::new(true));
     let _abandon = Abandon(wanted.clone());
+    let turn = write_turn(&pool);
     let task = tokio::spawn(async move {
+        let _turn = match &turn {
+            Some(t) => Some(t.lock().await),
+            None => None,
+        };
         let mut conn = pool.acquire().await?;
         sqlx::query(BEGIN).execute(&mut *conn).await?;
         // A write whose request went away while it waited for the lock is

@@ -48,6 +48,23 @@ const BEGIN: &str = "BEGIN IMMEDIATE";
 /// `cache_size`: a connection keeps nothing of a big read, and closing it
 /// would only drop that cache.
 const BULKY_READ: Option<usize> = None;
+
+/// The turn of a write transaction on this database file: SQLite has one
+/// writer at a time, and a writer that waits for the lock polls for it
+/// (its busy handler sleeps up to 100 ms between tries), so a writer in a
+/// loop of short transactions (a big space's parts of bases) retook the
+/// lock before a waiting one looked again and held it off for seconds.
+/// Taking turns in a fair queue in the process first gives every write its
+/// turn after at most the ones queued before it. Both pools of a store
+/// share it (they open one file).
+fn write_turn(pool: &SqlitePool) -> Option<Arc<tokio::sync::Mutex<()>>> {
+    static TURNS: std::sync::LazyLock<
+        Mutex<std::collections::HashMap<std::path::PathBuf, Arc<tokio::sync::Mutex<()>>>>,
+    > = std::sync::LazyLock::new(Default::default);
+    let file = pool.connect_options().get_filename().to_path_buf();
+    let mut turns = TURNS.lock().expect("write turns");
+    Some(turns.entry(file).or_default().clone())
+}
 type Backend = SqliteStore;
 /// An empty blob literal.
 const EMPTY_BLOB: &str = "X''";
