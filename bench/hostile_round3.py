@@ -141,8 +141,9 @@ def finding_1(binary):
         c = httpx.Client(timeout=30)
         faces = [sp for sp in c.get(s.url + "/v1/spaces").json()["results"] if sp["morph"] == "warp"][0]
         bases = []
-        for i in range(faces["base_count"] if "base_count" in faces else 3):
-            b = c.get(f"{s.url}/v1/spaces/{faces['id']}/bases/{i}").json()["object"]
+        for i in range(faces.get("base_count", 3)):
+            b = c.get(f"{s.url}/v1/spaces/{faces['id']}/bases/{i}").json()
+            b = b.get("object", b)
             k = 4
             w, h, ch = b["width"], b["height"], b["channels"]
             px = np.asarray(b["pixels"], float).reshape(h, w, ch).repeat(k, 0).repeat(k, 1)

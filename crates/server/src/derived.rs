@@ -30,10 +30,10 @@ use std::time::{Duration, Instant};
 use morphspace_core::Control;
 use tokio::sync::{watch, Semaphore};
 
+use crate::codec::encoded::Encoded;
 use crate::compute::{ComputePool, Cost};
 use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::metrics::Metrics;
-use crate::routes::Encoded;
 
 /// What a request gets: the view, or word that it is still being computed.
 pub enum Answer {

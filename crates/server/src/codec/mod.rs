@@ -1,5 +1,6 @@
 //! Objects in and out of the API: JSON by kind, PNG, OBJ and SVG.
 
+pub mod encoded;
 pub mod gltf;
 pub mod json;
 pub mod obj;

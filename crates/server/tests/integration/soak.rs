@@ -1,5 +1,7 @@
-//! A soak: several tenants mixing valid requests with cut-off, oversized
-//! and malformed ones for a while (15 s here; `MORPHSPACE_SOAK_SECONDS=60
+//! A soak: several tenants mixing valid requests (synthesis, registration,
+//! jobs, derived views, a batch's event stream, with one tenant's webhooks
+//! going to slow receivers) with cut-off, oversized and malformed ones for
+//! a while (15 s here; `MORPHSPACE_SOAK_SECONDS=60
 //! cargo test -p morphspace-server --test soak -- --nocapture` for the
 //! minute the issue asks for). Every valid request succeeds, `/healthz`
 //! stays fast, memory comes back, and the database is intact.
@@ -31,8 +33,25 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
         // Idle keep-alive connections are closed after a second, so that
         // what the clients left open is gone when memory is measured.
         c.idle_timeout = 1.0;
+        // The slow receivers below are on loopback.
+        c.webhook_allow_private = true;
+        c.derived_wait = 0.5;
     })
     .await;
+    // Webhooks with slow receivers: t1's eight endpoints answer after 2 s.
+    let slow = {
+        let app = axum::Router::new().route(
+            "/{*rest}",
+            axum::routing::post(|| async {
+                tokio::time::sleep(Duration::from_secs(2)).await;
+                axum::http::StatusCode::NO_CONTENT
+            }),
+        );
+        let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+        let port = listener.local_addr().unwrap().port();
+        tokio::spawn(async move { axum::serve(listener, app).await.unwrap() });
+        format!("http://127.0.0.1:{port}")
+    };
     let url = app.url.clone();
     let keys = ["t1", "t2", "t3"];
     // Warm up: one of everything, then the baseline memory.
@@ -61,6 +80,16 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
         assert_eq!(r.status(), 201);
         let v: Value = r.json().await.unwrap();
         spaces.push(v["id"].as_str().unwrap().to_string());
+    }
+    for k in 0..8 {
+        let r = client
+            .post(format!("{url}/v1/webhooks"))
+            .bearer_auth("t1")
+            .json(&json!({"url": format!("{slow}/hook/{k}")}))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 201);
     }
     tokio::time::sleep(Duration::from_millis(300)).await;
     // A warm-up round of the same mix fills the caches a running service
@@ -101,7 +130,7 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
                     k += 1;
                     let t = rng.gen_range(0..3usize);
                     let (key, space) = (keys[t], &spaces[t]);
-                    match rng.gen_range(0..6) {
+                    match rng.gen_range(0..8) {
                         // Valid: synthesize, register, analyse.
                         0 | 1 => {
                             let r = client
@@ -148,6 +177,59 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
                                 "analyse",
                             );
                         }
+                        // Derived views: computed once, 200 or 202.
+                        6 => {
+                            let view = ["properties", "modes"][rng.gen_range(0..2)];
+                            let r = client
+                                .get(format!("{url}/v1/spaces/{space}/{view}"))
+                                .bearer_auth(key)
+                                .send()
+                                .await
+                                .map(|r| r.status().as_u16());
+                            let r = match r {
+                                Ok(202) => Ok(200),
+                                other => other,
+                            };
+                            record(r, 200, &valid_ok, &valid_failed, view);
+                        }
+                        // A small batch job, followed by its event stream
+                        // to the end.
+                        7 => {
+                            let objects = vec![vector(&vec![0.25; 256]); 20];
+                            let job = client
+                                .post(format!("{url}/v1/spaces/{space}/analyses"))
+                                .bearer_auth(key)
+                                .json(&json!({"objects": objects}))
+                                .send()
+                                .await;
+                            let id = match job {
+                                Ok(r) if r.status() == 202 => r
+                                    .json::<Value>()
+                                    .await
+                                    .ok()
+                                    .and_then(|j| j["id"].as_str().map(str::to_string)),
+                                _ => None,
+                            };
+                            let ended = match id {
+                                Some(id) => match client
+                                    .get(format!("{url}/v1/jobs/{id}/events"))
+                                    .bearer_auth(key)
+                                    .send()
+                                    .await
+                                {
+                                    Ok(r) => r.text().await.is_ok_and(|t| t.contains("event: end")),
+                                    Err(_) => false,
+                                },
+                                None => false,
+                            };
+                            record(
+                                Ok(if ended { 200 } else { 0 }),
+                                200,
+                                &valid_ok,
+                                &valid_failed,
+                                "batch events",
+                            );
+                        }
                         // Cut off mid-registration by the client.
                         4 => {
                             let _ = client
@@ -161,7 +243,7 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
                             hostile.fetch_add(1, Ordering::Relaxed);
                         }
                         // Oversized, malformed, or with a wrong key: all 4xx.
-                        _ => {
+                        5 => {
                             let r = match rng.gen_range(0..3) {
                                 0 => {
                                     client
@@ -193,6 +275,7 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
                             assert!((400..500).contains(&s), "a hostile request got {s}");
                             hostile.fetch_add(1, Ordering::Relaxed);
                         }
+                        _ => unreachable!("the range is 0..8"),
                     }
                 }
             }));
