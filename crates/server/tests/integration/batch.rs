@@ -325,11 +325,10 @@ async fn a_killed_batch_job_resumes_after_its_last_written_chunk() {
     assert!(morphs(&results[..written]) > 0);
 }
 
-/// Canceling a batch job stops it within its chunk and keeps the entries
-/// written before, with the progress that counts them.
-#[tokio::test]
-async fn a_canceled_batch_keeps_the_entries_it_wrote() {
-    let app = spawn_app(1).await;
+/// A batch job of `n` copies of one object of an arap mesh space, each
+/// annealed for a tenth of a second: chunks of 8 entries, then of about a
+/// second's worth (10). Its id.
+async fn annealing_batch(app: &crate::common::TestApp, n: usize) -> String {
     let space = app.create_space(crate::reliability::mesh_space()).await;
     let sid = space["id"].as_str().unwrap().to_string();
     let (_, target) = app
@@ -339,15 +338,22 @@ async fn a_canceled_batch_keeps_the_entries_it_wrote() {
             &json!({"weights": [0.2, 0.5, 0.3]}),
         )
         .await;
-    let objects = vec![target["object"].clone(); 40];
     let job = app
         .submit(
             &sid,
-            json!({"objects": objects, "method": "annealing",
+            json!({"objects": vec![target["object"].clone(); n], "method": "annealing",
                 "options": {"max_seconds": 0.1, "refine": false}}),
         )
         .await;
-    let id = job["id"].as_str().unwrap().to_string();
+    job["id"].as_str().unwrap().to_string()
+}
+
+/// Canceling a batch job stops it within its chunk and keeps the entries
+/// written before, with the progress that counts them.
+#[tokio::test]
+async fn a_canceled_batch_keeps_the_entries_it_wrote() {
+    let app = spawn_app(1).await;
+    let id = annealing_batch(&app, 40).await;
     let deadline = Instant::now() + Duration::from_secs(30);
     loop {
         let (_, j) = app.get("/v1/jobs/{id}", &format!("/v1/jobs/{id}")).await;
@@ -480,25 +486,8 @@ async fn a_page_of_batch_jobs_is_bounded_by_the_bytes_of_their_results() {
 #[tokio::test]
 async fn progress_events_of_a_batch_carry_progress_and_the_end_carries_the_results() {
     let app = spawn_app(1).await;
-    let space = app.create_space(crate::reliability::mesh_space()).await;
-    let sid = space["id"].as_str().unwrap().to_string();
-    let (_, target) = app
-        .post(
-            "/v1/spaces/{id}/synthesize",
-            &format!("/v1/spaces/{sid}/synthesize"),
-            &json!({"weights": [0.2, 0.5, 0.3]}),
-        )
-        .await;
-    // Chunks of 8 entries, then of about a second's worth (10): three.
-    let objects = vec![target["object"].clone(); 24];
-    let job = app
-        .submit(
-            &sid,
-            json!({"objects": objects, "method": "annealing",
-                "options": {"max_seconds": 0.1, "refine": false}}),
-        )
-        .await;
-    let id = job["id"].as_str().unwrap().to_string();
+    // Three chunks.
+    let id = annealing_batch(&app, 24).await;
     let text = app
         .client
         .get(format!("{}/v1/jobs/{id}/events", app.url))

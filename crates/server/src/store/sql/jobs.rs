@@ -396,14 +396,19 @@ pub(super) async fn insert_many(
     Ok(out)
 }
 
-pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<JobRecord>> {
-    let row: Option<Row> = sqlx::query_as(&format!(
+/// The row of job `id` of `tenant`.
+async fn row_of(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<Row>> {
+    Ok(sqlx::query_as(&format!(
         "SELECT {COLUMNS} FROM jobs WHERE id = $1 AND tenant = $2"
     ))
     .bind(id)
     .bind(tenant)
     .fetch_optional(pool)
-    .await?;
+    .await?)
+}
+
+pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<JobRecord>> {
+    let row = row_of(pool, id, tenant).await?;
     record(pool, row).await
 }
 
@@ -412,14 +417,10 @@ pub(super) async fn get_state(
     id: &str,
     tenant: &str,
 ) -> StoreResult<Option<JobRecord>> {
-    let row: Option<Row> = sqlx::query_as(&format!(
-        "SELECT {COLUMNS} FROM jobs WHERE id = $1 AND tenant = $2"
-    ))
-    .bind(id)
-    .bind(tenant)
-    .fetch_optional(pool)
-    .await?;
-    let mut job = row.map(JobRecord::try_from).transpose()?;
+    let mut job = row_of(pool, id, tenant)
+        .await?
+        .map(JobRecord::try_from)
+        .transpose()?;
     if let Some(j) = &mut job {
         j.results = None;
     }
