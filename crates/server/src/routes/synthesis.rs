@@ -133,31 +133,65 @@ async fn synthesize_points(
             Some(&format!("points[{i}]")),
         )?);
     }
+    let (n, d) = (space.base_count(), space.shape().len());
     let m = weights.len();
-    let cost = m * space.base_count() * space.shape().len();
-    let bytes = m * space.shape().len() * 40;
+    let cost = m * n * d;
+    let text = points_text_bytes(m, n, d);
     let (morph_calls, body) = state
         .compute
-        .run(Cost::new(cost, bytes), move |control| -> ApiResult<_> {
-            let shape = space.shape();
-            let mut objects = Vec::with_capacity(weights.len());
-            let mut calls = 0;
-            for (i, w) in weights.iter().enumerate() {
-                if control.is_canceled() {
-                    return Err(CoreError::Canceled.into());
+        .run(
+            Cost::new(cost, points_working_bytes(m, n, d)),
+            move |control| -> ApiResult<_> {
+                let shape = space.shape();
+                // Each object is printed into the answer as it is made, so
+                // only one object's JSON tree is alive at a time, and the
+                // answer is allocated once, at its largest size.
+                let mut out = Vec::with_capacity(text);
+                out.extend_from_slice(b"{\"objects\":[");
+                let mut calls = 0;
+                for (i, w) in weights.iter().enumerate() {
+                    if control.is_canceled() {
+                        return Err(CoreError::Canceled.into());
+                    }
+                    let synth = space.synthesize(w)?;
+                    finite_result(&synth.values, &format!("points[{i}]"))?;
+                    calls += synth.morph_calls;
+                    if i > 0 {
+                        out.push(b',');
+                    }
+                    serde_json::to_writer(&mut out, &synthesis_json(shape, w, &synth))
+                        .map_err(|e| ApiError::Internal(e.to_string()))?;
                 }
-                let synth = space.synthesize(w)?;
-                finite_result(&synth.values, &format!("points[{i}]"))?;
-                calls += synth.morph_calls;
-                objects.push(synthesis_json(shape, w, &synth));
-            }
-            Ok((calls, Encoded::json(&json!({ "objects": objects }))?))
-        })
+                out.extend_from_slice(b"]}");
+                let body = Encoded {
+                    content_type: "application/json",
+                    bytes: out,
+                };
+                Ok((calls, body))
+            },
+        )
         .await??;
     if morph_calls > 0 {
         state.metrics.morphs("synthesis", morph_calls);
     }
     Ok(body.into_response())
+}
+
+/// Bytes of the JSON answer of `m` points of a space of `n` bases of `d`
+/// values, at most: a number prints in at most 24 characters and its comma
+/// (ryu's shortest form, exponent included), each object carries its `d`
+/// values and its `2n - 1` weights and coordinates, and 256 bytes of keys
+/// and the morph count.
+pub fn points_text_bytes(m: usize, n: usize, d: usize) -> usize {
+    m.saturating_mul((d + 2 * n).saturating_mul(25) + 256) + 64
+}
+
+/// Working memory of a batch of `m` points, at most: the answer's text
+/// (allocated once), and one object at a time as values (8 bytes each) and
+/// as a JSON tree (a `Value` of 32 bytes and its share of the array per
+/// value, 48 with room for the array's growth).
+pub fn points_working_bytes(m: usize, n: usize, d: usize) -> usize {
+    points_text_bytes(m, n, d) + (d + 2 * n) * (8 + 48) + 4096
 }
 
 /// The renditions beside JSON, one for each kind that has one.

@@ -12,6 +12,7 @@ mod contract;
 mod cutoff;
 mod derived;
 mod descriptors;
+mod estimates;
 mod exactly_once;
 mod family;
 mod hostile;
