@@ -110,9 +110,9 @@ pub async fn modes(
     let space = state.tenant_space(&id, &tenant).await?.space.clone();
     let (n, size) = (space.base_count(), space.shape().len());
     // The thin SVD of the d x n centred bases, U and the JSON of n objects.
-    let cost = Cost::new(size * n * n, size * (n + 2) * 40);
+    let cost = Cost::new(size * n * n, modes_working_bytes(n, size));
     if space.modes_ready() {
-        let encode = Cost::new(size * n, size * (n + 2) * 40);
+        let encode = Cost::new(size * n, modes_text_bytes(n, size) + size * 56);
         let body = state
             .compute
             .run(encode, move |_| modes_body(&space))
@@ -128,33 +128,66 @@ pub async fn modes(
     derived_response(answer, &uri)
 }
 
-/// The body of `/modes`.
+/// Bytes of the JSON of `/modes` for `n` bases of `d` values, at most: at
+/// most `n - 1` directions and the mean, 25 bytes a number (ryu's longest
+/// form and its comma), and 256 bytes of keys and scalars a mode.
+pub fn modes_text_bytes(n: usize, d: usize) -> usize {
+    n.saturating_mul(d.saturating_mul(25) + 256) + 256
+}
+
+/// Working memory of `/modes`, at most: the thin SVD (four d x n matrices
+/// of 8 bytes a value: the centred bases, the SVD's working copy, its U and
+/// the directions kept), the answer's text, and one object's JSON tree at a
+/// time (56 bytes a value). integration/estimates.rs holds it to the
+/// measured peak.
+pub fn modes_working_bytes(n: usize, d: usize) -> usize {
+    d.saturating_mul(n).saturating_mul(32) + modes_text_bytes(n, d) + d * 56 + 4096
+}
+
+/// The body of `/modes`, printed into one buffer of its largest size, one
+/// object's JSON tree alive at a time. The keys are in the order a `Value`'s
+/// map sorts them, as every JSON answer of the service.
 fn modes_body(space: &morphspace_core::Space) -> ApiResult<Encoded> {
     let m = space.modes();
     let shape = space.shape();
+    let (n, d) = (space.base_count(), shape.len());
+    let mut out = Vec::with_capacity(modes_text_bytes(n, d));
+    let print = |out: &mut Vec<u8>, v: &Value| {
+        serde_json::to_writer(out, v).map_err(|e| crate::error::ApiError::Internal(e.to_string()))
+    };
+    out.extend_from_slice(format!("{{\"exact\":{},\"mean\":", space.is_linear()).as_bytes());
+    print(&mut out, &encode(shape, &m.mean))?;
+    out.extend_from_slice(b",\"modes\":[");
     let mut cumulative = 0.0;
-    let modes: Vec<Value> = m
+    for (k, ((v, f), dir)) in m
         .variances
         .iter()
         .zip(m.fractions())
         .zip(&m.directions)
-        .map(|((v, f), d)| {
-            cumulative += f;
-            json!({
+        .enumerate()
+    {
+        cumulative += f;
+        if k > 0 {
+            out.push(b',');
+        }
+        print(
+            &mut out,
+            &json!({
                 "variance": v,
                 "sd": v.sqrt(),
                 "fraction": f,
                 "cumulative": cumulative.min(1.0),
-                "direction": encode(shape, d),
-            })
-        })
-        .collect();
-    Encoded::json(&json!({
-        "exact": space.is_linear(),
-        "mean": encode(shape, &m.mean),
-        "total_variance": m.variances.iter().sum::<f64>(),
-        "modes": modes,
-    }))
+                "direction": encode(shape, dir),
+            }),
+        )?;
+    }
+    out.extend_from_slice(b"],\"total_variance\":");
+    print(&mut out, &json!(m.variances.iter().sum::<f64>()))?;
+    out.push(b'}');
+    Ok(Encoded {
+        content_type: "application/json",
+        bytes: out,
+    })
 }
 
 /// Seconds a client is told to wait before it asks for a view in flight again.

@@ -83,3 +83,70 @@ async fn a_batch_synthesis_stays_within_its_estimate() {
         );
     }
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_modes_stay_within_their_estimate() {
+    if !crate::common::in_own_process("estimates::the_modes_stay_within_their_estimate") {
+        return;
+    }
+    if std::fs::write("/proc/self/clear_refs", "5").is_err() {
+        eprintln!("SKIPPED: /proc/self/clear_refs cannot reset the peak here");
+        return;
+    }
+    let (dir, db) = temp_database();
+    let app = spawn_with(dir, db, |c| {
+        c.workers = Some(0);
+        c.cache_bytes = Some(1 << 30);
+    })
+    .await;
+    let (n, d) = (16, 131_072);
+    let bases = random_bases(12, n, d);
+    let sid = app.create_space(vector_space(&bases)).await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    drop(bases);
+    // Warm the space's cache with a synthesis, then measure the modes:
+    // their SVD and their answer, the first this process makes.
+    let (s, _) = app
+        .post(
+            "/v1/spaces/{id}/synthesize",
+            &format!("/v1/spaces/{sid}/synthesize"),
+            &json!({"coordinates": vec![0.0; n - 1]}),
+        )
+        .await;
+    assert_eq!(s, 200);
+    let before = status_bytes("VmRSS:");
+    std::fs::write("/proc/self/clear_refs", "5").unwrap();
+    let mut r = app
+        .client
+        .get(format!("{}/v1/spaces/{sid}/modes", app.url))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let mut got = 0;
+    while let Some(chunk) = r.chunk().await.unwrap() {
+        got += chunk.len();
+    }
+    let grew = status_bytes("VmHWM:").saturating_sub(before);
+    let estimate = morphspace_server::routes::family::modes_working_bytes(n, d) as u64;
+    let text = morphspace_server::routes::family::modes_text_bytes(n, d) as u64;
+    eprintln!(
+        "modes of {n} bases of {d} values: answer {:.0} MB (bound {:.0} MB), peak +{:.0} MB, estimate {:.0} MB",
+        got as f64 / MB,
+        text as f64 / MB,
+        grew as f64 / MB,
+        estimate as f64 / MB
+    );
+    assert!(
+        got as u64 <= text,
+        "the answer ({got} bytes) passes its bound ({text})"
+    );
+    assert!(
+        grew <= estimate,
+        "the peak grew {:.0} MB, over the estimate of {:.0} MB",
+        grew as f64 / MB,
+        estimate as f64 / MB
+    );
+}
