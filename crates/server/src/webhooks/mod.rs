@@ -95,10 +95,6 @@ fn client(allow_private: bool) -> reqwest::Result<reqwest::Client> {
         let followed = attempt.previous().len().saturating_sub(1);
         match redirect_refusal(attempt.url(), followed, allow_private) {
             None => attempt.follow(),
-            Some(why) if guard::check_host(attempt.url(), allow_private).is_err() => {
-                tracing::debug!(%why, "webhook redirect refused");
-                attempt.error(guard::Refused)
-            }
             Some(why) => attempt.error(why),
         }
     });
@@ -117,16 +113,22 @@ fn client(allow_private: bool) -> reqwest::Result<reqwest::Client> {
 /// Why a redirect to `to`, after `hops` redirects were followed, is not
 /// followed. A
 /// name in it is checked when it resolves (by the guard's resolver).
-fn redirect_refusal(to: &reqwest::Url, hops: usize, allow_private: bool) -> Option<String> {
+/// A refused address is the guard's [`guard::Refused`], so that the
+/// attempt fails for good, as one refused after DNS does.
+fn redirect_refusal(
+    to: &reqwest::Url,
+    hops: usize,
+    allow_private: bool,
+) -> Option<Box<dyn std::error::Error + Send + Sync>> {
     if hops >= MAX_REDIRECTS {
-        return Some(format!("more than {MAX_REDIRECTS} redirects"));
+        return Some(format!("more than {MAX_REDIRECTS} redirects").into());
     }
     if !matches!(to.scheme(), "http" | "https") {
-        return Some(format!("redirected to a {} URL", to.scheme()));
+        return Some(format!("redirected to a {} URL", to.scheme()).into());
     }
     guard::check_host(to, allow_private)
         .err()
-        .map(|_| "redirected to a non-public address".to_string())
+        .map(|_| Box::new(guard::Refused) as Box<dyn std::error::Error + Send + Sync>)
 }
 
 /// Delivers due deliveries until `stop` turns true. Attempts in flight
@@ -329,10 +331,7 @@ mod tests {
     #[test]
     fn redirects_are_bounded_and_checked() {
         let url = |u: &str| reqwest::Url::parse(u).unwrap();
-        assert_eq!(
-            redirect_refusal(&url("https://example.com/b"), 0, false),
-            None
-        );
+        assert!(redirect_refusal(&url("https://example.com/b"), 0, false).is_none());
         for (to, hops) in [
             ("http://169.254.169.254/latest/meta-data", 0),
             ("http://127.0.0.1:8080/", 1),
@@ -342,7 +341,7 @@ mod tests {
         ] {
             assert!(redirect_refusal(&url(to), hops, false).is_some(), "{to}");
         }
-        assert_eq!(redirect_refusal(&url("http://127.0.0.1/"), 0, true), None);
+        assert!(redirect_refusal(&url("http://127.0.0.1/"), 0, true).is_none());
     }
 
     #[test]
