@@ -63,15 +63,30 @@ fn weight(ranges: &[Range<'_>], media: &str) -> Option<(f64, u8)> {
         .max_by_key(|&(_, s)| s)
 }
 
+/// True for a problem details type (RFC 9457: `application/problem+json`,
+/// `+xml`): it says how errors may come, not which success is wanted.
+fn is_problem(r: &Range<'_>) -> bool {
+    r.kind.eq_ignore_ascii_case("application")
+        && r.sub
+            .get(..8)
+            .is_some_and(|p| p.eq_ignore_ascii_case("problem+"))
+}
+
 /// The offer `accept` prefers, by weight, then by the specificity of the
 /// range that matched it (a client naming `image/png` beside `*/*` means
-/// PNG), then by order (the canonical rendition first). No header takes the
-/// first offer; `None` means nothing offered is acceptable (a 406).
+/// PNG), then by order (the canonical rendition first). No header, or one
+/// whose acceptable ranges are all problem types (openapi-generator's
+/// clients send `Accept: application/problem+json` where an operation's
+/// errors are problems), takes the first offer, as RFC 9110 lets a server
+/// disregard an `Accept` it cannot satisfy. `None` means an `Accept` that
+/// names other types and none of the offers (a 406).
 pub fn choose<'a>(accept: Option<&str>, offers: &[(&'a str, &str)]) -> Option<&'a str> {
     let Some(accept) = accept.filter(|a| !a.trim().is_empty()) else {
         return offers.first().map(|o| o.0);
     };
     let ranges = ranges(accept);
+    let named: Vec<&Range<'_>> = ranges.iter().filter(|r| r.q > 0.0).collect();
+    let problems_only = !named.is_empty() && named.iter().all(|r| is_problem(r));
     let mut best: Option<(&'a str, f64, u8)> = None;
     for &(name, media) in offers {
         let Some((q, specific)) = weight(&ranges, media) else {
@@ -85,7 +100,11 @@ pub fn choose<'a>(accept: Option<&str>, offers: &[(&'a str, &str)]) -> Option<&'
             best = Some((name, q, specific));
         }
     }
-    best.map(|b| b.0)
+    match best {
+        Some(b) => Some(b.0),
+        None if problems_only => offers.first().map(|o| o.0),
+        None => None,
+    }
 }
 
 #[cfg(test)]
@@ -115,9 +134,25 @@ mod tests {
             (Some("image/png;q=0"), None),
             (Some("image/png;q=x"), None),
             (Some("nonsense"), None),
+            (Some("application/problem+json"), Some("json")),
+            (Some("Application/Problem+XML;q=0.5"), Some("json")),
+            (
+                Some("application/problem+json, image/png;q=0"),
+                Some("json"),
+            ),
+            (Some("application/problem+json;q=0"), None),
+            (Some("application/problem+json, model/obj"), None),
+            (Some("image/png, application/problem+json"), Some("png")),
         ];
         for (accept, want) in cases {
             assert_eq!(choose(accept, OFFERS), want, "Accept: {accept:?}");
         }
+    }
+
+    #[test]
+    fn a_dedicated_route_answers_its_one_type_to_a_problem_accept() {
+        let png = &[("png", "image/png")];
+        assert_eq!(choose(Some("application/problem+json"), png), Some("png"));
+        assert_eq!(choose(Some("application/json"), png), None);
     }
 }

@@ -90,6 +90,22 @@ async fn each_rendition_by_accept_by_format_and_by_its_route_is_the_same_bytes()
         }
         let routed = post_accepting(&app, &format!("{base}/{format}"), None, body).await;
         assert_eq!(routed, by_format, "{op}/{format}");
+        // An Accept of problem types alone (openapi-generator's clients
+        // send it) says how errors come: the dedicated route answers its
+        // rendition, the general one its canonical JSON.
+        for accept in [
+            "application/problem+json",
+            "application/problem+json, application/problem+xml;q=0.5",
+        ] {
+            let got = post_accepting(&app, &format!("{base}/{format}"), Some(accept), body).await;
+            assert_eq!(got, by_format, "{op}/{format} Accept: {accept}");
+            let (s, ctype, _) = post_accepting(&app, &base, Some(accept), body).await;
+            assert_eq!(
+                (s, ctype.as_str()),
+                (200, "application/json"),
+                "{op} Accept: {accept}"
+            );
+        }
         // Each route's media types are the spec's, the dedicated one's only its own.
         let template = format!("/v1/spaces/{{id}}/{op}");
         assert!(documented(&app, &template).contains(&media.to_string()));
@@ -128,6 +144,11 @@ async fn each_rendition_by_accept_by_format_and_by_its_route_is_the_same_bytes()
                 "application/json",
             ),
             (base.clone(), template.clone(), &format!("{media};q=0")[..]),
+            (
+                base.clone(),
+                template.clone(),
+                "application/problem+json, text/csv",
+            ),
         ] {
             let (s, ctype, bytes) = post_accepting(&app, &path, Some(accept), body).await;
             assert_eq!(
