@@ -22,6 +22,7 @@ tags:
   - { name: analysis, description: 'The weights of a given object (5.32 to 5.35), as a job or at once.' }
   - { name: jobs, description: 'Analysis jobs: state, progress events, cancel, paging.' }
   - { name: webhooks, description: "Signed notifications of jobs' ends." }
+  - { name: deliveries, description: 'What the service POSTs to a registered webhook endpoint (served by you, not by the service).' }
 security:
   - {}
   - bearer: []
@@ -114,7 +115,7 @@ paths:
                 created_at: '2026-12-18T07:38:48.405Z'
           links:
             GetSpace: { operationId: getSpace, parameters: { id: '$response.body#/id' } }
-            GetBase: { operationId: getBase, parameters: { id: '$response.body#/id', index: 0 } }
+            GetBase: { operationId: getBase, parameters: { id: '$response.body#/id', index: '0' } }
             Synthesize: { operationId: synthesize, parameters: { id: '$response.body#/id' } }
             SynthesizePng: { operationId: synthesizePng, parameters: { id: '$response.body#/id' } }
             SynthesizeObj: { operationId: synthesizeObj, parameters: { id: '$response.body#/id' } }
@@ -857,7 +858,10 @@ webhooks:
   jobEnded:
     post:
       operationId: jobEnded
-      tags: [webhooks]
+      tags: [deliveries]
+      # Served by the receiver, not called by a client: generators that
+      # honour x-internal (openapi-generator) make no client method of it.
+      x-internal: true
       summary: A job ended; POSTed to each endpoint registered for the event, and to a submission's one-off webhook.
       description: >-
         Signed per the Standard Webhooks specification as createWebhook describes; delivered at least once, so
@@ -1309,8 +1313,8 @@ components:
         4096 such points answered as SynthesisBatch (JSON only; errors name points[i].weights). In request bodies an
         optional field given as null means the field is absent.
       properties:
-        weights: { type: [array, 'null'], items: { type: number } }
-        coordinates: { type: [array, 'null'], items: { type: number } }
+        weights: { type: [array, 'null'], items: { type: number, minimum: -1000000, maximum: 1000000 } }
+        coordinates: { type: [array, 'null'], items: { type: number, minimum: -1000000, maximum: 1000000 } }
         modes: { type: [array, 'null'], items: { type: number } }
         points:
           type: [array, 'null']
@@ -1320,8 +1324,8 @@ components:
       additionalProperties: false
       description: Exactly one of weights, coordinates or modes.
       properties:
-        weights: { type: [array, 'null'], items: { type: number } }
-        coordinates: { type: [array, 'null'], items: { type: number } }
+        weights: { type: [array, 'null'], items: { type: number, minimum: -1000000, maximum: 1000000 } }
+        coordinates: { type: [array, 'null'], items: { type: number, minimum: -1000000, maximum: 1000000 } }
         modes: { type: [array, 'null'], items: { type: number } }
     SynthesisBatch:
       type: object
@@ -1404,8 +1408,8 @@ components:
       description: A key time and exactly one of weights (n) or coordinates (n - 1).
       properties:
         time: { type: number }
-        weights: { type: [array, 'null'], items: { type: number } }
-        coordinates: { type: [array, 'null'], items: { type: number } }
+        weights: { type: [array, 'null'], items: { type: number, minimum: -1000000, maximum: 1000000 } }
+        coordinates: { type: [array, 'null'], items: { type: number, minimum: -1000000, maximum: 1000000 } }
     AnimateRequest:
       type: object
       additionalProperties: false
@@ -1604,13 +1608,13 @@ components:
       type: object
       required: [weights, coordinates, distance, method_distance, evaluations, phases, stopped, budget_exhausted, method]
       properties:
-        weights: { type: array, items: { type: number } }
-        coordinates: { type: array, items: { type: number } }
+        weights: { type: array, items: { type: number, minimum: -1000000, maximum: 1000000 }, description: 'Within [-1e6, 1e6], the range synthesis accepts: where the method''s point lies beyond, the point where the line from the centroid to it meets the bound, with `stopped: weight_bound`.' }
+        coordinates: { type: array, items: { type: number, minimum: -1000000, maximum: 1000000 } }
         distance: { type: number, minimum: 0, description: 'Distance from the object to the synthesis at `weights`.' }
         method_distance: { type: number, minimum: 0, description: 'Distance of the method''s own final object (before refinement).' }
         evaluations: { $ref: '#/components/schemas/Evaluations' }
         phases: { type: array, items: { $ref: '#/components/schemas/Phase' } }
-        stopped: { type: string, enum: [converged, max_cycles, max_evaluations, max_seconds] }
+        stopped: { type: string, enum: [converged, max_cycles, max_evaluations, max_seconds, weight_bound] }
         budget_exhausted: { type: boolean, description: 'Stopped on max_evaluations or max_seconds, not on convergence.' }
         method: { type: string }
     WebhookRequest:

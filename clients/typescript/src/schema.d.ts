@@ -1109,6 +1109,7 @@ export interface components {
             steps: number;
         };
         AnalysisResult: {
+            /** @description Within [-1e6, 1e6], the range synthesis accepts: where the method's point lies beyond, the point where the line from the centroid to it meets the bound, with `stopped: weight_bound`. */
             weights: number[];
             coordinates: number[];
             /** @description Distance from the object to the synthesis at `weights`. */
@@ -1118,7 +1119,7 @@ export interface components {
             evaluations: components["schemas"]["Evaluations"];
             phases: components["schemas"]["Phase"][];
             /** @enum {string} */
-            stopped: "converged" | "max_cycles" | "max_evaluations" | "max_seconds";
+            stopped: "converged" | "max_cycles" | "max_evaluations" | "max_seconds" | "weight_bound";
             /** @description Stopped on max_evaluations or max_seconds, not on convergence. */
             budget_exhausted: boolean;
             method: string;

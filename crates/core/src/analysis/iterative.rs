@@ -93,11 +93,15 @@ impl<'a> Run<'a> {
     /// and polled for cancellation.
     pub fn morph_distance(&mut self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) -> Result<f64> {
         self.budget.check(self.progress.morph_evaluations)?;
-        self.space
+        let made = self
+            .space
             .morph()
-            .morph_into(self.space.shape(), a, b, t, out)?;
+            .morph_into(self.space.shape(), a, b, t, out);
         self.progress.morph_evaluations += 1;
-        self.distance(out)
+        match made {
+            Ok(()) => self.distance(out),
+            Err(e) => unreachable_point(e),
+        }
     }
 
     /// d(x, C), counted and polled.
@@ -111,7 +115,17 @@ impl<'a> Run<'a> {
     /// Synthesis (eq. 5.31) at `weights` and its distance to C.
     pub fn synthesis_distance(&mut self, weights: &[f64]) -> Result<(Vec<f64>, f64)> {
         self.budget.check(self.progress.morph_evaluations)?;
-        let s = self.space.synthesize_chain(weights)?;
+        // Past the weight bound is outside what analysis returns.
+        if crate::space::first_beyond_weight_bound(weights).is_some() {
+            return Ok((vec![], UNREACHABLE));
+        }
+        let s = match self.space.synthesize_chain(weights) {
+            Ok(s) => s,
+            Err(e) => {
+                self.progress.morph_evaluations += 1;
+                return Ok((vec![], unreachable_point(e)?));
+            }
+        };
         self.progress.morph_evaluations += s.morph_calls;
         let d = self.distance(&s.values)?;
         Ok((s.values, d))
@@ -168,6 +182,20 @@ impl<'a> Run<'a> {
             Err(e) => Err(e),
             Ok(_) => Ok(found),
         }
+    }
+}
+
+/// The distance a search gives a point the morph cannot make (an intrinsic
+/// morph whose edge lengths would turn negative far out on a line): no
+/// object of the space is there, so the point is as far as any finite
+/// distance can square to, and the search goes elsewhere. Every morph's
+/// failure means the same: a point not taken. Other errors stand.
+pub(crate) const UNREACHABLE: f64 = 1e150;
+
+fn unreachable_point(e: CoreError) -> Result<f64> {
+    match e {
+        CoreError::Morph { .. } => Ok(UNREACHABLE),
+        e => Err(e),
     }
 }
 

@@ -154,7 +154,8 @@ impl Space {
         // pass (one read of a big target instead of two); every other
         // method's target is checked here, before its method is resolved.
         if let Ok(Method::LeastSquares) = self.resolve_method(method) {
-            return least_squares::solve(self, target, levels);
+            return least_squares::solve(self, target, levels)
+                .and_then(|a| self.bounded(a, target));
         }
         self.check_values(target).map_err(|e| e.within("object"))?;
         let method = self.resolve_method(method)?;
@@ -174,7 +175,27 @@ impl Space {
                 })
             }
         };
-        solver.solve(self, target, control)
+        let analysis = solver.solve(self, target, control)?;
+        self.bounded(analysis, target)
+    }
+
+    /// `analysis` with its weights within [`crate::space::MAX_WEIGHT`]:
+    /// where the method's point lies beyond, the point where the line from
+    /// the centroid to it meets the bound, its distance measured, and
+    /// `stopped` saying so. An analysis never returns weights a synthesis
+    /// refuses.
+    fn bounded(&self, mut analysis: Analysis, target: &[f64]) -> Result<Analysis> {
+        let Some(weights) = crate::space::bounded_weights(&analysis.weights) else {
+            return Ok(analysis);
+        };
+        let s = self.synthesize(&weights)?;
+        analysis.morph_evaluations += s.morph_calls;
+        analysis.distance_evaluations += 1;
+        analysis.distance = self.distance().distance(&s.values, target);
+        analysis.coordinates = weights[1..].to_vec();
+        analysis.weights = weights;
+        analysis.stopped = Stop::WeightBound;
+        Ok(analysis)
     }
 }
 

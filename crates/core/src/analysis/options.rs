@@ -104,6 +104,10 @@ crate::named_enum! {
         MaxEvaluations = "max_evaluations",
         /// `max_seconds` passed.
         MaxSeconds = "max_seconds",
+        /// The method's point lay beyond [`crate::space::MAX_WEIGHT`]: the
+        /// result is the point on the way from the centroid to it where
+        /// the largest weight reaches the bound.
+        WeightBound = "weight_bound",
     }
 }
 

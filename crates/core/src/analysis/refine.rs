@@ -156,6 +156,9 @@ fn levenberg_marquardt(
             match jacobian(run, &x, &obj, &chain) {
                 Ok(j) => jac = Some(j),
                 Err(CoreError::BudgetExhausted) => break 'outer run.budget_stop(),
+                // The morph fails right beside this point: no direction
+                // out of it can be measured, so it stands.
+                Err(CoreError::Morph { .. }) => break 'outer Stop::Converged,
                 Err(e) => return Err(e),
             }
         }
@@ -184,9 +187,19 @@ fn levenberg_marquardt(
                 break;
             }
             let xn: Vec<f64> = x.iter().zip(delta.iter()).map(|(a, b)| a + b).collect();
+            if crate::space::first_beyond_weight_bound(&weights_from_coordinates(&xn)).is_some() {
+                // Past the weight bound: a shorter step.
+                lambda *= 10.0;
+                continue;
+            }
             let (on, cn, dn) = match point(run, &xn) {
                 Ok(v) => v,
                 Err(CoreError::BudgetExhausted) => break 'outer run.budget_stop(),
+                // A point the morph cannot make is not taken: a shorter step.
+                Err(CoreError::Morph { .. }) => {
+                    lambda *= 10.0;
+                    continue;
+                }
                 Err(e) => return Err(e),
             };
             let dr = DVector::from_iterator(on.len(), on.iter().zip(&obj).map(|(a, b)| a - b));

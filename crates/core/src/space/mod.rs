@@ -17,6 +17,47 @@ use crate::quality::{LinearFactor, ProjectionMatrix};
 /// magnitudes (extrapolated weights such as (3, -2) carry more rounding).
 pub const WEIGHT_SUM_TOL: f64 = 1e-9;
 
+/// Largest |weight| an analysis returns and a synthesis accepts (the
+/// coordinates are weights too). Points a million times the basis' extent
+/// away are beyond any use; the bound keeps every synthesis finite for
+/// every object the core accepts, and is one rule for both directions.
+pub const MAX_WEIGHT: f64 = 1e6;
+
+/// The first of `values` (weights or coordinates) that is not finite or
+/// exceeds [`MAX_WEIGHT`] in magnitude: the one test of the bound, for
+/// synthesis's refusal and for analysis's searches alike.
+pub fn first_beyond_weight_bound(values: &[f64]) -> Option<usize> {
+    values
+        .iter()
+        .position(|x| !x.is_finite() || x.abs() > MAX_WEIGHT)
+}
+
+/// `weights` moved toward the centroid (1/n, ..., 1/n) along the line
+/// between them, just far enough that no weight exceeds [`MAX_WEIGHT`] in
+/// magnitude; the sum stays 1. `None` where they are within the bound.
+pub fn bounded_weights(weights: &[f64]) -> Option<Vec<f64>> {
+    first_beyond_weight_bound(weights)?;
+    let c = 1.0 / weights.len() as f64;
+    // A non-finite weight has no direction to scale back along: the
+    // centroid is the one bounded point the method's answer implies.
+    if weights.iter().any(|w| !w.is_finite()) {
+        return Some(vec![c; weights.len()]);
+    }
+    // Largest s in [0, 1] with |c + s (w_i - c)| <= MAX_WEIGHT for every i,
+    // just inside, so rounding never leaves a weight over the bound.
+    let s = weights
+        .iter()
+        .filter(|w| w.abs() > MAX_WEIGHT)
+        .map(|&w| (MAX_WEIGHT * (w - c).signum() - c) / (w - c))
+        .fold(1.0f64, f64::min)
+        * (1.0 - 1e-12);
+    let mut out: Vec<f64> = weights.iter().map(|&w| c + s * (w - c)).collect();
+    // The first weight takes the rounding of the sum.
+    let rest: f64 = out[1..].iter().sum();
+    out[0] = 1.0 - rest;
+    Some(out)
+}
+
 /// The most bases one space holds; analysis costs grow with n^2 (M) and the
 /// seed's spaces are small, so this bound keeps every request finite.
 pub const MAX_BASES: usize = 1024;
@@ -225,5 +266,42 @@ fn finite(field: &str, xs: &[f64]) -> Result<()> {
             "numbers must be finite",
         )),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{bounded_weights, MAX_WEIGHT};
+
+    #[test]
+    fn bounded_weights_stay_on_the_line_from_the_centroid_and_sum_to_one() {
+        assert_eq!(bounded_weights(&[0.2, 0.3, 0.5]), None);
+        assert_eq!(bounded_weights(&[-MAX_WEIGHT + 1.0, MAX_WEIGHT, 0.0]), None);
+        for w in [
+            vec![-1.85e9, 1.85e9 + 1.0, 0.0],
+            vec![3.0e6, -1.0e6, -2.0e6 + 1.0],
+            vec![1.0e300, -1.0e300, 1.0],
+        ] {
+            let b = bounded_weights(&w).expect("beyond the bound");
+            let c = 1.0 / 3.0;
+            let top = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(top <= MAX_WEIGHT && top > 0.999 * MAX_WEIGHT, "{b:?}");
+            assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-9, "{b:?}");
+            // b - c is a positive multiple of w - c: the same direction.
+            let s = (b[1] - c) / (w[1] - c);
+            assert!(s > 0.0);
+            for k in 0..3 {
+                let want = c + s * (w[k] - c);
+                assert!(
+                    (b[k] - want).abs() <= 1e-9 * MAX_WEIGHT,
+                    "{k}: {b:?} against {want}"
+                );
+            }
+        }
+        // No direction to scale back along: the centroid.
+        assert_eq!(
+            bounded_weights(&[f64::NAN, 0.5, 0.5]),
+            Some(vec![1.0 / 3.0; 3])
+        );
     }
 }

@@ -201,6 +201,42 @@ fn the_spec_passes_its_lint() {
     assert!(said.contains("Your API description is valid"), "{said}");
 }
 
+/// The committed spec validates against the OAS 3.1 meta-schema as
+/// openapi-spec-validator (0.9.0, python-openapi) checks it: what
+/// openapi-core loads by default and what orval and other generators
+/// check before they generate. Redocly's lint does not catch everything it
+/// does (a link parameter given as a number, once).
+#[test]
+fn the_spec_is_valid_openapi_3_1() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let ready = std::process::Command::new("python3")
+        .args(["-c", "import openapi_spec_validator"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !crate::common::tool_ready(
+        ready,
+        "openapi-spec-validator (pip install -r clients/python/requirements.txt)",
+    ) {
+        return;
+    }
+    let out = std::process::Command::new("python3")
+        .args([
+            "-c",
+            "import sys, yaml; from openapi_spec_validator import validate, OpenAPIV31SpecValidator; \
+             validate(yaml.safe_load(open(sys.argv[1])), cls=OpenAPIV31SpecValidator); print('valid')",
+            "openapi.yaml",
+        ])
+        .current_dir(root)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success() && String::from_utf8_lossy(&out.stdout).contains("valid"),
+        "openapi-spec-validator:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[test]
 fn the_error_codes_are_the_specs_enum() {
     let spec = crate::common::spec::Spec::load();

@@ -28,7 +28,8 @@ T = TypeVar("T", bound="AnalysisResult")
 class AnalysisResult:
     """ 
         Attributes:
-            weights (list[float]):
+            weights (list[float]): Within [-1e6, 1e6], the range synthesis accepts: where the method's point lies beyond,
+                the point where the line from the centroid to it meets the bound, with `stopped: weight_bound`.
             coordinates (list[float]):
             distance (float): Distance from the object to the synthesis at `weights`.
             method_distance (float): Distance of the method's own final object (before refinement).

@@ -1,8 +1,8 @@
 from typing import Literal
 
-AnalysisResultStopped = Literal['converged', 'max_cycles', 'max_evaluations', 'max_seconds']
+AnalysisResultStopped = Literal['converged', 'max_cycles', 'max_evaluations', 'max_seconds', 'weight_bound']
 
-ANALYSIS_RESULT_STOPPED_VALUES: set[AnalysisResultStopped] = { 'converged', 'max_cycles', 'max_evaluations', 'max_seconds',  }
+ANALYSIS_RESULT_STOPPED_VALUES: set[AnalysisResultStopped] = { 'converged', 'max_cycles', 'max_evaluations', 'max_seconds', 'weight_bound',  }
 
 def check_analysis_result_stopped(value: str) -> AnalysisResultStopped:
     if value in ANALYSIS_RESULT_STOPPED_VALUES:
