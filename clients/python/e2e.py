@@ -18,11 +18,13 @@ import time
 import xml.etree.ElementTree as ET
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "morphspace-client"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import trimesh  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from morphspace_client import Client  # noqa: E402
+from morphspace_events import job_events as job_events_live  # noqa: E402
 from morphspace_client.api.analysis import submit_analysis  # noqa: E402
 from morphspace_client.api.jobs import cancel_job, get_job, job_events, list_jobs  # noqa: E402
 from morphspace_client.api.spaces import create_space, get_space  # noqa: E402
@@ -183,6 +185,19 @@ def main(url):
     last = next(line for line in parsed[-1].splitlines() if line.startswith("data:"))
     check(Job.from_dict(json.loads(last[5:])).status == "succeeded", "end carries the finished job")
 
+    # The events of a running job as they come (clients/python/morphspace_events.py):
+    # progress while it runs, each before the end, then the end with its result.
+    running = submit(client, polygon, AnnealingAnalysis(method="annealing", object_=on_polygon, options=AnnealingOptions(
+        max_evaluations=60_000, tolerance=0.0)))
+    seen_events = []
+    for event in job_events_live(client, running.id):
+        seen_events.append((event.event, event.job.status, time.monotonic()))
+    names = [e[0] for e in seen_events]
+    check(names[-1] == "end" and names.count("end") == 1, f"live events {names}")
+    check("progress" in names, f"no progress before the end: {names}")
+    check(seen_events[-1][1] == "succeeded", f"end says {seen_events[-1][1]}")
+    check(get_job.sync(running.id, client=client).status == "succeeded", "the job agrees")
+
     # A cancel of a running job.
     long = submit(client, polygon, AnnealingAnalysis(method="annealing", object_=on_polygon, options=AnnealingOptions(
         max_evaluations=50_000_000, tolerance=0.0, cooling=0.999999)))
@@ -199,7 +214,7 @@ def main(url):
         cursor = page.next_
         if cursor is None:
             break
-    check(len(seen) == total == len(runs) + 1 and len(set(seen)) == total, f"paged {len(seen)} of {total}")
+    check(len(seen) == total == len(runs) + 2 and len(set(seen)) == total, f"paged {len(seen)} of {total}")
     only = list_jobs.sync(client=client, status="canceled")
     check([j.id for j in only.results] == [long.id], "filtered by status")
 

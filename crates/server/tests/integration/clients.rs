@@ -41,22 +41,48 @@ fn run(what: &str, cmd: &mut Command) -> Output {
     out
 }
 
-#[test]
-fn the_committed_clients_are_what_the_spec_generates_without_warnings() {
+fn java_runs() -> bool {
+    Command::new("java")
+        .arg("-version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+/// The committed clients are what their generators make of openapi.yaml,
+/// without a warning; openapi-generator's python and typescript-fetch
+/// clients (not committed) import and compile, and pass their end-to-end
+/// flows against the running service.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_committed_clients_are_what_the_spec_generates_and_a_third_generator_works() {
     if !tool_ready(
         python_has("openapi_python_client"),
         "openapi-python-client (pip install -r clients/python/requirements.txt)",
     ) || !typescript_ready()
+        || !tool_ready(
+            java_runs()
+                && python_has("openapi_generator_cli")
+                && python_has("pydantic")
+                && python_has("dateutil"),
+            "openapi-generator-cli and a Java runtime (pip install -r clients/python/requirements.txt)",
+        )
     {
         return;
     }
-    let out = run(
-        "clients/regenerate.sh --check",
-        Command::new("bash")
-            .arg(format!("{ROOT}/clients/regenerate.sh"))
-            .arg("--check"),
-    );
-    assert!(String::from_utf8_lossy(&out.stdout).contains("clients match openapi.yaml"));
+    end_to_end(
+        |url| {
+            run(
+                "clients/regenerate.sh --check URL",
+                Command::new("bash")
+                    .env("PYTHONDONTWRITEBYTECODE", "1")
+                    .arg(format!("{ROOT}/clients/regenerate.sh"))
+                    .arg("--check")
+                    .arg(url),
+            )
+        },
+        "clients match openapi.yaml",
+    )
+    .await;
 }
 
 /// Starts the service and runs `script` with its URL.
