@@ -58,12 +58,25 @@ fi
 export MORPHSPACE_REQUIRE_TOOLS=${MORPHSPACE_REQUIRE_TOOLS:-1}
 rm -f target/skipped-tests.txt
 
-cargo test --workspace
-MORPHSPACE_TEST_DATABASE=postgres cargo test --workspace --test integration
+# Each phase runs to its end even when one fails; its output is kept in
+# target/test-logs, and the last line says what ran, failed and skipped.
+mkdir -p target/test-logs
+failed=0
+phase() {
+  local name=$1; shift
+  echo "== $name: $*"
+  set +e
+  "$@" 2>&1 | tee "target/test-logs/$name.log"
+  local rc=${PIPESTATUS[0]}
+  set -e
+  [ "$rc" -eq 0 ] || failed=1
+}
+phase sqlite cargo test --workspace --no-fail-fast
+MORPHSPACE_TEST_DATABASE=postgres phase postgres cargo test --workspace --no-fail-fast --test integration
 
 if [ -s target/skipped-tests.txt ]; then
   echo "SKIPPED, for want of a tool:"
   sed 's/^/  /' target/skipped-tests.txt
-else
-  echo "every test ran; none skipped"
 fi
+python3 tests/summary.py target/test-logs/sqlite.log target/test-logs/postgres.log \
+  --skipped target/skipped-tests.txt --failed "$failed"

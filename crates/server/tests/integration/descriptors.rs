@@ -49,9 +49,12 @@ async fn a_flood_of_idle_sockets_stays_within_the_connection_cap() {
         peak = peak.max(open_fds(pid));
         tokio::time::sleep(Duration::from_millis(50)).await;
     }
-    // The cap, the evictions in flight (at most 64), and what the service
-    // held before (its database, its listener).
-    let bound = baseline + cap + 64;
+    // The cap, the evictions in flight (at most 64), what the service held
+    // before (its database, its listener), and what its database pools may
+    // still open lazily: SQLite's 8 + 4 connections of a file and its WAL
+    // each, or PostgreSQL's 16 + 8 sockets (24 either way).
+    let pools = 24;
+    let bound = baseline + cap + 64 + pools;
     assert!(
         peak <= bound,
         "{peak} descriptors open at the peak, over {bound} ({baseline} before, a cap of {cap} connections)"

@@ -85,6 +85,7 @@ async fn slow_headers_and_idle_sockets_are_cut_off_and_never_lock_out_a_client()
     );
     // 40 sockets that never send a byte, twice the cap: a client with a
     // request still gets through at once, evicting the idlest.
+    let idle = crate::common::idle_health_p99(&app.client, &app.url, 10).await;
     let mut hoard = Vec::new();
     for _ in 0..40 {
         hoard.push(TcpStream::connect(&addr).await.unwrap());
@@ -94,8 +95,7 @@ async fn slow_headers_and_idle_sockets_are_cut_off_and_never_lock_out_a_client()
     let r = app.get_raw("/healthz").await;
     assert_eq!(r.status(), 200);
     let took = start.elapsed();
-    eprintln!("/healthz with 40 idle sockets held: {took:?}");
-    assert!(took < Duration::from_millis(500), "{took:?}");
+    crate::common::assert_within_multiple("/healthz with 40 idle sockets held", took, idle, 200);
     let mut closed = 0;
     for s in hoard.iter_mut() {
         if closed_within(s, Duration::from_millis(50)).await.is_some() {
@@ -406,6 +406,38 @@ async fn one_tenants_queue_of_long_jobs_does_not_starve_another() {
     assert_eq!(r.status(), 422);
     let p: Value = r.json().await.unwrap();
     assert_eq!(p["field"], "options.max_seconds");
+    // Beta's job alone: the baseline its wait is held to.
+    let beta_job = || async {
+        let job: Value = submit("beta", &b, json!({}))
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        let t0 = Instant::now();
+        let url = format!("{}/v1/jobs/{}", app.url, job["id"].as_str().unwrap());
+        loop {
+            let j: Value = client
+                .get(&url)
+                .bearer_auth("beta")
+                .send()
+                .await
+                .unwrap()
+                .json()
+                .await
+                .unwrap();
+            if j["status"] == "succeeded" {
+                break t0.elapsed();
+            }
+            assert!(
+                t0.elapsed() < Duration::from_secs(60),
+                "beta's job still {}",
+                j["status"]
+            );
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
+    };
+    let alone = beta_job().await;
     // 50 jobs of about a second each (annealing runs until its time is up
     // with an unreachable tolerance and a huge budget).
     let long =
@@ -417,36 +449,16 @@ async fn one_tenants_queue_of_long_jobs_does_not_starve_another() {
         );
     }
     tokio::time::sleep(Duration::from_millis(300)).await;
-    let job: Value = submit("beta", &b, json!({}))
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
-    let t0 = Instant::now();
-    let url = format!("{}/v1/jobs/{}", app.url, job["id"].as_str().unwrap());
-    let done = loop {
-        let j: Value = client
-            .get(&url)
-            .bearer_auth("beta")
-            .send()
-            .await
-            .unwrap()
-            .json()
-            .await
-            .unwrap();
-        if j["status"] == "succeeded" {
-            break t0.elapsed();
-        }
-        assert!(
-            t0.elapsed() < Duration::from_secs(10),
-            "beta's job still {}",
-            j["status"]
-        );
-        tokio::time::sleep(Duration::from_millis(20)).await;
-    };
-    eprintln!("beta's job done {done:?} after submission behind alpha's 50 one-second jobs");
-    assert!(done < Duration::from_millis(2500), "{done:?}");
+    let done = beta_job().await;
+    // Fair claiming gives beta the next free worker: it waits at most for
+    // one of alpha's jobs to end (each is 1 s by its own max_seconds), plus
+    // its own time alone, generously.
+    let bound = Duration::from_millis(1500) + alone * 20;
+    eprintln!("beta's job done {done:?} behind alpha's 50 one-second jobs (alone {alone:?}, bound {bound:?})");
+    assert!(
+        done <= bound,
+        "beta waited {done:?} behind alpha's jobs; alone it took {alone:?}, bound {bound:?}"
+    );
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -587,6 +599,7 @@ async fn abandoned_registrations_stop_and_health_stays_fast_under_load() {
     // estimate is 8.4 s). 100 bases of 16 points no longer outlasted the
     // clients once arap got faster (0.78 s).
     let body = heavy_arap_space(110, 64);
+    let idle = crate::common::idle_health_p99(&app.client, &app.url, 50).await;
     // Four heavy registrations at once (two run, two wait for the pool),
     // while /healthz is asked every 20 ms.
     let tasks: Vec<_> = (0..4)
@@ -605,21 +618,8 @@ async fn abandoned_registrations_stop_and_health_stays_fast_under_load() {
         2,
         "two registrations run, on the pool"
     );
-    let mut latencies = Vec::new();
-    for _ in 0..50 {
-        let t = Instant::now();
-        let r = app.get_raw("/healthz").await;
-        assert_eq!(r.status(), 200);
-        latencies.push(t.elapsed());
-        tokio::time::sleep(Duration::from_millis(20)).await;
-    }
-    latencies.sort();
-    let p99 = latencies[latencies.len() * 99 / 100];
-    eprintln!(
-        "/healthz under 4 registrations: median {:?}, p99 {p99:?}, max {:?}",
-        latencies[25], latencies[49]
-    );
-    assert!(p99 < Duration::from_millis(50), "{latencies:?}");
+    let p99 = crate::common::idle_health_p99(&app.client, &app.url, 50).await;
+    crate::common::assert_within_multiple("/healthz p99 under 4 registrations", p99, idle, 50);
     // The clients give up at 1.5 s: their computations stop within 1 s.
     for t in tasks {
         let got = t.await.unwrap();

@@ -727,17 +727,25 @@ async fn a_space_deleted_on_one_replica_leaves_the_others_cache() {
 /// `sslmode` in the URL is honoured: `require` encrypts every connection
 /// the service opens and `disable` (as no `sslmode` at all) none, as the
 /// server's own statistics show; `verify-full` against a certificate that
-/// no root vouches for (Debian's self-signed one) refuses to start, naming
-/// the cause.
+/// no root vouches for (a self-signed one) refuses to start, naming the
+/// cause. The server is a cluster of the test's own with TLS on (the
+/// machine's may have `ssl = off`), so this runs wherever PostgreSQL's
+/// binaries are installed.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn sslmode_from_the_url_is_honoured() {
-    let Some((_scratch, db)) = fresh_database() else {
-        return;
-    };
-    if sql(&db, "SELECT current_setting('ssl')", &[]).await != ["on"] {
-        eprintln!("SKIPPED: this PostgreSQL has ssl = off");
+    let cluster = crate::common::tls_cluster::TlsCluster::start();
+    if let Err(why) = &cluster {
+        eprintln!("no TLS cluster: {why}");
+    }
+    if !tool_ready(
+        cluster.is_ok(),
+        "PostgreSQL's binaries and openssl (apt install postgresql)",
+    ) {
         return;
     }
+    let cluster = cluster.unwrap();
+    let db = cluster.url.clone();
+    assert_eq!(sql(&db, "SELECT current_setting('ssl')", &[]).await, ["on"]);
     let name = db.rsplit_once('/').unwrap().1.to_string();
     // (encrypted, plain) connections of the service, by application name.
     let connections = |app: &'static str| {

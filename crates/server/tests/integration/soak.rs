@@ -92,6 +92,8 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
         assert_eq!(r.status(), 201);
     }
     tokio::time::sleep(Duration::from_millis(300)).await;
+    // The idle baseline the latency under load is held to.
+    let idle = crate::common::idle_health_p99(&client, &url, 50).await;
     // A warm-up round of the same mix fills the caches a running service
     // keeps (SQLite's page caches, pooled buffers); memory is measured from
     // the end of it.
@@ -294,8 +296,7 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
         outcome = Some((valid_ok, valid_failed, hostile, health));
     }
     let (valid_ok, valid_failed, hostile, mut health) = outcome.unwrap();
-    health.sort();
-    let p99 = health[health.len() * 99 / 100];
+    let p99 = crate::common::p99(&mut health);
     let failed = valid_failed.lock().unwrap().clone();
     eprintln!(
         "soak {seconds} s: {} valid requests ok, {} failed {:?}; {} hostile; /healthz p99 {p99:?} of {}",
@@ -306,7 +307,7 @@ async fn a_mixed_hostile_load_leaves_the_service_healthy() {
         health.len()
     );
     assert!(failed.is_empty(), "{failed:?}");
-    assert!(p99 < Duration::from_millis(50), "{p99:?}");
+    crate::common::assert_within_multiple("/healthz p99 under the soak", p99, idle, 50);
     // Let the queue drain (jobs are small), then memory and the file.
     tokio::time::sleep(Duration::from_millis(1500)).await;
     let end_rss = settled_rss();

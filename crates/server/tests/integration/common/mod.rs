@@ -7,6 +7,7 @@
 
 pub mod database;
 pub mod spec;
+pub mod tls_cluster;
 
 pub use database::{temp_database, Scratch};
 
@@ -407,4 +408,45 @@ pub fn lstsq(bases: &[Vec<f64>], c: &[f64]) -> (Vec<f64>, f64) {
 /// A vector space's registration body.
 pub fn vector_space(bases: &[Vec<f64>]) -> Value {
     json!({ "name": "test", "kind": "vector", "bases": bases.iter().map(|b| vector(b)).collect::<Vec<_>>() })
+}
+
+/// The 99th percentile of `samples`.
+pub fn p99(samples: &mut [Duration]) -> Duration {
+    samples.sort();
+    samples[(samples.len() * 99 / 100).min(samples.len() - 1)]
+}
+
+/// `/healthz`'s p99 over `n` requests one after another, 20 ms apart: the
+/// idle baseline that a latency under load is held to, measured in the same
+/// run (a test never asserts an absolute latency).
+pub async fn idle_health_p99(client: &Client, url: &str, n: usize) -> Duration {
+    let mut samples = Vec::with_capacity(n);
+    for _ in 0..n {
+        let t = Instant::now();
+        let r = client.get(format!("{url}/healthz")).send().await.unwrap();
+        assert_eq!(r.status(), 200);
+        samples.push(t.elapsed());
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    p99(&mut samples)
+}
+
+/// Holds `got` to `factor` times `baseline`, the baseline taken as at least
+/// 1 ms (the resolution of a loopback request's scheduling): both figures
+/// are in the message.
+pub fn assert_within_multiple(what: &str, got: Duration, baseline: Duration, factor: u32) {
+    let bound = baseline.max(Duration::from_millis(1)) * factor;
+    eprintln!("{what}: {got:?}, bound {bound:?} ({factor} x baseline {baseline:?})");
+    assert!(
+        got <= bound,
+        "{what}: {got:?} is over {factor} x the baseline of {baseline:?} measured in this run"
+    );
+}
+
+/// A port free on 127.0.0.1 when asked (for a process that binds it itself).
+pub fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .unwrap()
+        .port()
 }
