@@ -41,6 +41,10 @@ try {
   // The first look: a space is open at once, and "no spaces" is not shown.
   await page.waitForFunction(() => document.querySelector('#view').dataset.weights);
   check(await page.locator('#empty').isHidden() && await page.locator('#space').isVisible(), 'the first space opens by itself');
+  // No job yet: the Jobs heading says where jobs come from.
+  await page.waitForSelector('#jobs li');
+  const hint = await page.locator('#jobs li.hint').textContent().catch(() => '');
+  check(/No jobs yet/.test(hint), `the empty Jobs list explains itself: ${hint}`);
 
   // The image space: drag the picker, compare screenshots of the view.
   await page.locator('#spaces li', { hasText: 'demo: images' }).click();
@@ -208,12 +212,30 @@ try {
       .map((v) => `${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
   });
   check(axe.length === 0, `axe-core: no serious or critical violation (${axe.join(' | ')})`);
-  for (const [w, h] of [[1280, 800], [390, 844]]) {
+  for (const [w, h] of [[1280, 900], [390, 844]]) {
     await page.setViewportSize({ width: w, height: h });
+    await page.evaluate(() => window.scrollTo(0, 0));
     await page.waitForTimeout(300);
     const wide = await page.evaluate(() => document.documentElement.scrollWidth);
     await page.screenshot({ path: join(outDir, `explorer-${w}.png`), fullPage: true });
     check(wide <= w + 1, `at ${w} px nothing overflows sideways (${wide} px wide); screenshot explorer-${w}.png`);
+    const box = (s) => page.evaluate((s) => {
+      const r = document.querySelector(s).getBoundingClientRect();
+      return { top: r.top, bottom: r.bottom, height: r.height, right: r.right };
+    }, s);
+    if (w === 1280) {
+      // The first view holds the picker, the synthesis and the whole space at a glance.
+      const mosaic = await box('#mosaic');
+      check(mosaic.bottom <= h, `at ${w}x${h} the space at a glance is above the fold (${mosaic.top}-${mosaic.bottom} px)`);
+    } else {
+      // A phone: the title on one line, the key field on the title's row.
+      const [h1, key, name] = [await box('header h1'), await box('header .key'), await box('#space-name')];
+      const line = await page.evaluate(() => parseFloat(getComputedStyle(document.querySelector('header h1')).lineHeight) || 25);
+      check(h1.height < 1.5 * line && key.top < h1.bottom && key.right <= w,
+        `at ${w} px the header is one row (title ${h1.height} px high, key field at ${key.top}-${key.right} px)`);
+      const nameLine = await page.evaluate(() => parseFloat(getComputedStyle(document.querySelector('#space-name')).lineHeight) || 25);
+      check(name.height < 2.5 * nameLine, `at ${w} px the space's name takes at most two lines (${name.height} px)`);
+    }
   }
   await page.setViewportSize({ width: 1300, height: 1000 });
 

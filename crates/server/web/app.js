@@ -113,6 +113,14 @@ function writeHash() {
 
 async function loadJobs() {
   const page = await api('GET', '/v1/jobs?limit=10');
+  if (page.results.length === 0) {
+    // An empty heading says nothing: say where jobs come from.
+    const hint = document.createElement('li');
+    hint.className = 'hint';
+    hint.textContent = 'No jobs yet. Drop an object on "Analyse an object" to start one; jobs from other clients show here too.';
+    $('jobs').replaceChildren(hint);
+    return;
+  }
   $('jobs').replaceChildren(...page.results.reverse().map((j) => {
     const li = document.createElement('li');
     li.dataset.id = j.id;
