@@ -66,6 +66,12 @@ fn declared_values(v: &ObjectJson) -> usize {
         .sum()
 }
 
+/// The working memory of registering bases of `values` values together:
+/// their decoded values, the built space and its precomputation.
+pub fn registration_working_bytes(values: usize) -> usize {
+    values.saturating_mul(8 * 3)
+}
+
 /// 413 when the bases so far hold more than `max` values together.
 fn space_within(count: usize, max: usize, field: &str) -> ApiResult<()> {
     if count > max {
@@ -174,7 +180,10 @@ pub async fn create(
     // Decoding, alignment, building the space and its precomputation are
     // CPU work of up to seconds: all of it runs in the compute pool, and
     // stops when the request goes away (its control is canceled).
-    let work = Cost::new(declared.saturating_mul(64), declared.saturating_mul(8 * 3));
+    let work = Cost::new(
+        declared.saturating_mul(64),
+        registration_working_bytes(declared),
+    );
     let bases = body.bases;
     let (space_morph, space_distance) = (morph.clone(), distance.clone());
     let (space, quality, alignment) = state

@@ -245,9 +245,7 @@ pub async fn synthesize(
     let from_coordinates = body.coordinates.is_some();
     let weights = point_weights(&space, body.weights, body.coordinates, body.modes, None)?;
     let cost = space.base_count() * space.shape().len();
-    // The object as f64, a scratch copy, and its JSON text (up to 24 bytes
-    // a value).
-    let bytes = space.shape().len() * 40;
+    let bytes = object_working_bytes(space.shape().len());
     let (morph_calls, body) = state
         .compute
         .run(Cost::new(cost, bytes), move |_| -> ApiResult<_> {
@@ -288,6 +286,13 @@ pub async fn synthesize(
     Ok(body.into_response())
 }
 
+/// The working memory of synthesising one object of `size` values: the
+/// object as f64, a scratch copy (a warp's two warped sides), and its JSON
+/// text (up to 24 bytes a value) or its PNG.
+pub fn object_working_bytes(size: usize) -> usize {
+    size.saturating_mul(40)
+}
+
 /// Computes the space's principal modes in the compute pool where they are
 /// not kept yet (a thin SVD of the bases), so that `point_weights` reads
 /// them without computing on the runtime.
@@ -305,17 +310,13 @@ async fn modes_ready(
         .await
 }
 
-/// Largest |weight| or |coordinate| accepted. Points a million times the
-/// basis' extent away are beyond any use, and the bound keeps linear
-/// synthesis finite for every object the core accepts.
-pub const MAX_WEIGHT: f64 = 1e6;
+/// Largest |weight| or |coordinate| accepted: the core's one bound, which
+/// analysis also keeps to.
+pub use morphspace_core::space::MAX_WEIGHT;
 
 /// 422 naming the first weight or coordinate beyond [`MAX_WEIGHT`].
 pub fn bounded(values: &[f64], field: &str) -> ApiResult<()> {
-    match values
-        .iter()
-        .position(|x| !x.is_finite() || x.abs() > MAX_WEIGHT)
-    {
+    match morphspace_core::space::first_beyond_weight_bound(values) {
         None => Ok(()),
         Some(i) => Err(ApiError::invalid(
             format!("{field}[{i}]"),

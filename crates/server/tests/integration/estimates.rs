@@ -55,7 +55,13 @@ async fn within_estimate(
     let before = status_bytes("VmRSS:");
     std::fs::write("/proc/self/clear_refs", "5").unwrap();
     let mut r = request.send().await.unwrap();
-    assert_eq!(r.status(), 200);
+    if !r.status().is_success() {
+        panic!(
+            "{what}: {} {}",
+            r.status(),
+            r.text().await.unwrap_or_default()
+        );
+    }
     let mut got = 0;
     while let Some(chunk) = r.chunk().await.unwrap() {
         got += chunk.len();
@@ -127,6 +133,82 @@ async fn the_modes_stay_within_their_estimate() {
         request,
         morphspace_server::routes::family::modes_text_bytes(n, d),
         morphspace_server::routes::family::modes_working_bytes(n, d),
+    )
+    .await;
+}
+
+/// Two `side`² RGB images with four landmarks, one of which moves between
+/// them, as PNG: the images of a `warp` space.
+fn image_space(side: u32) -> Value {
+    use base64::Engine;
+    let base = |k: u32| {
+        let img = image::RgbImage::from_fn(side, side, |x, y| {
+            image::Rgb([(x % 256) as u8, (y % 256) as u8, ((x ^ y ^ k) % 256) as u8])
+        });
+        let mut png = std::io::Cursor::new(Vec::new());
+        img.write_to(&mut png, image::ImageFormat::Png).unwrap();
+        let s = side as f64;
+        let inner = s * (0.4 + 0.1 * k as f64);
+        json!({
+            "png": base64::engine::general_purpose::STANDARD.encode(png.into_inner()),
+            "landmarks": [[0.2 * s, 0.3 * s], [0.7 * s, 0.2 * s], [0.3 * s, 0.8 * s], [inner, inner + 0.1 * s]],
+        })
+    };
+    json!({"kind": "image", "morph": "warp", "bases": [base(0), base(1)]})
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_image_registration_stays_within_its_estimate() {
+    let side = 2048;
+    let Some((app, _)) = measured_app(
+        "estimates::an_image_registration_stays_within_its_estimate",
+        2,
+        8,
+    )
+    .await
+    else {
+        return;
+    };
+    let body = image_space(side);
+    let values = 2 * (side * side * 3 + 8) as usize;
+    let request = app
+        .client
+        .post(format!("{}/v1/spaces", app.url))
+        .json(&body);
+    within_estimate(
+        &format!("registering two {side}² images"),
+        request,
+        64 << 10,
+        morphspace_server::routes::spaces::registration_working_bytes(values),
+    )
+    .await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_image_synthesis_stays_within_its_estimate() {
+    let side = 2048;
+    let Some((app, _)) = measured_app(
+        "estimates::an_image_synthesis_stays_within_its_estimate",
+        2,
+        8,
+    )
+    .await
+    else {
+        return;
+    };
+    let space = app.create_space(image_space(side)).await;
+    let sid = space["id"].as_str().unwrap();
+    let size = (side * side * 3 + 8) as usize;
+    // The first synthesis after registration, so its peak is its own.
+    let request = app
+        .client
+        .post(format!("{}/v1/spaces/{sid}/synthesize/png", app.url))
+        .json(&json!({"weights": [0.5, 0.5]}));
+    within_estimate(
+        &format!("one PNG synthesis of two {side}² images"),
+        request,
+        size * 2,
+        morphspace_server::routes::synthesis::object_working_bytes(size),
     )
     .await;
 }
