@@ -45,7 +45,8 @@ pub struct Config {
     /// Address to listen on; port 0 picks a free port (the log says which).
     #[arg(long, env = "MORPHSPACE_BIND", default_value = "127.0.0.1:8080")]
     pub bind: String,
-    /// SQLite database URL, created if missing.
+    /// Database URL: `sqlite://path.db` (created if missing) or
+    /// `postgres://user@host/db` (replicas share it).
     #[arg(
         long,
         env = "MORPHSPACE_DATABASE",
@@ -53,7 +54,7 @@ pub struct Config {
     )]
     pub database: String,
     /// SQLite synchronous mode: `full` makes every 202 a promise that the job
-    /// is on disk (see the README for its cost).
+    /// is on disk (its cost: BENCHMARKS.md).
     #[arg(long, env = "MORPHSPACE_SYNCHRONOUS", value_enum, default_value_t = Synchronous::Full)]
     pub synchronous: Synchronous,
     /// Seconds a write waits for another's lock before it answers 503.
@@ -164,7 +165,9 @@ pub struct Config {
         default_value_t = 86_400.0
     )]
     pub idempotency_retention: f64,
-    /// Register the example spaces (polygons, images, a mesh family) if absent.
+    /// Register the example spaces (polygons, images, a mesh family) if
+    /// absent; a demo also delivers webhooks to private addresses (as
+    /// --webhook-allow-private), for a receiver on the same machine.
     #[arg(long, env = "MORPHSPACE_DEMO")]
     pub demo: bool,
     /// Deliver webhooks to loopback, private, link-local and other

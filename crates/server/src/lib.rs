@@ -71,7 +71,13 @@ pub struct Server {
 /// Opens the database, runs migrations, binds and starts serving and
 /// working. Returns once the socket is listening. Jobs left `processing` by a
 /// process that died are reclaimed by any worker once their lease expires.
-pub async fn start(config: Config) -> Result<Server, Box<dyn std::error::Error + Send + Sync>> {
+pub async fn start(mut config: Config) -> Result<Server, Box<dyn std::error::Error + Send + Sync>> {
+    // The demo is a local service: the README's walk-through registers a
+    // webhook receiver on 127.0.0.1, which the address guard would refuse.
+    if config.demo && !config.webhook_allow_private {
+        tracing::warn!("--demo: webhooks are delivered to private addresses too");
+        config.webhook_allow_private = true;
+    }
     return_large_blocks_to_the_system();
     let keys = auth::Keys::parse(config.api_keys.as_deref())?;
     let busy = std::time::Duration::from_secs_f64(config.busy_timeout.max(0.0));

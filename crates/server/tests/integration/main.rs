@@ -2,6 +2,7 @@
 //! concern, every test against the real app over HTTP (127.0.0.1:0, its
 //! own SQLite file) through the `common` helpers.
 
+mod agreement;
 mod animate;
 mod architecture;
 mod batch;
@@ -25,6 +26,7 @@ mod nonlinear;
 mod nul;
 mod postgres;
 mod queue;
+mod readme;
 mod reliability;
 mod renditions;
 mod reserve;
@@ -32,6 +34,7 @@ mod schemathesis;
 mod soak;
 mod spaces;
 mod storage_faults;
+mod suite;
 mod tenants;
 mod warp;
 mod web;
