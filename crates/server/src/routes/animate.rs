@@ -212,19 +212,10 @@ pub async fn animate(
         }
         let shape = space.shape();
         let body = match format.as_str() {
-            "png" => Encoded {
-                content_type: "image/apng",
-                bytes: png::encode_animation(shape, &frames.values, &frames.times)
-                    .map_err(ApiError::Internal)?,
-            },
-            "svg" => Encoded {
-                content_type: "image/svg+xml",
-                bytes: svg::polygon_animation(&frames.values, &frames.times).into_bytes(),
-            },
-            "glb" => Encoded {
-                content_type: GLB,
-                bytes: animation_glb(&space, &frames),
-            },
+            "png" => Encoded::new("image/apng", png::encode_animation(shape, &frames.values, &frames.times)
+                    .map_err(ApiError::Internal)?),
+            "svg" => Encoded::new("image/svg+xml", svg::polygon_animation(&frames.values, &frames.times).into_bytes()),
+            "glb" => Encoded::new(GLB, animation_glb(&space, &frames)),
             _ => Encoded::json(&json!({
                 "frames": frames.times.iter().zip(&frames.weights).zip(&frames.values).map(|((t, w), v)| json!({
                     "time": t,
@@ -343,9 +334,5 @@ pub async fn export(
             gltf::write(&mesh, None)
         })
         .await?;
-    Ok(Encoded {
-        content_type: GLB,
-        bytes,
-    }
-    .into_response())
+    Ok(Encoded::new(GLB, bytes).into_response())
 }

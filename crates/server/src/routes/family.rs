@@ -4,6 +4,8 @@
 //! its bases, seed 5.6). Both run in the compute pool; the core keeps the
 //! result with the space, so a second call only encodes it.
 
+use std::io::Write;
+
 use axum::extract::{Path, State};
 use axum::response::{IntoResponse, Response};
 use morphspace_core::properties::{Drawn, Evidence, COMPOSITION_TOL, NEAT_TOL, SAMPLES, SEED};
@@ -11,10 +13,11 @@ use morphspace_core::PropertyReport;
 use serde_json::{json, Value};
 
 use crate::auth::Tenant;
+use crate::codec::encoded::{spool_bytes, Spool};
 use crate::codec::json::encode;
 use crate::compute::Cost;
 use crate::derived::Answer;
-use crate::error::ApiResult;
+use crate::error::{ApiError, ApiResult};
 use crate::router::AppS;
 use crate::routes::Encoded;
 
@@ -112,7 +115,7 @@ pub async fn modes(
     // The thin SVD of the d x n centred bases, U and the JSON of n objects.
     let cost = Cost::new(size * n * n, modes_working_bytes(n, size));
     if space.modes_ready() {
-        let encode = Cost::new(size * n, modes_text_bytes(n, size) + size * 56);
+        let encode = Cost::new(size * n, modes_encoding_bytes(n, size));
         let body = state
             .compute
             .run(encode, move |_| modes_body(&space))
@@ -137,27 +140,33 @@ pub fn modes_text_bytes(n: usize, d: usize) -> usize {
 
 /// Working memory of `/modes`, at most: the thin SVD (four d x n matrices
 /// of 8 bytes a value: the centred bases, the SVD's working copy, its U and
-/// the directions kept), the answer's text, and one object's JSON tree at a
-/// time (56 bytes a value). integration/estimates.rs holds it to the
+/// the directions kept), the answer's spool, and one object's JSON tree at
+/// a time (56 bytes a value). integration/estimates.rs holds it to the
 /// measured peak.
 pub fn modes_working_bytes(n: usize, d: usize) -> usize {
-    d.saturating_mul(n).saturating_mul(32) + modes_text_bytes(n, d) + d * 56 + 4096
+    d.saturating_mul(n).saturating_mul(32) + modes_encoding_bytes(n, d)
 }
 
-/// The body of `/modes`, printed into one buffer of its largest size, one
-/// object's JSON tree alive at a time. The keys are in the order a `Value`'s
-/// map sorts them, as every JSON answer of the service.
+/// Memory of encoding `/modes` once they are computed: the spool and one
+/// object's JSON tree.
+pub fn modes_encoding_bytes(n: usize, d: usize) -> usize {
+    spool_bytes(modes_text_bytes(n, d)) + d * 56 + 4096
+}
+
+/// The body of `/modes`, printed into a spool, one object's JSON tree
+/// alive at a time. The keys are in the order a `Value`'s map sorts them,
+/// as every JSON answer of the service.
 fn modes_body(space: &morphspace_core::Space) -> ApiResult<Encoded> {
     let m = space.modes();
     let shape = space.shape();
-    let (n, d) = (space.base_count(), shape.len());
-    let mut out = Vec::with_capacity(modes_text_bytes(n, d));
-    let print = |out: &mut Vec<u8>, v: &Value| {
-        serde_json::to_writer(out, v).map_err(|e| crate::error::ApiError::Internal(e.to_string()))
+    let mut out = Spool::new();
+    let io = |e: std::io::Error| ApiError::Internal(e.to_string());
+    let print = |out: &mut Spool, v: &Value| {
+        serde_json::to_writer(out, v).map_err(|e| ApiError::Internal(e.to_string()))
     };
-    out.extend_from_slice(format!("{{\"exact\":{},\"mean\":", space.is_linear()).as_bytes());
+    write!(out, "{{\"exact\":{},\"mean\":", space.is_linear()).map_err(io)?;
     print(&mut out, &encode(shape, &m.mean))?;
-    out.extend_from_slice(b",\"modes\":[");
+    out.write_all(b",\"modes\":[").map_err(io)?;
     let mut cumulative = 0.0;
     for (k, ((v, f), dir)) in m
         .variances
@@ -168,7 +177,7 @@ fn modes_body(space: &morphspace_core::Space) -> ApiResult<Encoded> {
     {
         cumulative += f;
         if k > 0 {
-            out.push(b',');
+            out.write_all(b",").map_err(io)?;
         }
         print(
             &mut out,
@@ -181,13 +190,10 @@ fn modes_body(space: &morphspace_core::Space) -> ApiResult<Encoded> {
             }),
         )?;
     }
-    out.extend_from_slice(b"],\"total_variance\":");
+    out.write_all(b"],\"total_variance\":").map_err(io)?;
     print(&mut out, &json!(m.variances.iter().sum::<f64>()))?;
-    out.push(b'}');
-    Ok(Encoded {
-        content_type: "application/json",
-        bytes: out,
-    })
+    out.write_all(b"}").map_err(io)?;
+    Encoded::spooled("application/json", out)
 }
 
 /// Seconds a client is told to wait before it asks for a view in flight again.

@@ -2,6 +2,7 @@
 //! or the objects at many points in one request.
 
 use std::collections::HashMap;
+use std::io::Write;
 
 use axum::extract::{MatchedPath, Path, Query, State};
 use axum::http::HeaderMap;
@@ -11,6 +12,7 @@ use serde::Deserialize;
 use serde_json::json;
 
 use crate::auth::Tenant;
+use crate::codec::encoded::{spool_bytes, Spool};
 use crate::codec::{json::encode, obj, png, svg};
 use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
@@ -136,7 +138,6 @@ async fn synthesize_points(
     let (n, d) = (space.base_count(), space.shape().len());
     let m = weights.len();
     let cost = m * n * d;
-    let text = points_text_bytes(m, n, d);
     let (morph_calls, body) = state
         .compute
         .run(
@@ -144,10 +145,11 @@ async fn synthesize_points(
             move |control| -> ApiResult<_> {
                 let shape = space.shape();
                 // Each object is printed into the answer as it is made, so
-                // only one object's JSON tree is alive at a time, and the
-                // answer is allocated once, at its largest size.
-                let mut out = Vec::with_capacity(text);
-                out.extend_from_slice(b"{\"objects\":[");
+                // only one object's JSON tree is alive at a time, and a large
+                // answer is spooled to disk instead of being held whole.
+                let mut out = Spool::new();
+                let io = |e: std::io::Error| ApiError::Internal(e.to_string());
+                out.write_all(b"{\"objects\":[").map_err(io)?;
                 let mut calls = 0;
                 for (i, w) in weights.iter().enumerate() {
                     if control.is_canceled() {
@@ -157,16 +159,13 @@ async fn synthesize_points(
                     finite_result(&synth.values, &format!("points[{i}]"))?;
                     calls += synth.morph_calls;
                     if i > 0 {
-                        out.push(b',');
+                        out.write_all(b",").map_err(io)?;
                     }
                     serde_json::to_writer(&mut out, &synthesis_json(shape, w, &synth))
                         .map_err(|e| ApiError::Internal(e.to_string()))?;
                 }
-                out.extend_from_slice(b"]}");
-                let body = Encoded {
-                    content_type: "application/json",
-                    bytes: out,
-                };
+                out.write_all(b"]}").map_err(io)?;
+                let body = Encoded::spooled("application/json", out)?;
                 Ok((calls, body))
             },
         )
@@ -186,12 +185,12 @@ pub fn points_text_bytes(m: usize, n: usize, d: usize) -> usize {
     m.saturating_mul((d + 2 * n).saturating_mul(25) + 256) + 64
 }
 
-/// Working memory of a batch of `m` points, at most: the answer's text
-/// (allocated once), and one object at a time as values (8 bytes each) and
-/// as a JSON tree (a `Value` of 32 bytes and its share of the array per
-/// value, 48 with room for the array's growth).
+/// Working memory of a batch of `m` points, at most: the answer's spool
+/// (its text up to the spool's memory), and one object at a time as values
+/// (8 bytes each) and as a JSON tree (a `Value` of 32 bytes and its share
+/// of the array per value, 48 with room for the array's growth).
 pub fn points_working_bytes(m: usize, n: usize, d: usize) -> usize {
-    points_text_bytes(m, n, d) + (d + 2 * n) * (8 + 48) + 4096
+    spool_bytes(points_text_bytes(m, n, d)) + (d + 2 * n) * (8 + 48) + 4096
 }
 
 /// The renditions beside JSON, one for each kind that has one.
@@ -258,23 +257,20 @@ pub async fn synthesize(
             finite_result(&synth.values, input)?;
             let shape = space.shape();
             let body = match format.as_str() {
-                "png" => Encoded {
-                    content_type: "image/png",
-                    bytes: png::encode(shape, &synth.values).map_err(ApiError::Internal)?,
-                },
+                "png" => Encoded::new(
+                    "image/png",
+                    png::encode(shape, &synth.values).map_err(ApiError::Internal)?,
+                ),
                 "obj" => {
                     let Shape::Mesh { dim, faces, .. } = shape else {
                         unreachable!("checked by space_in_format")
                     };
-                    Encoded {
-                        content_type: "model/obj",
-                        bytes: obj::write(*dim, &synth.values, faces).into_bytes(),
-                    }
+                    Encoded::new(
+                        "model/obj",
+                        obj::write(*dim, &synth.values, faces).into_bytes(),
+                    )
                 }
-                "svg" => Encoded {
-                    content_type: "image/svg+xml",
-                    bytes: svg::polygon(&synth.values).into_bytes(),
-                },
+                "svg" => Encoded::new("image/svg+xml", svg::polygon(&synth.values).into_bytes()),
                 _ => Encoded::json(&synthesis_json(shape, &weights, &synth))?,
             };
             Ok((synth.morph_calls, body))

@@ -45,13 +45,14 @@ async fn measured_app(test: &str, n: usize, d: usize) -> Option<(TestApp, String
 
 /// Sends `request` (the first large answer of the process), reads its
 /// answer as it comes (the client holds none of it), and holds the peak's
-/// growth to `estimate` and the answer to its bound `text`.
+/// growth to `estimate` and the answer to its bound `text`. Returns the
+/// answer's bytes and the peak's growth.
 async fn within_estimate(
     what: &str,
     request: reqwest::RequestBuilder,
     text: usize,
     estimate: usize,
-) {
+) -> (u64, u64) {
     let before = status_bytes("VmRSS:");
     std::fs::write("/proc/self/clear_refs", "5").unwrap();
     let mut r = request.send().await.unwrap();
@@ -85,6 +86,17 @@ async fn within_estimate(
         grew as f64 / MB,
         estimate as f64 / MB
     );
+    (got as u64, grew)
+}
+
+/// A streamed answer: the process never held it whole.
+fn streamed(what: &str, (got, grew): (u64, u64)) {
+    assert!(
+        grew < got / 2,
+        "{what}: the peak grew {:.0} MB for an answer of {:.0} MB: it was held whole",
+        grew as f64 / MB,
+        got as f64 / MB
+    );
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -109,13 +121,15 @@ async fn a_batch_synthesis_stays_within_its_estimate() {
         .client
         .post(format!("{}/v1/spaces/{sid}/synthesize", app.url))
         .json(&json!({ "points": points }));
-    within_estimate(
-        &format!("{m} points of {d} values"),
+    let what = format!("{m} points of {d} values");
+    let measured = within_estimate(
+        &what,
         request,
         morphspace_server::routes::synthesis::points_text_bytes(m, n, d),
         morphspace_server::routes::synthesis::points_working_bytes(m, n, d),
     )
     .await;
+    streamed(&what, measured);
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -126,15 +140,24 @@ async fn the_modes_stay_within_their_estimate() {
     else {
         return;
     };
+    use morphspace_server::routes::family::{
+        modes_encoding_bytes, modes_text_bytes, modes_working_bytes,
+    };
     // Their SVD and their answer.
-    let request = app.client.get(format!("{}/v1/spaces/{sid}/modes", app.url));
-    within_estimate(
-        &format!("modes of {n} bases of {d} values"),
-        request,
-        morphspace_server::routes::family::modes_text_bytes(n, d),
-        morphspace_server::routes::family::modes_working_bytes(n, d),
+    let url = format!("{}/v1/spaces/{sid}/modes", app.url);
+    let what = format!("modes of {n} bases of {d} values");
+    let text = modes_text_bytes(n, d);
+    within_estimate(&what, app.client.get(&url), text, modes_working_bytes(n, d)).await;
+    // Kept with the space: the second answer is only encoded, and streamed.
+    let what = format!("{what}, again");
+    let measured = within_estimate(
+        &what,
+        app.client.get(&url),
+        text,
+        modes_encoding_bytes(n, d),
     )
     .await;
+    streamed(&what, measured);
 }
 
 /// Two `side`² RGB images with four landmarks, one of which moves between
