@@ -5,6 +5,7 @@
 
 mod errors;
 pub mod format;
+mod migrations;
 pub mod postgres;
 pub mod records;
 pub mod signals;
@@ -19,6 +20,29 @@ use serde_json::Value;
 
 pub use records::*;
 pub use signals::Signal;
+
+/// `sqlx::FromRow` for a struct of named columns, written out: the derive
+/// needs sqlx's `macros` feature, whose proc-macro builds a second copy of
+/// sqlx and of SQLite's C source for the host. Each backend's `Db` is the
+/// row's database (the aggregates' SQL is compiled once per backend).
+macro_rules! from_row {
+    ($(#[$m:meta])* struct $name:ident { $($field:ident: $ty:ty,)* }) => {
+        $(#[$m])*
+        struct $name {
+            $($field: $ty,)*
+        }
+
+        impl<'r> sqlx::FromRow<'r, <super::Db as sqlx::Database>::Row> for $name {
+            fn from_row(row: &'r <super::Db as sqlx::Database>::Row) -> Result<Self, sqlx::Error> {
+                use sqlx::Row as _;
+                Ok($name {
+                    $($field: row.try_get(stringify!($field))?,)*
+                })
+            }
+        }
+    };
+}
+pub(crate) use from_row;
 
 /// Closes a pool so that no connection outlives the call. sqlx's `close`
 /// closes the idle connections and waits for the checked-out ones, but a

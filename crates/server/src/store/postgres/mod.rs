@@ -357,7 +357,10 @@ impl PgStore {
                 ("synchronous_commit", "off"),
                 ("plan_cache_mode", "force_generic_plan"),
             ]));
-        sqlx::migrate!("../../migrations/postgres")
+        super::migrations::Embedded(super::migrations::POSTGRES)
+            .migrator()
+            .await
+            .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?
             .run(&pool)
             .await
             .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?;

@@ -32,14 +32,15 @@ pub(super) async fn claim(
     Ok(n == 1)
 }
 
-#[derive(sqlx::FromRow)]
-struct Row {
-    fingerprint: String,
-    state: String,
-    status: Option<i64>,
-    location: Option<String>,
-    content_type: Option<String>,
-    body: Option<Vec<u8>>,
+crate::store::from_row! {
+    struct Row {
+        fingerprint: String,
+        state: String,
+        status: Option<i64>,
+        location: Option<String>,
+        content_type: Option<String>,
+        body: Option<Vec<u8>>,
+    }
 }
 
 pub(super) async fn kept(pool: &Pool, key: &str) -> StoreResult<Option<KeptResponse>> {

@@ -24,22 +24,23 @@ type Pool = sqlx::Pool<Db>;
 
 const COLUMNS: &str = "seq, id, space_id, status, method, progress, result, error, attempts, enqueued_at, started_at, finished_at, tenant, batch_total";
 
-#[derive(sqlx::FromRow)]
-struct Row {
-    seq: i64,
-    id: String,
-    space_id: String,
-    status: String,
-    method: String,
-    progress: Option<String>,
-    result: Option<String>,
-    error: Option<String>,
-    attempts: i64,
-    enqueued_at: String,
-    started_at: Option<String>,
-    finished_at: Option<String>,
-    tenant: String,
-    batch_total: Option<i64>,
+crate::store::from_row! {
+    struct Row {
+        seq: i64,
+        id: String,
+        space_id: String,
+        status: String,
+        method: String,
+        progress: Option<String>,
+        result: Option<String>,
+        error: Option<String>,
+        attempts: i64,
+        enqueued_at: String,
+        started_at: Option<String>,
+        finished_at: Option<String>,
+        tenant: String,
+        batch_total: Option<i64>,
+    }
 }
 
 fn corrupt(id: &str, what: &str) -> StoreError {
@@ -517,18 +518,19 @@ pub(super) async fn counts(pool: &Pool) -> StoreResult<Vec<(JobStatus, i64)>> {
         .collect()
 }
 
-#[derive(sqlx::FromRow)]
-struct Claimed {
-    id: String,
-    space_id: String,
-    method: String,
-    options: String,
-    target: Vec<u8>,
-    attempts: i64,
-    tenant: String,
-    seq: i64,
-    batch_total: Option<i64>,
-    batch_invalid: Option<String>,
+crate::store::from_row! {
+    struct Claimed {
+        id: String,
+        space_id: String,
+        method: String,
+        options: String,
+        target: Vec<u8>,
+        attempts: i64,
+        tenant: String,
+        seq: i64,
+        batch_total: Option<i64>,
+        batch_invalid: Option<String>,
+    }
 }
 
 /// Claims (each backend's `CLAIM`) are fair across tenants: a tenant's

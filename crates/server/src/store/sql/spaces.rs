@@ -20,21 +20,22 @@ type Pool = sqlx::Pool<Db>;
 /// The columns of a listed space: no blobs, no shape.
 const COLUMNS: &str = "seq, id, name, kind, morph, distance, base_count, object_size, quality, align, alignment, tenant, created_at";
 
-#[derive(sqlx::FromRow)]
-struct Row {
-    seq: i64,
-    id: String,
-    name: Option<String>,
-    kind: String,
-    morph: String,
-    distance: String,
-    base_count: i64,
-    object_size: i64,
-    quality: String,
-    align: String,
-    alignment: Option<String>,
-    tenant: String,
-    created_at: String,
+crate::store::from_row! {
+    struct Row {
+        seq: i64,
+        id: String,
+        name: Option<String>,
+        kind: String,
+        morph: String,
+        distance: String,
+        base_count: i64,
+        object_size: i64,
+        quality: String,
+        align: String,
+        alignment: Option<String>,
+        tenant: String,
+        created_at: String,
+    }
 }
 
 impl TryFrom<Row> for SpaceRecord {
@@ -195,12 +196,13 @@ pub(super) async fn get(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Opti
     row.map(SpaceRecord::try_from).transpose()
 }
 
-#[derive(sqlx::FromRow)]
-struct Heavy {
-    shape: String,
-    gram: Option<Vec<u8>>,
-    projection: Option<Vec<u8>>,
-    projection_evaluations: Option<i64>,
+crate::store::from_row! {
+    struct Heavy {
+        shape: String,
+        gram: Option<Vec<u8>>,
+        projection: Option<Vec<u8>>,
+        projection_evaluations: Option<i64>,
+    }
 }
 
 pub(super) async fn load(pool: &Pool, id: &str, tenant: &str) -> StoreResult<Option<StoredSpace>> {

@@ -18,17 +18,18 @@ type Pool = sqlx::Pool<Db>;
 const COLUMNS: &str =
     "id, tenant, url, events, secret, failures, disabled_at, disabled_reason, created_at";
 
-#[derive(sqlx::FromRow)]
-struct Row {
-    id: String,
-    tenant: String,
-    url: String,
-    events: String,
-    secret: String,
-    failures: i64,
-    disabled_at: Option<String>,
-    disabled_reason: Option<String>,
-    created_at: String,
+crate::store::from_row! {
+    struct Row {
+        id: String,
+        tenant: String,
+        url: String,
+        events: String,
+        secret: String,
+        failures: i64,
+        disabled_at: Option<String>,
+        disabled_reason: Option<String>,
+        created_at: String,
+    }
 }
 
 impl TryFrom<Row> for WebhookRecord {
@@ -110,18 +111,19 @@ pub(super) async fn delete(pool: &Pool, id: &str, tenant: &str) -> StoreResult<b
     Ok(n == 1)
 }
 
-#[derive(sqlx::FromRow)]
-struct Logged {
-    id: String,
-    event: String,
-    job_id: String,
-    status: String,
-    attempts: i64,
-    next_at: f64,
-    last_code: Option<i64>,
-    last_error: Option<String>,
-    created_at: String,
-    delivered_at: Option<String>,
+crate::store::from_row! {
+    struct Logged {
+        id: String,
+        event: String,
+        job_id: String,
+        status: String,
+        attempts: i64,
+        next_at: f64,
+        last_code: Option<i64>,
+        last_error: Option<String>,
+        created_at: String,
+        delivered_at: Option<String>,
+    }
 }
 
 pub(super) async fn deliveries(
@@ -184,15 +186,16 @@ const CLAIM: &str = "UPDATE deliveries SET lease_expires = $2
        AND status = 'pending' AND (lease_expires IS NULL OR lease_expires < $1)
      RETURNING seq";
 
-#[derive(sqlx::FromRow)]
-struct Due {
-    id: String,
-    webhook_id: Option<String>,
-    url: Option<String>,
-    secret: Option<String>,
-    payload: String,
-    attempts: i64,
-    created_unix: f64,
+crate::store::from_row! {
+    struct Due {
+        id: String,
+        webhook_id: Option<String>,
+        url: Option<String>,
+        secret: Option<String>,
+        payload: String,
+        attempts: i64,
+        created_unix: f64,
+    }
 }
 
 /// A read first: the lease is a write, and an idle service would

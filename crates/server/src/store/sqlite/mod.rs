@@ -295,7 +295,10 @@ impl SqliteStore {
             .acquire_timeout(Duration::from_secs(15))
             .connect_with(opts.clone())
             .await?;
-        sqlx::migrate!("../../migrations/sqlite")
+        super::migrations::Embedded(super::migrations::SQLITE)
+            .migrator()
+            .await
+            .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?
             .run(&pool)
             .await
             .map_err(|e| StoreError::Internal(format!("migrations: {e}")))?;
