@@ -6,12 +6,10 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use axum::extract::State;
 use serde_json::{json, Value};
 
 use crate::auth::Tenant;
 use crate::error::ApiResult;
-use crate::extract::ApiJson;
 use crate::state::AppState;
 
 /// Vertices of each demo polygon.
@@ -359,8 +357,7 @@ pub async fn register(state: &Arc<AppState>, tenant: Tenant) -> ApiResult<usize>
         let create = serde_json::from_value(body).map_err(|e| {
             crate::error::ApiError::Internal(format!("demo space does not parse: {e}"))
         })?;
-        crate::routes::spaces::create(State(state.clone()), tenant.clone(), ApiJson(create))
-            .await?;
+        crate::service::spaces::register(state, tenant.clone(), create).await?;
         added += 1;
     }
     Ok(added)

@@ -34,6 +34,7 @@ pub mod relay;
 pub mod router;
 pub mod routes;
 pub mod serve;
+pub mod service;
 pub mod state;
 pub mod store;
 pub mod webhooks;

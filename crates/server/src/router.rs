@@ -3,7 +3,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use axum::extract::{DefaultBodyLimit, Request, State};
+use axum::extract::{DefaultBodyLimit, Request};
 use axum::middleware::{self, Next};
 use axum::response::Response;
 use axum::routing::{get, post};
@@ -12,9 +12,6 @@ use axum::Router;
 use crate::error::{ApiError, ErrorCode};
 use crate::state::AppState;
 use crate::{auth, idempotency, limits, metrics, routes};
-
-/// State extractor alias for handlers.
-pub type AppS = State<Arc<AppState>>;
 
 /// A route: its path template and the methods it answers.
 pub type Route = (&'static str, &'static [&'static str]);

@@ -24,6 +24,9 @@ use crate::limits::RequestLimits;
 use crate::metrics::Metrics;
 use crate::store::{SharedStore, StoredSpace};
 
+/// The state as handlers extract it.
+pub type AppS = axum::extract::State<Arc<AppState>>;
+
 /// State shared by routes and workers.
 pub struct AppState {
     pub store: SharedStore,

@@ -18,8 +18,8 @@ use crate::codec::json::encode;
 use crate::compute::Cost;
 use crate::derived::Answer;
 use crate::error::{ApiError, ApiResult};
-use crate::router::AppS;
 use crate::routes::Encoded;
+use crate::state::AppS;
 
 /// One sampled object: a base by index, or the synthesis at weights.
 fn drawn_json(d: &Drawn) -> Value {

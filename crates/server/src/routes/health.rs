@@ -7,7 +7,7 @@ use axum::Json;
 use serde_json::json;
 
 use crate::error::ApiResult;
-use crate::router::AppS;
+use crate::state::AppS;
 
 /// The committed spec, served byte for byte.
 pub const OPENAPI_YAML: &str = include_str!("../../../../openapi.yaml");

@@ -7,15 +7,16 @@ use axum::http::StatusCode;
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
-use serde_json::Value;
 
 use crate::auth::Tenant;
-use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::error::{ApiError, ApiResult};
 use crate::jobs::view::JobView;
-use crate::router::AppS;
 use crate::routes::{only_params, page_to, paging};
+use crate::service;
+use crate::service::jobs::Change;
+use crate::state::AppS;
 use crate::state::AppState;
-use crate::store::{JobFilter, JobRecord, JobStatus, Signal};
+use crate::store::{JobFilter, JobRecord, JobStatus};
 
 /// `GET /v1/jobs/{id}`.
 pub async fn get(
@@ -79,84 +80,25 @@ fn view_text(job: &JobRecord) -> String {
     serde_json::to_string(&JobView::of(job)).expect("a job view serialises")
 }
 
-/// How long an event stream waits for a signal before it looks at the job
-/// anyway (signals are hints; see `store::signals`).
-const EVENT_FALLBACK: std::time::Duration = std::time::Duration::from_secs(1);
-
 /// `GET /v1/jobs/{id}/events`: server-sent events. `progress` carries the
 /// job each time its status or progress changes, without a batch's results
 /// (`results` null: an 8 MB batch resent at every step drew 50 MB per
 /// client); `end` carries the final job with every result, after which the
 /// stream closes. A comment line every 15 s keeps proxies open.
-/// The stream looks at the job when a signal says it changed, from whichever
-/// replica runs it, so it keeps the cadence of the job's progress writes.
 pub async fn events(
     State(state): AppS,
     tenant: Tenant,
     Path(id): Path<String>,
 ) -> ApiResult<Sse<impl futures_util::Stream<Item = Result<Event, std::convert::Infallible>>>> {
-    // Subscribed before the first read, so no change after it is missed.
-    let signals = state.store.subscribe();
-    let first = state
-        .store
-        .job_state(&id, &tenant.0)
-        .await?
-        .ok_or_else(|| ApiError::not_found("job", &id))?;
-    // State: (the job to send next, if any; what was sent last; finished;
-    // the signals).
-    let init = (
-        Some(first),
-        None::<(JobStatus, Option<Value>)>,
-        false,
-        signals,
-    );
-    let stream = futures_util::stream::unfold(init, move |(pending, last, done, mut signals)| {
-        let state = state.clone();
-        let (id, tenant) = (id.clone(), tenant.clone());
-        async move {
-            if done {
-                return None;
-            }
-            let mut pending = pending;
-            loop {
-                let row = match pending.take() {
-                    Some(r) => r,
-                    None => {
-                        let _ = tokio::time::timeout(EVENT_FALLBACK, async {
-                            while let Some(s) = signals.recv().await {
-                                if s.touches_job(&id) {
-                                    return;
-                                }
-                            }
-                            // No sender left: the store is closing.
-                            std::future::pending::<()>().await
-                        })
-                        .await;
-                        match state.store.job_state(&id, &tenant.0).await {
-                            Ok(Some(r)) => r,
-                            // Gone or unreadable: end the stream.
-                            _ => return None,
-                        }
-                    }
-                };
-                let key = (row.status, row.progress.clone());
-                if row.status.is_finished() {
-                    // The results, read once, for the end.
-                    let row = match state.store.job(&id, &tenant.0).await {
-                        Ok(Some(r)) => r,
-                        _ => return None,
-                    };
-                    let ev = Event::default().event("end").data(view_text(&row));
-                    return Some((Ok(ev), (None, Some(key), true, signals)));
-                }
-                if last.as_ref() != Some(&key) {
-                    let ev = Event::default().event("progress").data(view_text(&row));
-                    return Some((Ok(ev), (None, Some(key), false, signals)));
-                }
-            }
-        }
+    use futures_util::StreamExt;
+    let changes = service::jobs::watch(state.clone(), tenant, id).await?;
+    let events = changes.map(|change| {
+        Ok(match change {
+            Change::Progress(row) => Event::default().event("progress").data(view_text(&row)),
+            Change::End(row) => Event::default().event("end").data(view_text(&row)),
+        })
     });
-    Ok(Sse::new(stream).keep_alive(KeepAlive::new().interval(std::time::Duration::from_secs(15))))
+    Ok(Sse::new(events).keep_alive(KeepAlive::new().interval(std::time::Duration::from_secs(15))))
 }
 
 /// `POST /v1/jobs/{id}/cancel`: 202 with the canceled job; 409 if it had
@@ -167,20 +109,6 @@ pub async fn cancel(
     Path(id): Path<String>,
 ) -> ApiResult<Response> {
     tenant_job(&state, &tenant, &id).await?;
-    let (row, changed) = state
-        .store
-        .cancel(&id, &tenant.0)
-        .await?
-        .ok_or_else(|| ApiError::not_found("job", &id))?;
-    if !changed {
-        return Err(ApiError::new(
-            ErrorCode::JobFinished,
-            format!(
-                "job `{id}` has already finished with status `{}`",
-                row.status.as_str()
-            ),
-        ));
-    }
-    state.store.publish(Signal::Canceled(id));
+    let row = service::jobs::cancel(&state, &tenant, id).await?;
     Ok((StatusCode::ACCEPTED, Json(JobView::of(&row))).into_response())
 }

@@ -5,36 +5,18 @@ use axum::extract::{Path, State};
 use axum::http::{header, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
-use serde::Deserialize;
 use serde_json::{json, Value};
 
 use crate::auth::Tenant;
-use crate::clock::now;
-use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::error::{ApiError, ApiResult};
 use crate::extract::ApiJson;
-use crate::router::AppS;
+use crate::service;
+use crate::service::webhooks::{tenant_webhook, CreateWebhook};
+use crate::state::AppS;
 use crate::store::{DeliveryRecord, WebhookRecord};
-use crate::webhooks::{guard, new_secret, EVENTS};
 
-/// Endpoints one tenant may keep.
-pub const MAX_WEBHOOKS: i64 = 100;
 /// Deliveries a log shows, the newest first.
 const LOG_LIMIT: i64 = 100;
-
-/// Body of `POST /v1/webhooks`.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CreateWebhook {
-    url: String,
-    events: Option<Vec<String>>,
-}
-
-/// A webhook URL for this service, or 422 naming `field`.
-pub fn checked_url(state: &crate::state::AppState, url: &str, field: &str) -> ApiResult<String> {
-    guard::check_url(url, state.config.webhook_allow_private)
-        .map(|u| u.to_string())
-        .map_err(|why| ApiError::invalid(field, why))
-}
 
 fn webhook_json(w: &WebhookRecord) -> Value {
     json!({
@@ -71,49 +53,7 @@ pub async fn create(
     tenant: Tenant,
     ApiJson(body): ApiJson<CreateWebhook>,
 ) -> ApiResult<Response> {
-    let url = checked_url(&state, &body.url, "url")?;
-    let events = match body.events {
-        None => EVENTS.iter().map(|e| e.to_string()).collect(),
-        Some(events) => {
-            if events.is_empty() {
-                return Err(ApiError::invalid("events", "give at least one event"));
-            }
-            if let Some(e) = events.iter().find(|e| !EVENTS.contains(&e.as_str())) {
-                return Err(ApiError::invalid(
-                    "events",
-                    format!(
-                        "unknown event `{e}`; expected some of {}",
-                        EVENTS.join(", ")
-                    ),
-                ));
-            }
-            let mut events = events;
-            events.sort();
-            events.dedup();
-            events
-        }
-    };
-    let record = WebhookRecord {
-        id: uuid::Uuid::new_v4().to_string(),
-        tenant: tenant.0,
-        url,
-        events,
-        secret: new_secret(),
-        failures: 0,
-        disabled_at: None,
-        disabled_reason: None,
-        created_at: now(),
-    };
-    if !state
-        .store
-        .insert_webhook(record.clone(), MAX_WEBHOOKS)
-        .await?
-    {
-        return Err(ApiError::new(
-            ErrorCode::WebhookQuotaExceeded,
-            format!("a tenant keeps at most {MAX_WEBHOOKS} webhook endpoints; delete one first"),
-        ));
-    }
+    let record = service::webhooks::register(&state, tenant, body).await?;
     let mut body = webhook_json(&record);
     body["secret"] = json!(record.secret);
     Ok((
@@ -131,18 +71,6 @@ pub async fn list(State(state): AppS, tenant: Tenant) -> ApiResult<Json<Value>> 
         "results": all.iter().map(webhook_json).collect::<Vec<_>>(),
         "total": all.len(),
     })))
-}
-
-async fn tenant_webhook(
-    state: &crate::state::AppState,
-    tenant: &Tenant,
-    id: &str,
-) -> ApiResult<WebhookRecord> {
-    state
-        .store
-        .webhook(id, &tenant.0)
-        .await?
-        .ok_or_else(|| ApiError::not_found("webhook", id))
 }
 
 /// Handler of `GET /v1/webhooks/{id}`.

@@ -125,8 +125,8 @@ async fn a_batch_synthesis_stays_within_its_estimate() {
     let measured = within_estimate(
         &what,
         request,
-        morphspace_server::routes::synthesis::points_text_bytes(m, n, d),
-        morphspace_server::routes::synthesis::points_working_bytes(m, n, d),
+        morphspace_server::service::synthesis::points_text_bytes(m, n, d),
+        morphspace_server::service::synthesis::points_working_bytes(m, n, d),
     )
     .await;
     streamed(&what, measured);
@@ -202,7 +202,7 @@ async fn an_image_registration_stays_within_its_estimate() {
         &format!("registering two {side}² images"),
         request,
         64 << 10,
-        morphspace_server::routes::spaces::registration_working_bytes(values),
+        morphspace_server::service::spaces::registration_working_bytes(values),
     )
     .await;
 }
@@ -231,7 +231,7 @@ async fn an_image_synthesis_stays_within_its_estimate() {
         &format!("one PNG synthesis of two {side}² images"),
         request,
         size * 2,
-        morphspace_server::routes::synthesis::object_working_bytes(size),
+        morphspace_server::service::synthesis::object_working_bytes(size),
     )
     .await;
 }
