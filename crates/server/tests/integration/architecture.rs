@@ -50,8 +50,10 @@ fn code(path: &Path) -> String {
 }
 
 /// Module -> modules it names through `crate::` or `super::` paths,
-/// including `use crate::{a, b::c}` groups. A module naming its own parent
-/// or child is the module tree, not an import.
+/// including `use crate::{a, b::c}` groups, and through the names such a
+/// `use` brings in: after `use crate::routes;`, `routes::spaces::create`
+/// names `routes::spaces`. A module naming its own parent or child is the
+/// module tree, not an import.
 fn imports(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
     let mods = modules(src);
     let mut graph = BTreeMap::new();
@@ -63,26 +65,37 @@ fn imports(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
             m.split("::").collect()
         };
         let mut targets = BTreeSet::new();
-        let mut resolve = |base: Vec<&str>, rest: &str| {
-            let mut full: Vec<String> = base.iter().map(|s| s.to_string()).collect();
-            full.extend(
-                rest.split("::")
-                    .map(|s| s.trim().to_string())
-                    .filter(|s| !s.is_empty()),
-            );
-            for k in (1..=full.len()).rev() {
-                let cand = full[..k].join("::");
-                if mods.contains_key(&cand) {
-                    let related = cand == *m
-                        || m.starts_with(&format!("{cand}::"))
-                        || cand.starts_with(&format!("{m}::"));
-                    if !related && !cand.is_empty() {
-                        targets.insert(cand);
+        // Names a `use` binds to a module: the name, the module.
+        let mut aliases: Vec<(String, String)> = vec![];
+        // Records the module `rest` (from `base`) names; returns it with
+        // the name `alias` binds if the path is that module itself.
+        let mut resolve =
+            |base: Vec<&str>, rest: &str, alias: Option<&str>| -> Option<(String, String)> {
+                let mut full: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+                full.extend(
+                    rest.split("::")
+                        .map(|s| s.trim().to_string())
+                        .filter(|s| !s.is_empty()),
+                );
+                for k in (1..=full.len()).rev() {
+                    let cand = full[..k].join("::");
+                    if mods.contains_key(&cand) {
+                        let bound = alias.filter(|_| k == full.len()).map(|name| {
+                            let name = name.trim();
+                            let name = if name.is_empty() { &full[k - 1] } else { name };
+                            (name.to_string(), cand.clone())
+                        });
+                        let related = cand == *m
+                            || m.starts_with(&format!("{cand}::"))
+                            || cand.starts_with(&format!("{m}::"));
+                        if !related && !cand.is_empty() {
+                            targets.insert(cand);
+                        }
+                        return bound;
                     }
-                    break;
                 }
-            }
-        };
+                None
+            };
         let parent = here[..here.len().saturating_sub(1)].to_vec();
         for (kw, base) in [("crate::", vec![]), ("super::", parent)] {
             let mut at = 0;
@@ -94,18 +107,43 @@ fn imports(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
                     continue;
                 }
                 let rest = &text[at..];
+                let used = text[..start].trim_end().ends_with("use");
+                // `a as b` binds `b`; a plain `a::b` binds `b` (the empty
+                // name stands for the path's last segment).
+                let bound = |item: &str| -> Option<String> {
+                    used.then(|| item.split(" as ").nth(1).unwrap_or("").to_string())
+                };
                 if let Some(group) = rest.strip_prefix('{') {
                     let inner = &group[..group.find('}').unwrap_or(group.len())];
                     for item in inner.split(',') {
-                        let item = item.split(" as ").next().unwrap();
-                        resolve(base.clone(), item);
+                        let path = item.split(" as ").next().unwrap();
+                        aliases.extend(resolve(base.clone(), path, bound(item).as_deref()));
                     }
                 } else {
                     let end = rest
                         .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
                         .unwrap_or(rest.len());
-                    resolve(base.clone(), &rest[..end]);
+                    let item = rest[..rest.find(';').unwrap_or(rest.len())].to_string();
+                    aliases.extend(resolve(base.clone(), &rest[..end], bound(&item).as_deref()));
                 }
+            }
+        }
+        // Paths through the names the `use`s bound.
+        for (name, module) in aliases {
+            let kw = format!("{name}::");
+            let mut at = 0;
+            while let Some(i) = text[at..].find(&kw) {
+                let start = at + i;
+                at = start + kw.len();
+                let prev = text[..start].chars().last();
+                if prev.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
+                    continue;
+                }
+                let rest = &text[at..];
+                let end = rest
+                    .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
+                    .unwrap_or(rest.len());
+                resolve(module.split("::").collect(), &rest[..end], None);
             }
         }
         graph.insert(m.clone(), targets);
@@ -203,6 +241,13 @@ fn the_circle_finder_finds_a_circle() {
     let server = imports(&src("server"));
     assert!(server["router"].contains("state"), "{:?}", server["router"]);
     assert!(server["routes::jobs"].contains("jobs::view"));
+    // A path through a name a `use` bound: `use crate::routes;` and then
+    // `routes::spaces::create` in the router.
+    assert!(
+        server["router"].contains("routes::spaces"),
+        "{:?}",
+        server["router"]
+    );
 }
 
 #[test]
@@ -218,4 +263,22 @@ fn sqlx_lives_in_the_store_and_jobs_do_not_speak_http() {
     }
     let main = code(&src("server").join("main.rs"));
     assert!(!main.contains("sqlx"), "the binary names sqlx");
+}
+
+/// Most lines a source file of either crate may have: past it a file holds
+/// several ideas.
+const MOST_LINES: usize = 600;
+
+#[test]
+fn no_source_file_is_over_600_lines() {
+    let mut long = vec![];
+    for krate in ["core", "server"] {
+        for path in modules(&src(krate)).into_values() {
+            let lines = std::fs::read_to_string(&path).unwrap().lines().count();
+            if lines > MOST_LINES {
+                long.push(format!("{} ({lines})", path.display()));
+            }
+        }
+    }
+    assert!(long.is_empty(), "over {MOST_LINES} lines: {long:?}");
 }

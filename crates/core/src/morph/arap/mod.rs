@@ -19,6 +19,7 @@
 
 mod components;
 mod factor;
+mod frames;
 mod polar;
 mod stiffness;
 mod triangulate;

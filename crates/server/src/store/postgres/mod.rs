@@ -23,7 +23,7 @@ use super::{Signal, StoreError, StoreResult};
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
-#[path = "../sql/jobs.rs"]
+#[path = "../sql/jobs/mod.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod jobs;
 #[path = "../sql/spaces.rs"]
