@@ -8,8 +8,8 @@ use std::sync::Arc;
 
 use serde_json::{json, Value};
 
-use crate::auth::Tenant;
 use crate::error::ApiResult;
+use crate::http::auth::Tenant;
 use crate::state::AppState;
 
 /// Vertices of each demo polygon.

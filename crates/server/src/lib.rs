@@ -1,16 +1,17 @@
 //! morphspace-server: the HTTP face of morphspace-core, with state in SQLite
 //! (one process) or PostgreSQL (N replicas).
 //!
-//! Data flows one way: `router` sends a request through its layers (`auth`,
-//! `limits`, `metrics`, `idempotency`) to a handler in `routes`, which
-//! decodes with `codec`, computes with the core in the `compute` pool, and
-//! persists typed records through the `store` seam; workers (`jobs`) claim
+//! Data flows one way: `http::router` sends a request through its layers
+//! (`auth`, `limits`, `metrics`, `idempotency`) to a handler in
+//! `http::routes`, which decodes the request and calls a use case in
+//! `service`; the use case decodes objects with `codec`, computes with the
+//! core in the `compute` pool, and persists typed records through the
+//! `store` seam; workers (`jobs`) claim
 //! jobs from the store, run the core and write the outcome back; `relay`
 //! acts on the store's signals from every replica. `state`
 //! ties the pieces together; no module below it imports it, save the
 //! handlers and the workers.
 
-pub mod auth;
 pub mod cache;
 pub mod clock;
 pub mod codec;
@@ -20,20 +21,13 @@ pub mod cursor;
 pub mod demo;
 pub mod derived;
 pub mod error;
-pub mod extract;
-pub mod idempotency;
+pub mod http;
 pub mod jobs;
 pub mod keyed;
-pub mod limits;
 pub mod machine;
 pub mod metrics;
-pub mod negotiate;
-pub mod nul;
 pub mod problem;
 pub mod relay;
-pub mod router;
-pub mod routes;
-pub mod serve;
 pub mod service;
 pub mod state;
 pub mod store;
@@ -46,6 +40,7 @@ use tokio::sync::watch;
 use tokio::task::JoinHandle;
 
 pub use config::Config;
+use http::{auth, idempotency, router, serve};
 pub use state::AppState;
 
 /// A running service: its address and the means to stop it.

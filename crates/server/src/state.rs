@@ -11,16 +11,16 @@ use std::time::Duration;
 use axum::extract::FromRef;
 use morphspace_core::{Object, Space};
 
-use crate::auth::{Gate, Tenant};
 use crate::cache::{LoadedSpace, SpaceCache};
 use crate::compute::{ComputePool, Cost};
 use crate::config::Config;
 use crate::cursor::{CursorKey, Cursors};
 use crate::derived::Derived;
 use crate::error::{ApiError, ApiResult};
-use crate::idempotency::Idempotency;
+use crate::http::auth::{Gate, Tenant};
+use crate::http::idempotency::Idempotency;
+use crate::http::limits::RequestLimits;
 use crate::jobs::Running;
-use crate::limits::RequestLimits;
 use crate::metrics::Metrics;
 use crate::store::{SharedStore, StoredSpace};
 
@@ -93,7 +93,7 @@ impl AppState {
     }
 
     /// The list cursors of `tenant`.
-    pub fn cursors<'a>(&'a self, tenant: &'a Tenant) -> Cursors<'a> {
+    pub fn cursors(&self, tenant: &Tenant) -> Cursors {
         self.cursor_key.of(&tenant.0)
     }
 }

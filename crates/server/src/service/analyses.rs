@@ -9,12 +9,12 @@ use morphspace_core::{CoreError, Method, Space};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
-use crate::auth::Tenant;
 use crate::cache::LoadedSpace;
 use crate::codec::json::{decode, within};
 use crate::codec::wire::ObjectJson;
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::http::auth::Tenant;
 use crate::jobs::batch;
 use crate::jobs::handoff::Handed;
 use crate::jobs::view::ResultView;

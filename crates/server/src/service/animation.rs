@@ -8,11 +8,11 @@ use morphspace_core::{Shape, Space};
 use serde::Deserialize;
 use serde_json::json;
 
-use crate::auth::Tenant;
 use crate::codec::encoded::Encoded;
 use crate::codec::{gltf, json::encode, png, svg};
 use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
+use crate::http::auth::Tenant;
 use crate::state::AppState;
 
 /// Most frames one request may ask for.

@@ -6,8 +6,8 @@ use std::sync::Arc;
 use futures_util::Stream;
 use serde_json::Value;
 
-use crate::auth::Tenant;
 use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::http::auth::Tenant;
 use crate::state::AppState;
 use crate::store::{JobRecord, JobStatus, Signal};
 

@@ -9,7 +9,6 @@ use morphspace_core::{CoreError, Kind, Space};
 use serde::Deserialize;
 use serde_json::Value;
 
-use crate::auth::Tenant;
 use crate::cache::LoadedSpace;
 use crate::clock::now;
 use crate::codec::encoded::Encoded;
@@ -17,6 +16,7 @@ use crate::codec::json::{decode, encode};
 use crate::codec::wire::{Field, ObjectJson};
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::http::auth::Tenant;
 use crate::state::AppState;
 use crate::store::{Align, Precomputed, Signal, SpaceRecord};
 

@@ -3,9 +3,9 @@
 
 use serde::Deserialize;
 
-use crate::auth::Tenant;
 use crate::clock::now;
 use crate::error::{ApiError, ApiResult, ErrorCode};
+use crate::http::auth::Tenant;
 use crate::state::AppState;
 use crate::store::WebhookRecord;
 use crate::webhooks::{guard, new_secret, EVENTS};

@@ -113,16 +113,22 @@ fn imports(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
                 let bound = |item: &str| -> Option<String> {
                     used.then(|| item.split(" as ").nth(1).unwrap_or("").to_string())
                 };
-                if let Some(group) = rest.strip_prefix('{') {
+                let end = rest
+                    .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
+                    .unwrap_or(rest.len());
+                // A group, at the root (`crate::{a, b}`) or under a path
+                // (`crate::http::{auth, routes}`).
+                if let Some(group) = rest[end..].strip_prefix('{') {
+                    let prefix = rest[..end].trim_end_matches("::");
                     let inner = &group[..group.find('}').unwrap_or(group.len())];
                     for item in inner.split(',') {
                         let path = item.split(" as ").next().unwrap();
+                        // `a::{self}` is `a`.
+                        let path = format!("{prefix}::{}", path.trim());
+                        let path = path.trim_end_matches("::self");
                         aliases.extend(resolve(base.clone(), path, bound(item).as_deref()));
                     }
                 } else {
-                    let end = rest
-                        .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
-                        .unwrap_or(rest.len());
                     let item = rest[..rest.find(';').unwrap_or(rest.len())].to_string();
                     aliases.extend(resolve(base.clone(), &rest[..end], bound(&item).as_deref()));
                 }
@@ -239,14 +245,18 @@ fn the_circle_finder_finds_a_circle() {
     assert_eq!(circles(&g), vec![vec!["a", "b", "c"]]);
     // And the scan sees real imports: the router imports the state.
     let server = imports(&src("server"));
-    assert!(server["router"].contains("state"), "{:?}", server["router"]);
-    assert!(server["routes::jobs"].contains("jobs::view"));
+    assert!(
+        server["http::router"].contains("state"),
+        "{:?}",
+        server["http::router"]
+    );
+    assert!(server["http::routes::jobs"].contains("jobs::view"));
     // A path through a name a `use` bound: `use crate::routes;` and then
     // `routes::spaces::create` in the router.
     assert!(
-        server["router"].contains("routes::spaces"),
+        server["http::router"].contains("http::routes::spaces"),
         "{:?}",
-        server["router"]
+        server["http::router"]
     );
 }
 

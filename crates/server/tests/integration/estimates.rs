@@ -140,7 +140,7 @@ async fn the_modes_stay_within_their_estimate() {
     else {
         return;
     };
-    use morphspace_server::routes::family::{
+    use morphspace_server::http::routes::family::{
         modes_encoding_bytes, modes_text_bytes, modes_working_bytes,
     };
     // Their SVD and their answer.

@@ -62,7 +62,7 @@ where
                     Ok(v) => Ok(axum::Json(v)),
                     Err(_) => axum::Json::<T>::from_bytes(&bytes),
                 };
-                (parsed, crate::nul::field_with_nul(&bytes))
+                (parsed, crate::http::nul::field_with_nul(&bytes))
             })
             .await?;
         let (parsed, nul) = parsed;

@@ -10,7 +10,7 @@ use crate::error::ApiResult;
 use crate::state::AppS;
 
 /// The committed spec, served byte for byte.
-pub const OPENAPI_YAML: &str = include_str!("../../../../openapi.yaml");
+pub const OPENAPI_YAML: &str = include_str!("../../../../../openapi.yaml");
 
 /// `GET /healthz`: liveness, the process serves (no I/O, so it stays cheap
 /// for probes and serves as the trivial baseline of the HTTP benchmark).

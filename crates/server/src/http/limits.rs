@@ -17,9 +17,9 @@ use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use governor::Quota;
 
-use crate::auth::Tenant;
 use crate::config::Config;
 use crate::error::{ApiError, ErrorCode};
+use crate::http::auth::Tenant;
 use crate::keyed::Keyed;
 
 /// Requests per second per tenant, with a burst allowance.

@@ -10,8 +10,9 @@ use axum::routing::{get, post};
 use axum::Router;
 
 use crate::error::{ApiError, ErrorCode};
+use crate::http::{auth, idempotency, limits, routes};
+use crate::metrics;
 use crate::state::AppState;
-use crate::{auth, idempotency, limits, metrics, routes};
 
 /// A route: its path template and the methods it answers.
 pub type Route = (&'static str, &'static [&'static str]);
@@ -208,7 +209,7 @@ pub fn router_and_routes(state: Arc<AppState>) -> (Router, Vec<Route>) {
             state.clone(),
             limits::timeout,
         ))
-        .layer(middleware::from_fn(crate::nul::refuse_nul))
+        .layer(middleware::from_fn(crate::http::nul::refuse_nul))
         .layer(middleware::from_fn(log_request))
         .with_state(state);
     (router, table)

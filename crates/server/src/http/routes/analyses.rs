@@ -8,10 +8,10 @@ use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde_json::json;
 
-use crate::auth::Tenant;
 use crate::error::ApiResult;
-use crate::extract::ApiJson;
-use crate::idempotency::{ReplayBody, ScopedKey};
+use crate::http::auth::Tenant;
+use crate::http::extract::ApiJson;
+use crate::http::idempotency::{ReplayBody, ScopedKey};
 use crate::jobs::view::job_json;
 use crate::service;
 use crate::service::analyses::{SubmitAnalysis, Submitted};

@@ -12,13 +12,13 @@ use morphspace_core::properties::{Drawn, Evidence, COMPOSITION_TOL, NEAT_TOL, SA
 use morphspace_core::PropertyReport;
 use serde_json::{json, Value};
 
-use crate::auth::Tenant;
 use crate::codec::encoded::{spool_bytes, Spool};
 use crate::codec::json::encode;
 use crate::compute::Cost;
 use crate::derived::Answer;
 use crate::error::{ApiError, ApiResult};
-use crate::routes::Encoded;
+use crate::http::auth::Tenant;
+use crate::http::routes::Encoded;
 use crate::state::AppS;
 
 /// One sampled object: a base by index, or the synthesis at weights.

@@ -9,10 +9,10 @@ use axum::http::HeaderMap;
 use axum::response::{IntoResponse, Response};
 use morphspace_core::Kind;
 
-use crate::auth::Tenant;
 use crate::error::ApiResult;
-use crate::extract::ApiJson;
-use crate::routes::{accept, fixed_format, space_in_format, Rendition};
+use crate::http::auth::Tenant;
+use crate::http::extract::ApiJson;
+use crate::http::routes::{accept, fixed_format, space_in_format, Rendition};
 use crate::service;
 use crate::service::animation::{AnimateBody, GLB};
 use crate::state::AppS;

@@ -7,9 +7,9 @@ use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde_json::{json, Value};
 
-use crate::auth::Tenant;
 use crate::error::{ApiError, ApiResult};
-use crate::extract::ApiJson;
+use crate::http::auth::Tenant;
+use crate::http::extract::ApiJson;
 use crate::service;
 use crate::service::webhooks::{tenant_webhook, CreateWebhook};
 use crate::state::AppS;

@@ -5,12 +5,12 @@
 use axum::http::header;
 use axum::response::{IntoResponse, Response};
 
-const INDEX: &str = include_str!("../../web/index.html");
-const APP: &str = include_str!("../../web/app.js");
-const VIEWER: &str = include_str!("../../web/viewer.js");
-const STYLE: &str = include_str!("../../web/style.css");
-const DOCS: &str = include_str!("../../web/docs.html");
-const REDOC: &str = include_str!("../../web/vendor/redoc.standalone.js");
+const INDEX: &str = include_str!("../../../web/index.html");
+const APP: &str = include_str!("../../../web/app.js");
+const VIEWER: &str = include_str!("../../../web/viewer.js");
+const STYLE: &str = include_str!("../../../web/style.css");
+const DOCS: &str = include_str!("../../../web/docs.html");
+const REDOC: &str = include_str!("../../../web/vendor/redoc.standalone.js");
 
 const CSP: &str = "default-src 'self'; img-src 'self' data: blob:; style-src 'self'; connect-src 'self'; object-src 'none'; base-uri 'none'; frame-ancestors 'none'";
 

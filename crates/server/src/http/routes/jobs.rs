@@ -8,10 +8,10 @@ use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
 
-use crate::auth::Tenant;
 use crate::error::{ApiError, ApiResult};
+use crate::http::auth::Tenant;
+use crate::http::routes::{only_params, page_to, paging};
 use crate::jobs::view::JobView;
-use crate::routes::{only_params, page_to, paging};
 use crate::service;
 use crate::service::jobs::Change;
 use crate::state::AppS;

@@ -4,7 +4,7 @@ use axum::extract::State;
 use axum::response::{IntoResponse, Response};
 
 use crate::error::ApiResult;
-use crate::extract::ApiJson;
+use crate::http::extract::ApiJson;
 use crate::service;
 use crate::service::morph::MorphBody;
 use crate::state::AppS;

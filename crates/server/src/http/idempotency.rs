@@ -158,7 +158,7 @@ async fn handle(state: Idempotency, req: Request, next: Next) -> Result<Response
     // Keys are scoped by tenant: two tenants may use the same key.
     let tenant = req
         .extensions()
-        .get::<crate::auth::Tenant>()
+        .get::<crate::http::auth::Tenant>()
         .map(|t| t.0.clone())
         .unwrap_or_default();
     let key = format!("{tenant}:{key}");

@@ -8,10 +8,10 @@ use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde_json::{json, Value};
 
-use crate::auth::Tenant;
 use crate::error::{ApiError, ApiResult};
-use crate::extract::ApiJson;
-use crate::routes::{only_params, page, paging};
+use crate::http::auth::Tenant;
+use crate::http::extract::ApiJson;
+use crate::http::routes::{only_params, page, paging};
 use crate::service;
 use crate::service::spaces::CreateSpace;
 use crate::state::AppS;

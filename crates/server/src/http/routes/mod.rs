@@ -61,7 +61,7 @@ pub type Rendition = (&'static str, morphspace_core::Kind, &'static str);
 /// `format`; an `Accept` that admits none of the offers is a 406.
 pub async fn space_in_format(
     state: &crate::state::AppState,
-    tenant: &crate::auth::Tenant,
+    tenant: &crate::http::auth::Tenant,
     id: &str,
     q: &HashMap<String, String>,
     accept: Option<&str>,
@@ -74,7 +74,7 @@ pub async fn space_in_format(
         check_format(format, space.shape(), formats)?;
         if fixed.is_some() {
             let (_, _, media) = formats.iter().find(|f| f.0 == format).expect("routed");
-            if crate::negotiate::choose(accept, &[(format, media)]).is_none() {
+            if crate::http::negotiate::choose(accept, &[(format, media)]).is_none() {
                 return Err(not_acceptable(accept, &[media]));
             }
         }
@@ -87,7 +87,7 @@ pub async fn space_in_format(
             .filter(|f| f.1 == space.shape().kind())
             .map(|f| (f.0, f.2)),
     );
-    match crate::negotiate::choose(accept, &offers) {
+    match crate::http::negotiate::choose(accept, &offers) {
         Some(format) => Ok((space, format.to_owned())),
         None => Err(not_acceptable(
             accept,
