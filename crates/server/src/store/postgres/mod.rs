@@ -16,10 +16,14 @@ use tokio::sync::mpsc;
 use super::signals::{self, Hub};
 use super::{Signal, StoreError, StoreResult};
 
+#[path = "../sql/ended.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod ended;
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
 // that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `ENDS`,
-// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `BEGIN`, `TENANT_LOCK` and `BULKY_READ`.
+// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `QUEUE_ADD`, `BEGIN`, `TENANT_LOCK` and
+// `BULKY_READ`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -73,6 +77,15 @@ const NEW_JOBS: &str = "json_to_recordset($1::json) AS v(id text, space_id text,
     options text, target text, tenant text, batch_total bigint, batch_invalid text, webhook text,
     idempotency_key text)";
 const UNHEX: &str = "decode(v.target, 'hex')";
+/// Adds to tenants' counts of unfinished jobs: `$1` a JSON array of
+/// `{"t": tenant, "d": delta}`, one per tenant. Each backend connection
+/// writes its own row of a tenant's count (`shard`, its pid): no two
+/// transactions in flight ever update one row, so the count adds no lock
+/// waits between replicas; `fold_counts` folds the rows of connections
+/// that are gone into shard 0.
+const QUEUE_ADD: &str = "INSERT INTO tenant_queue (tenant, shard, unfinished)
+     SELECT e->>'t', pg_backend_pid(), (e->>'d')::bigint FROM json_array_elements($1::json) AS e
+     ON CONFLICT (tenant, shard) DO UPDATE SET unfinished = tenant_queue.unfinished + EXCLUDED.unfinished";
 /// The ends' test that a job is still processing (SQLite's needs a hint).
 const PROCESSING: &str = "jobs.status = 'processing'";
 /// Takes the next jobs with the SQLite backend's ranking, without reading

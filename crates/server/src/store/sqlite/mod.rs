@@ -15,10 +15,14 @@ use tokio::task::JoinHandle;
 use super::signals::Hub;
 use super::{Signal, StoreError, StoreResult};
 
+#[path = "../sql/ended.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod ended;
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
 // that backend's `Db`, `Backend`, `EMPTY_BLOB`, `CLAIM`, `ENDS`,
-// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `BEGIN`, `TENANT_LOCK` and `BULKY_READ`.
+// `PROCESSING`, `NEW_JOBS`, `UNHEX`, `QUEUE_ADD`, `BEGIN`, `TENANT_LOCK` and
+// `BULKY_READ`.
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;
@@ -85,6 +89,11 @@ const NEW_JOBS: &str = "(SELECT json_extract(value, '$.id') AS id, json_extract(
         json_extract(value, '$.idempotency_key') AS idempotency_key
     FROM json_each($1)) AS v";
 const UNHEX: &str = "unhex(v.target)";
+/// Adds to tenants' counts of unfinished jobs: `$1` a JSON array of
+/// `{"t": tenant, "d": delta}`, one per tenant.
+const QUEUE_ADD: &str = "INSERT INTO tenant_queue (tenant, shard, unfinished)
+     SELECT json_extract(value, '$.t'), 0, json_extract(value, '$.d') FROM json_each($1) WHERE true
+     ON CONFLICT (tenant, shard) DO UPDATE SET unfinished = unfinished + excluded.unfinished";
 /// The ends' test that a job is still processing. The unary `+` keeps
 /// SQLite's planner from reading every processing job by the status
 /// index and scanning the ends for each: with it, each end finds its job
