@@ -275,20 +275,64 @@ fn sqlx_lives_in_the_store_and_jobs_do_not_speak_http() {
     assert!(!main.contains("sqlx"), "the binary names sqlx");
 }
 
-/// Most lines a source file of either crate may have: past it a file holds
-/// several ideas.
+/// Most lines a source file of either crate (its library, tests, benches
+/// and examples) may have: past it a file holds several ideas.
 const MOST_LINES: usize = 600;
 
 #[test]
 fn no_source_file_is_over_600_lines() {
     let mut long = vec![];
+    let mut files = 0;
     for krate in ["core", "server"] {
-        for path in modules(&src(krate)).into_values() {
-            let lines = std::fs::read_to_string(&path).unwrap().lines().count();
-            if lines > MOST_LINES {
-                long.push(format!("{} ({lines})", path.display()));
+        let root = src(krate).parent().unwrap().to_path_buf();
+        let mut stack: Vec<PathBuf> = ["src", "tests", "benches", "examples"]
+            .iter()
+            .map(|d| root.join(d))
+            .filter(|d| d.is_dir())
+            .collect();
+        while let Some(dir) = stack.pop() {
+            for e in std::fs::read_dir(&dir).unwrap() {
+                let path = e.unwrap().path();
+                if path.is_dir() {
+                    stack.push(path);
+                } else if path.extension().is_some_and(|x| x == "rs") {
+                    files += 1;
+                    let lines = std::fs::read_to_string(&path).unwrap().lines().count();
+                    if lines > MOST_LINES {
+                        long.push(format!("{} ({lines})", path.display()));
+                    }
+                }
             }
         }
     }
+    assert!(files > 100, "the scan found the sources ({files})");
     assert!(long.is_empty(), "over {MOST_LINES} lines: {long:?}");
+}
+
+/// Most lines a handler may have: a handler decodes, calls a use case in
+/// `service`, and encodes; more is business logic in the transport.
+const HANDLER_LINES: usize = 40;
+
+#[test]
+fn handlers_only_decode_call_and_encode() {
+    let dir = src("server").join("http").join("routes");
+    let mut long = vec![];
+    let mut handlers = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, l) in lines.iter().enumerate() {
+            if let Some(rest) = l.strip_prefix("pub async fn ") {
+                handlers += 1;
+                let end = lines[i..].iter().position(|l| *l == "}").unwrap();
+                if end + 1 > HANDLER_LINES {
+                    let name = rest.split('(').next().unwrap();
+                    long.push(format!("{}::{name} ({})", path.display(), end + 1));
+                }
+            }
+        }
+    }
+    assert!(handlers > 20, "the scan found the handlers ({handlers})");
+    assert!(long.is_empty(), "over {HANDLER_LINES} lines: {long:?}");
 }
