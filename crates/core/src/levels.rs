@@ -194,10 +194,7 @@ pub(crate) fn project_differences(levels: &Levels, b0: &[f64], c: &[f64], max_ab
 /// <C - B0, Bi> - <C - B0, B0>, exactly the same integer: <C - B0, B0>
 /// once per block, and each base's levels read on their own instead of
 /// forming a difference with B0's for every base (a subtraction and a
-/// second stream per value and base fewer). With the block-by-block
-/// layout, the pass took 0.80-0.94x its former time (four alternating
-/// runs of the core's `lstsq_pass` example, 60-80 rounds each, medians of
-/// the rounds' ratios), with the same bits out.
+/// second stream per value and base fewer), with the same bits out.
 pub(crate) fn project_level_target(levels: &Levels, target: &TargetLevels) -> Pass {
     let kc = &target.0;
     let d = levels.count - 1;

@@ -168,8 +168,8 @@ pub async fn start(mut config: Config) -> Result<Server, Box<dyn std::error::Err
 /// Fixes glibc's mmap threshold at 1 MiB. By default it rises with every
 /// large block freed (up to 32 MiB), after which bodies, bases and results
 /// of many MB come from the heap arenas, and freed they stay resident for
-/// good: a 15-second soak of cut-off registrations left 300 MB free but held.
-/// Blocks of 1 MiB and more are mapped and unmapped on their own instead.
+/// good (docs/measurements.md). Blocks of 1 MiB and more are mapped and
+/// unmapped on their own instead.
 fn return_large_blocks_to_the_system() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt only sets allocator tunables; it is called before the

@@ -75,13 +75,11 @@ const PING_IDLE: Duration = Duration::from_secs(1);
 /// `options` testing a connection only after `PING_IDLE` idle, and
 /// shrinking its buffers as it goes back.
 ///
-/// A PostgreSQL connection's socket buffers grow to the largest message it
-/// carried and keep that capacity: a base of 4 MB written as `bytea` left
-/// 8 MB with the connection, and every pooled connection that ever wrote or
-/// read a big base or target kept its own (measured: 8 MB more resident
-/// memory per registration of four such bases, up to the pool's size).
-/// Shrinking drops only capacity beyond 8 KiB, so for the usual small
-/// statement it frees nothing and costs nothing. SQLite's connections have
+/// A PostgreSQL connection's socket buffers keep the capacity of the
+/// largest message they carried, so every pooled connection that once
+/// moved a big base or target would keep megabytes for good
+/// (docs/measurements.md). Shrinking drops only capacity beyond 8 KiB, so
+/// for the usual small statement it frees nothing and costs nothing. SQLite's connections have
 /// no such buffers; theirs is a no-op.
 pub(crate) fn ping_when_idle<DB: sqlx::Database>(
     options: sqlx::pool::PoolOptions<DB>,

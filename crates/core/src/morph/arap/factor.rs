@@ -508,10 +508,8 @@ impl ArapFactor {
 /// only pay for the threads).
 ///
 /// The cores are asked once per process: `available_parallelism` reads the
-/// cgroup files on Linux, and asked on every morph it took more time in
-/// the kernel than the morph's own arithmetic on small meshes, and made
-/// two morphing threads slow each other down (1.3x instead of 2x on two
-/// cores in the queue benchmark).
+/// cgroup files on Linux, which on every morph would cost more than a
+/// small mesh's arithmetic and serialise morphing threads in the kernel.
 fn threads_for(faces: usize) -> usize {
     const FACES_PER_THREAD: usize = 8192;
     static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();

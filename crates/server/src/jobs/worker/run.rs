@@ -239,8 +239,8 @@ pub(super) async fn run_job(
         let analysis =
             space.analyze_with_levels(&target.values, levels, method, &options, &control);
         // The target comes back to be dropped after the end is written:
-        // handing 8 MB back to the system took a millisecond here, as long
-        // as the rest of the job's overhead.
+        // handing megabytes back to the system costs as much as the rest
+        // of the job's overhead, and need not delay its end.
         (analysis, target)
     });
     let mut beat = lease_beat(state);

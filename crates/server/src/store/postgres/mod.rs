@@ -103,9 +103,8 @@ const PROCESSING: &str = "jobs.status = 'processing'";
 /// than the batch asks, so that a concurrent claim's locked rows do not
 /// leave this one empty-handed.
 /// The candidates are ranked and cut before they meet `jobs` again, so
-/// that join is a handful of primary-key probes (joined whole, the planner
-/// hashed every unfinished row: 1.9 ms a claim at 2000 waiting, against
-/// 0.3 ms).
+/// that join is a handful of primary-key probes, not a hash of every
+/// unfinished row (docs/measurements.md).
 /// The claim, with a filter on its candidates (the waiting jobs `j`, and
 /// the processing ones taken over): none for the workers' slots, or
 /// `SHORT` for the reserved one.
@@ -320,10 +319,9 @@ impl PgStore {
         let lock_timeout = format!("{}ms", busy.as_millis().max(1));
         // `random_page_cost` as for data on SSDs or in memory, for this
         // service's sessions only: at the default 4 (spinning disks) the
-        // claim's per-tenant scan walked the primary key through every
-        // finished job to reach the queue at its end, 12-21 ms a claim
-        // with 20000 jobs of history and 2000 waiting, where the partial
-        // index of unfinished jobs takes 1.4-1.7 ms (EXPLAIN ANALYZE).
+        // claim's per-tenant scan walks the primary key through every
+        // finished job instead of the partial index of unfinished ones
+        // (docs/measurements.md).
         let mut opts = PgConnectOptions::from_str(url)?.options([
             ("lock_timeout", lock_timeout.as_str()),
             ("random_page_cost", "1.1"),
@@ -360,12 +358,11 @@ impl PgStore {
             .max_connections(8)
             .acquire_timeout(Duration::from_secs(5))
             // A generic plan for the claim, planned once per connection:
-            // its custom plans took about 1 ms each to plan, as long as
-            // running it (8% of PostgreSQL's CPU in the queue burst), for
-            // the same plan. The pool's other statements are single-row
-            // updates and reads by key, and the start's sweep of targets,
-            // which has no parameters: none has a plan that depends on
-            // its parameters.
+            // a custom plan costs as much to plan as the claim to run, and
+            // is the same plan (docs/measurements.md). The pool's other
+            // statements are single-row updates and reads by key, and the
+            // start's sweep of targets, which has no parameters: none has a
+            // plan that depends on its parameters.
             .connect_lazy_with(opts.options([
                 ("synchronous_commit", "off"),
                 ("plan_cache_mode", "force_generic_plan"),

@@ -103,16 +103,14 @@ const PROCESSING: &str = "+jobs.status = 'processing'";
 /// running (an expired lease counts as free), leased to `$3` until `$4`.
 /// SQLite serialises writers, so the one UPDATE is the claim.
 ///
-/// Its cost does not grow with the backlog. Ranking every waiting job
-/// (one window over all of them) cost 7 ms a claim at 5000 jobs waiting
-/// and 32 ms at 20000, so a long burst fell behind and its backlog grew
-/// further. Only a tenant's first `$5` waiting jobs can be among the `$5`
-/// taken (each later one has `$5` of its own ranked before it), so each
-/// tenant's are read by `jobs_unfinished`, found one tenant after another
-/// by that index (a skip scan, as PostgreSQL's `CLAIM`), and only those
-/// and the expired leases are ranked: 0.07 ms at 20000 waiting, the same
-/// picks (checked against the window over all waiting jobs on random
-/// queues). `INDEXED BY`, because the planner otherwise reads every
+/// Its cost does not grow with the backlog: ranking every waiting job
+/// would, and a long burst would fall behind (docs/measurements.md). Only a
+/// tenant's first `$5` waiting jobs can be among the `$5` taken (each later
+/// one has `$5` of its own ranked before it), so each tenant's are read by
+/// `jobs_unfinished`, found one tenant after another by that index (a skip
+/// scan, as PostgreSQL's `CLAIM`), and only those and the expired leases
+/// are ranked: the same picks as ranking every waiting job (checked
+/// against it on random queues). `INDEXED BY`, because the planner otherwise reads every
 /// enqueued job by the status index to find the least tenant; the
 /// repeated `status IN` is what lets it use that partial index.
 /// The claim, with a filter on its candidates (the waiting jobs `w`, and
@@ -286,18 +284,14 @@ impl SqliteStore {
             .foreign_keys(true)
             // No commit checkpoints (`checkpoints` does): SQLite's default
             // makes the commit that grows the log past 1000 pages copy the
-            // log into the file and flush it before it returns, so a
-            // request or a job's claim after an 8 MB target waited for 8 MB
-            // of writes it did not make.
+            // log into the file and flush it before it returns, so a small
+            // write after a big one would wait for writes it did not make.
             .pragma("wal_autocheckpoint", "0")
             // Temporary b-trees (the claim's window and IN lists, sorts,
             // an update of several rows) in memory, not in a temporary
-            // file opened and deleted per statement: on a copy of
-            // bench/image_lstsq.py's database (Python's sqlite3) that made
-            // a claim 0.48-0.64 ms where it is 0.07-0.13. (In the service
-            // the driver's hops between threads are most of what is left
-            // of a claim.) They hold a few rows here: the service's
-            // statements are bounded by their LIMITs and pages.
+            // file opened and deleted per statement (docs/measurements.md):
+            // they hold a few rows, as the service's statements are bounded
+            // by their LIMITs and pages.
             .pragma("temp_store", "memory");
         let pool = super::ping_when_idle(SqlitePoolOptions::new())
             .max_connections(8)
