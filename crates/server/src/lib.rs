@@ -28,6 +28,7 @@ pub mod machine;
 pub mod metrics;
 pub mod problem;
 pub mod relay;
+pub mod running;
 pub mod service;
 pub mod state;
 pub mod store;

@@ -20,8 +20,8 @@ use crate::error::{ApiError, ApiResult};
 use crate::http::auth::{Gate, Tenant};
 use crate::http::idempotency::Idempotency;
 use crate::http::limits::RequestLimits;
-use crate::jobs::Running;
 use crate::metrics::Metrics;
+use crate::running::Running;
 use crate::store::{SharedStore, StoredSpace};
 
 /// The state as handlers extract it.

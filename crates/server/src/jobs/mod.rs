@@ -1,54 +1,9 @@
 //! The analysis job runner: workers (the entry point, `worker::run`) and
-//! the job view. Nothing here speaks HTTP.
+//! the job view. Nothing here speaks HTTP. What the submitting requests and
+//! the workers of a process share (cancel flags, hand-offs, group writes)
+//! is `crate::running`.
 
 pub mod batch;
-pub mod group;
-pub mod handoff;
 pub mod submit;
 pub mod view;
 pub mod worker;
-
-use std::collections::HashMap;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
-
-use tokio::sync::Notify;
-
-use crate::store::{End, JobRecord, NewJob, StoreResult};
-
-/// The jobs running in this process, and the wake-up of idle workers.
-#[derive(Default)]
-pub struct Running {
-    /// Wakes the claimer, idle for want of jobs, when a job is enqueued.
-    pub wake: Notify,
-    /// Cancel flags of running jobs, by job id.
-    flags: Mutex<HashMap<String, Arc<AtomicBool>>>,
-    /// Big targets of jobs submitted here, for the worker that runs them.
-    pub handoff: handoff::Handoff,
-    /// Ends of attempts, written in groups.
-    pub ends: group::Group<End, bool>,
-    /// Submissions of small jobs, written in groups (`submit::enqueue`).
-    pub inserts: group::Group<NewJob, StoreResult<Option<JobRecord>>>,
-}
-
-impl Running {
-    /// Registers a running job's cancel flag.
-    pub fn started(&self, job_id: &str, flag: Arc<AtomicBool>) {
-        self.flags
-            .lock()
-            .expect("running lock")
-            .insert(job_id.to_string(), flag);
-    }
-
-    /// Forgets a job that ended.
-    pub fn ended(&self, job_id: &str) {
-        self.flags.lock().expect("running lock").remove(job_id);
-    }
-
-    /// Flags a running job to stop.
-    pub fn signal_cancel(&self, job_id: &str) {
-        if let Some(f) = self.flags.lock().expect("running lock").get(job_id) {
-            f.store(true, Ordering::Relaxed);
-        }
-    }
-}

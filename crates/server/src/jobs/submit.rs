@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::group::Writer;
+use crate::running::group::Writer;
 use crate::state::AppState;
 use crate::store::{JobRecord, NewJob, StoreResult, INLINE_TARGET_MAX};
 

@@ -16,8 +16,8 @@ use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult, ErrorCode};
 use crate::http::auth::Tenant;
 use crate::jobs::batch;
-use crate::jobs::handoff::Handed;
 use crate::jobs::view::ResultView;
+use crate::running::handoff::Handed;
 use crate::state::AppState;
 use crate::store::{Batch, JobRecord, JobSpec, NewJob, Signal, INLINE_TARGET_MAX};
 

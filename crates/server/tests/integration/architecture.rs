@@ -336,3 +336,20 @@ fn handlers_only_decode_call_and_encode() {
     assert!(handlers > 20, "the scan found the handlers ({handlers})");
     assert!(long.is_empty(), "over {HANDLER_LINES} lines: {long:?}");
 }
+
+#[test]
+fn the_state_reaches_into_no_layer_above_it() {
+    let server = imports(&src("server"));
+    let above = ["jobs", "service", "http::routes", "http::router", "demo"];
+    let reached: Vec<&String> = server["state"]
+        .iter()
+        .filter(|m| {
+            above
+                .iter()
+                .any(|a| *m == a || m.starts_with(&format!("{a}::")))
+        })
+        .collect();
+    assert!(reached.is_empty(), "state imports {reached:?}");
+    // The scan sees what the state does import.
+    assert!(server["state"].contains("running"), "{:?}", server["state"]);
+}
