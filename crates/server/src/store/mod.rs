@@ -26,10 +26,10 @@ pub use signals::Signal;
 /// sqlx and of SQLite's C source for the host. Each backend's `Db` is the
 /// row's database (the aggregates' SQL is compiled once per backend).
 macro_rules! from_row {
-    ($(#[$m:meta])* $vis:vis struct $name:ident { $($fvis:vis $field:ident: $ty:ty,)* }) => {
+    ($(#[$m:meta])* struct $name:ident { $($field:ident: $ty:ty,)* }) => {
         $(#[$m])*
-        $vis struct $name {
-            $($fvis $field: $ty,)*
+        struct $name {
+            $($field: $ty,)*
         }
 
         impl<'r> sqlx::FromRow<'r, <super::Db as sqlx::Database>::Row> for $name {

@@ -100,8 +100,8 @@ pub struct NewJob {
     pub target: Arc<Vec<f64>>,
     /// `Some` for a batch over many objects.
     pub batch: Option<Batch>,
-    /// A one-off endpoint told of the job's end, as the outbox reads it
-    /// (`store/sql/ended.rs`): `{"url": ..., "secret": ...}`.
+    /// A one-off endpoint told of the job's end, as the outbox trigger
+    /// reads it: `{"url": ..., "secret": ...}`.
     pub webhook: Option<String>,
     /// The submission's `Idempotency-Key`, scoped by tenant: committed
     /// with the job, and at most one job has it.
@@ -306,44 +306,4 @@ pub enum Settled {
     },
     /// Another answer, or none, and no time left to retry.
     Failed { code: Option<i64>, error: String },
-}
-
-/// What a job's end tells its webhook endpoints: openapi.yaml's
-/// `WebhookEvent`, in its order of keys (the body every endpoint of the
-/// event receives, signed).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct JobEvent {
-    /// `job.succeeded`, `job.failed` or `job.canceled`.
-    #[serde(rename = "type")]
-    pub kind: String,
-    /// When the job ended (its `finished_at`).
-    pub timestamp: String,
-    pub data: JobEventData,
-}
-
-/// The ended job, as a [`JobEvent`] carries it.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct JobEventData {
-    pub id: String,
-    pub space_id: String,
-    pub status: String,
-    pub method: String,
-    pub finished_at: String,
-}
-
-impl JobEvent {
-    /// The event of a job that ended with `status` at `finished_at`.
-    pub fn ended(id: &str, space_id: &str, status: &str, method: &str, finished_at: &str) -> Self {
-        JobEvent {
-            kind: format!("job.{status}"),
-            timestamp: finished_at.to_string(),
-            data: JobEventData {
-                id: id.to_string(),
-                space_id: space_id.to_string(),
-                status: status.to_string(),
-                method: method.to_string(),
-                finished_at: finished_at.to_string(),
-            },
-        }
-    }
 }

@@ -40,15 +40,6 @@ pub(super) const NEW_JOBS: &str =
     options text, target text, tenant text, batch_total bigint, batch_invalid text, webhook text,
     idempotency_key text)";
 pub(super) const UNHEX: &str = "decode(v.target, 'hex')";
-/// Adds to tenants' counts of unfinished jobs: `$1` a JSON array of
-/// `{"t": tenant, "d": delta}`, one per tenant. Each backend connection
-/// writes its own row of a tenant's count (`shard`, its pid): no two
-/// transactions in flight ever update one row, so the count adds no lock
-/// waits between replicas; `fold_counts` folds the rows of connections
-/// that are gone into shard 0.
-pub(super) const QUEUE_ADD: &str = "INSERT INTO tenant_queue (tenant, shard, unfinished)
-     SELECT e->>'t', pg_backend_pid(), (e->>'d')::bigint FROM json_array_elements($1::json) AS e
-     ON CONFLICT (tenant, shard) DO UPDATE SET unfinished = tenant_queue.unfinished + EXCLUDED.unfinished";
 /// The ends' test that a job is still processing (SQLite's needs a hint).
 pub(super) const PROCESSING: &str = "jobs.status = 'processing'";
 /// Takes the next jobs with the SQLite backend's ranking, without reading

@@ -336,18 +336,16 @@ pub(super) async fn delete(
                     .bind(&id)
                     .execute(&mut *tx)
                     .await?;
-                let canceled: Vec<super::ended::Ended> = sqlx::query_as(&format!(
+                let canceled: Vec<(String,)> = sqlx::query_as(&format!(
                     "UPDATE jobs SET status = 'canceled', finished_at = $1, target = {EMPTY_BLOB}, error = $2
-                     WHERE space_id = $3 AND status IN ('enqueued', 'processing') RETURNING {}",
-                    super::ended::ENDED
+                     WHERE space_id = $3 AND status IN ('enqueued', 'processing') RETURNING id",
                 ))
                 .bind(now())
                 .bind(&error)
                 .bind(&id)
                 .fetch_all(&mut *tx)
                 .await?;
-                super::ended::write(tx, &canceled).await?;
-                Ok(Some(canceled.into_iter().map(|e| e.id).collect()))
+                Ok(Some(canceled.into_iter().map(|(i,)| i).collect()))
             })
         })
         .await

@@ -54,11 +54,6 @@ pub(super) const NEW_JOBS: &str = "(SELECT json_extract(value, '$.id') AS id, js
         json_extract(value, '$.idempotency_key') AS idempotency_key
     FROM json_each($1)) AS v";
 pub(super) const UNHEX: &str = "unhex(v.target)";
-/// Adds to tenants' counts of unfinished jobs: `$1` a JSON array of
-/// `{"t": tenant, "d": delta}`, one per tenant.
-pub(super) const QUEUE_ADD: &str = "INSERT INTO tenant_queue (tenant, shard, unfinished)
-     SELECT json_extract(value, '$.t'), 0, json_extract(value, '$.d') FROM json_each($1) WHERE true
-     ON CONFLICT (tenant, shard) DO UPDATE SET unfinished = unfinished + excluded.unfinished";
 /// The ends' test that a job is still processing. The unary `+` keeps
 /// SQLite's planner from reading every processing job by the status
 /// index and scanning the ends for each: with it, each end finds its job

@@ -1,7 +1,6 @@
 //! A job's end: its outcome (one or a group, in one statement), and
 //! cancellation.
 
-use super::super::ended::{Ended, ENDED};
 use super::*;
 
 /// Only the job's current attempt, still `processing`, can end it: a job
@@ -78,28 +77,19 @@ pub(super) async fn update_ends(
             })
         })
         .collect();
-    let rows = Value::Array(rows).to_string();
-    // The ends, their counts and their events commit together.
-    let ended = super::super::transaction::write(pool, move |tx| {
-        Box::pin(async move {
-            let ended: Vec<Ended> = sqlx::query_as(&format!(
-                "UPDATE jobs SET status = v.status, progress = COALESCE(v.progress, jobs.progress),
-                     result = v.result, error = v.error, finished_at = $2,
-                     lease_owner = NULL, lease_expires = NULL, target = {EMPTY_BLOB}
-                 FROM {ENDS}
-                 WHERE jobs.id = v.id AND jobs.attempts = v.attempt AND {PROCESSING}
-                 RETURNING {ENDED}",
-            ))
-            .bind(rows)
-            .bind(now())
-            .fetch_all(&mut *tx)
-            .await?;
-            super::super::ended::write(tx, &ended).await?;
-            Ok(ended)
-        })
-    })
+    let ended: Vec<String> = sqlx::query_scalar(&format!(
+        "UPDATE jobs SET status = v.status, progress = COALESCE(v.progress, jobs.progress),
+             result = v.result, error = v.error, finished_at = $2,
+             lease_owner = NULL, lease_expires = NULL, target = {EMPTY_BLOB}
+         FROM {ENDS}
+         WHERE jobs.id = v.id AND jobs.attempts = v.attempt AND {PROCESSING}
+         RETURNING jobs.id",
+    ))
+    .bind(Value::Array(rows).to_string())
+    .bind(now())
+    .fetch_all(pool)
     .await?;
-    Ok(ended.into_iter().map(|e| e.id).collect())
+    Ok(ended.into_iter().collect())
 }
 
 pub(in super::super) async fn cancel(
@@ -107,28 +97,19 @@ pub(in super::super) async fn cancel(
     id: &str,
     tenant: &str,
 ) -> StoreResult<Option<(JobRecord, bool)>> {
-    let error = problem_doc(&Problem::new(
-        ErrorCode::Canceled,
-        "the job was canceled on request",
-        None,
-    ));
-    let (job, owner) = (id.to_string(), tenant.to_string());
-    let changed = super::super::transaction::write(pool, move |tx| {
-        Box::pin(async move {
-            let ended: Vec<Ended> = sqlx::query_as(&format!(
-                "UPDATE jobs SET status = 'canceled', finished_at = $1, target = {EMPTY_BLOB}, error = $2
-                 WHERE id = $3 AND tenant = $4 AND status IN ('enqueued', 'processing') RETURNING {ENDED}"
-            ))
-            .bind(now())
-            .bind(error)
-            .bind(job)
-            .bind(owner)
-            .fetch_all(&mut *tx)
-            .await?;
-            super::super::ended::write(tx, &ended).await?;
-            Ok(!ended.is_empty())
-        })
-    })
+    let error = Problem::new(ErrorCode::Canceled, "the job was canceled on request", None);
+    let changed: Option<Row> = sqlx::query_as(&format!(
+        "UPDATE jobs SET status = 'canceled', finished_at = $1, target = {EMPTY_BLOB}, error = $2
+         WHERE id = $3 AND tenant = $4 AND status IN ('enqueued', 'processing') RETURNING {COLUMNS}"
+    ))
+    .bind(now())
+    .bind(problem_doc(&error))
+    .bind(id)
+    .bind(tenant)
+    .fetch_optional(pool)
     .await?;
-    Ok(get(pool, id, tenant).await?.map(|r| (r, changed)))
+    match record(pool, changed).await? {
+        Some(job) => Ok(Some((job, true))),
+        None => Ok(get(pool, id, tenant).await?.map(|r| (r, false))),
+    }
 }

@@ -169,9 +169,10 @@ fn problem_doc(p: &Problem) -> String {
 
 /// The unfinished (enqueued or processing) jobs of the tenant `tenant`, an
 /// SQL expression: the sum of the tenant's rows in `tenant_queue`, which
-/// every insert and every end adds to in its transaction (`ended.rs`; one
-/// row on SQLite, one per writing connection on PostgreSQL). Counting the
-/// jobs instead grew with the backlog, per submission.
+/// triggers keep on every change of a job's status or tenant (one row on
+/// SQLite; one per writing connection on PostgreSQL, see
+/// migrations/postgres/0009). Counting the jobs instead grew with the
+/// backlog, per submission.
 fn unfinished(tenant: &str) -> String {
     format!("(SELECT COALESCE(SUM(unfinished), 0) FROM tenant_queue WHERE tenant = {tenant})")
 }

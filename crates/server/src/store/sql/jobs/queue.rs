@@ -1,7 +1,6 @@
 //! Submitting jobs: one or a group, under the queue bound, at most one per
 //! idempotency key.
 
-use super::super::ended::count_unfinished;
 use super::*;
 
 /// A job whose Idempotency-Key another job has is not inserted: the
@@ -113,21 +112,14 @@ pub(in super::super) async fn insert(
         None
     };
     if limit > super::super::transaction::RACING && !apart(&job.target) {
-        let fast = job.clone();
-        let row = super::super::transaction::write(pool, move |tx| {
-            Box::pin(async move {
-                let below = limit - super::super::transaction::RACING;
-                let row = bind(sqlx::query_as(sql), &fast, below)
-                    .fetch_optional(&mut *tx)
-                    .await?;
-                if row.is_some() {
-                    count_unfinished(tx, [(fast.tenant.as_str(), 1)]).await?;
-                }
-                Ok(row)
-            })
-        })
-        .await?;
-        if let Some(row) = row {
+        if let Some(row) = bind(
+            sqlx::query_as(sql),
+            &job,
+            limit - super::super::transaction::RACING,
+        )
+        .fetch_optional(pool)
+        .await?
+        {
             return Ok(Some(row.try_into()?));
         }
     }
@@ -143,9 +135,6 @@ pub(in super::super) async fn insert(
             let row = bind(sqlx::query_as(sql), &job, limit)
                 .fetch_optional(&mut *tx)
                 .await?;
-            if row.is_some() {
-                count_unfinished(tx, [(job.tenant.as_str(), 1)]).await?;
-            }
             if let (Some(_), Some((data, encoding))) = (&row, stored) {
                 sqlx::query("INSERT INTO job_targets (job_id, data, encoding) VALUES ($1, $2, $3)")
                     .bind(&job.id)
@@ -213,28 +202,21 @@ pub(in super::super) async fn insert_many(
                 })
             })
             .collect();
-        let rows = Value::Array(rows).to_string();
-        let inserted: StoreResult<Vec<Row>> = super::super::transaction::write(pool, move |tx| {
-            Box::pin(async move {
-                let rows: Vec<Row> = sqlx::query_as(&format!(
-                    "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook, idempotency_key)
-                     SELECT v.id, v.space_id, 'enqueued', v.method, v.options, {UNHEX}, $2, v.tenant, v.batch_total, v.batch_invalid, v.webhook, v.idempotency_key
-                     FROM {NEW_JOBS}
-                     WHERE {} < $3
-                     {ON_KEY}
-                     RETURNING {COLUMNS}",
-                    unfinished("v.tenant")
-                ))
-                .bind(rows)
-                .bind(now())
-                .bind(limit - racing)
-                .fetch_all(&mut *tx)
-                .await?;
-                count_unfinished(tx, rows.iter().map(|r| (r.tenant.as_str(), 1))).await?;
-                Ok(rows)
-            })
-        })
-        .await;
+        let inserted: StoreResult<Vec<Row>> = sqlx::query_as(&format!(
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook, idempotency_key)
+             SELECT v.id, v.space_id, 'enqueued', v.method, v.options, {UNHEX}, $2, v.tenant, v.batch_total, v.batch_invalid, v.webhook, v.idempotency_key
+             FROM {NEW_JOBS}
+             WHERE {} < $3
+             {ON_KEY}
+             RETURNING {COLUMNS}",
+            unfinished("v.tenant")
+        ))
+        .bind(Value::Array(rows).to_string())
+        .bind(now())
+        .bind(limit - racing)
+        .fetch_all(pool)
+        .await
+        .map_err(StoreError::from);
         match inserted {
             Ok(rows) => {
                 let mut by_id: std::collections::HashMap<String, Row> =
