@@ -9,8 +9,8 @@ use std::sync::Arc;
 use serde_json::{json, Value};
 
 use crate::error::ApiResult;
-use crate::http::auth::Tenant;
 use crate::state::AppState;
+use crate::tenant::Tenant;
 
 /// Vertices of each demo polygon.
 const POLYGON_POINTS: usize = 40;

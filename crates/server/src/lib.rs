@@ -32,6 +32,7 @@ pub mod running;
 pub mod service;
 pub mod state;
 pub mod store;
+pub mod tenant;
 pub mod webhooks;
 
 use std::net::SocketAddr;

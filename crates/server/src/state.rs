@@ -17,12 +17,13 @@ use crate::config::Config;
 use crate::cursor::{CursorKey, Cursors};
 use crate::derived::Derived;
 use crate::error::{ApiError, ApiResult};
-use crate::http::auth::{Gate, Tenant};
+use crate::http::auth::Gate;
 use crate::http::idempotency::Idempotency;
 use crate::http::limits::RequestLimits;
 use crate::metrics::Metrics;
 use crate::running::Running;
 use crate::store::{SharedStore, StoredSpace};
+use crate::tenant::Tenant;
 
 /// The state as handlers extract it.
 pub type AppS = axum::extract::State<Arc<AppState>>;

@@ -15,10 +15,7 @@ use sha2::{Digest, Sha256};
 
 use crate::error::{ApiError, ErrorCode};
 use crate::keyed::Keyed;
-
-/// The tenant a request acts for.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Tenant(pub String);
+pub use crate::tenant::Tenant;
 
 /// Failed authentications, bounded twice: per client address, 10 a minute
 /// with a burst of 20 (an IPv6 client counted by its /64, the block one

@@ -14,12 +14,12 @@ use crate::codec::json::{decode, within};
 use crate::codec::wire::ObjectJson;
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult, ErrorCode};
-use crate::http::auth::Tenant;
 use crate::jobs::batch;
 use crate::jobs::view::ResultView;
 use crate::running::handoff::Handed;
 use crate::state::AppState;
 use crate::store::{Batch, JobRecord, JobSpec, NewJob, Signal, INLINE_TARGET_MAX};
+use crate::tenant::Tenant;
 
 /// Working memory of one entry of a batch's answer (its JSON value), an
 /// estimate for the compute pool's memory bound.

@@ -12,8 +12,8 @@ use crate::codec::encoded::Encoded;
 use crate::codec::{gltf, json::encode, png, svg};
 use crate::compute::Cost;
 use crate::error::{finite_result, ApiError, ApiResult};
-use crate::http::auth::Tenant;
 use crate::state::AppState;
+use crate::tenant::Tenant;
 
 /// Most frames one request may ask for.
 pub const MAX_FRAMES: usize = 1000;

@@ -7,9 +7,9 @@ use futures_util::Stream;
 use serde_json::Value;
 
 use crate::error::{ApiError, ApiResult, ErrorCode};
-use crate::http::auth::Tenant;
 use crate::state::AppState;
 use crate::store::{JobRecord, JobStatus, Signal};
+use crate::tenant::Tenant;
 
 /// How long a watch waits for a signal before it looks at the job anyway
 /// (signals are hints; see `store::signals`).

@@ -3,8 +3,8 @@
 //! Each takes the state and typed input (a request body as the service
 //! reads it, a tenant, an id) and returns a typed result or an
 //! [`ApiError`](crate::error::ApiError). Handlers (`routes`) decode a
-//! request, call one of these, and encode the answer; the demo and the
-//! workers call them too.
+//! request, call one of these, and encode the answer; the demo registers
+//! its spaces through them too.
 //!
 //! The error is `ApiError`, not an enum of this layer's own: it is already
 //! transport-neutral (a stable [`ErrorCode`](crate::error::ErrorCode), the

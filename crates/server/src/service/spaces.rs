@@ -16,9 +16,9 @@ use crate::codec::json::{decode, encode};
 use crate::codec::wire::{Field, ObjectJson};
 use crate::compute::Cost;
 use crate::error::{ApiError, ApiResult, ErrorCode};
-use crate::http::auth::Tenant;
 use crate::state::AppState;
 use crate::store::{Align, Precomputed, Signal, SpaceRecord};
+use crate::tenant::Tenant;
 
 /// Body of `POST /v1/spaces`.
 #[derive(Debug, Deserialize)]

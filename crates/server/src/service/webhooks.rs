@@ -5,9 +5,9 @@ use serde::Deserialize;
 
 use crate::clock::now;
 use crate::error::{ApiError, ApiResult, ErrorCode};
-use crate::http::auth::Tenant;
 use crate::state::AppState;
 use crate::store::WebhookRecord;
+use crate::tenant::Tenant;
 use crate::webhooks::{guard, new_secret, EVENTS};
 
 /// Endpoints one tenant may keep.

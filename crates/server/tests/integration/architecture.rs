@@ -353,3 +353,16 @@ fn the_state_reaches_into_no_layer_above_it() {
     // The scan sees what the state does import.
     assert!(server["state"].contains("running"), "{:?}", server["state"]);
 }
+
+#[test]
+fn the_use_cases_do_not_name_the_transport() {
+    let server = imports(&src("server"));
+    let named: Vec<(&String, &String)> = server
+        .iter()
+        .filter(|(m, _)| m.starts_with("service"))
+        .flat_map(|(m, ts)| ts.iter().map(move |t| (m, t)))
+        .filter(|(_, t)| t.starts_with("http"))
+        .collect();
+    assert!(named.is_empty(), "{named:?}");
+    assert!(server["service::spaces"].contains("tenant"));
+}
