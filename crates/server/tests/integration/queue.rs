@@ -224,7 +224,59 @@ async fn a_full_queue_answers_429_and_metrics_count_requests() {
     assert!(m.contains("morphspace_http_request_duration_seconds_count{route=\"/v1/spaces/{id}/analyses\",method=\"POST\",status=\"202\"} 2"), "{m}");
     assert!(m.contains("status=\"429\"} 1"));
     assert!(m.contains("morphspace_jobs{status=\"enqueued\"} 2"));
+    exposition_parses(&m);
     server.shutdown().await;
+}
+
+/// `text` is what the Prometheus project's own parser (its Python client's)
+/// reads as the families the service documents, each of its type.
+fn exposition_parses(text: &str) {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let have = Command::new("python3")
+        .args(["-c", "import prometheus_client"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !tool_ready(
+        have,
+        "prometheus_client (pip install -r clients/python/requirements.txt)",
+    ) {
+        return;
+    }
+    let script = "import sys\n\
+        from prometheus_client.parser import text_string_to_metric_families as parse\n\
+        for f in parse(sys.stdin.read()):\n    print(f.name, f.type, len(f.samples))";
+    let mut child = Command::new("python3")
+        .args(["-c", script])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(text.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}\n{text}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for family in [
+        "morphspace_http_request_duration_seconds histogram",
+        "morphspace_jobs gauge",
+        "morphspace_compute_running gauge",
+        "morphspace_derived_views_in_flight gauge",
+    ] {
+        assert!(
+            stdout.lines().any(|l| l.starts_with(&format!("{family} "))),
+            "{family} not parsed from\n{text}\nparsed: {stdout}"
+        );
+    }
 }
 
 #[tokio::test]

@@ -37,14 +37,11 @@ pub async fn openapi() -> impl IntoResponse {
 
 /// `GET /metrics`: the counters, and the jobs of every tenant by status.
 pub async fn metrics(State(state): AppS) -> ApiResult<Response> {
-    let counts = state.store.job_counts().await?;
-    let mut text = state.metrics.render(&counts);
-    use std::fmt::Write;
-    let _ = write!(
-        text,
-        "# HELP morphspace_compute_running Request-time computations running now.\n# TYPE morphspace_compute_running gauge\nmorphspace_compute_running {}\n# HELP morphspace_derived_views_in_flight Derived views (properties, modes) being computed or kept failed.\n# TYPE morphspace_derived_views_in_flight gauge\nmorphspace_derived_views_in_flight {}\n",
-        state.compute.running(),
-        state.derived.in_flight()
-    );
-    Ok(([(header::CONTENT_TYPE, "text/plain; version=0.0.4")], text).into_response())
+    let gauges = crate::metrics::Gauges {
+        jobs: state.store.job_counts().await?,
+        compute_running: state.compute.running(),
+        derived_in_flight: state.derived.in_flight(),
+    };
+    let text = state.metrics.render(&gauges);
+    Ok(([(header::CONTENT_TYPE, crate::metrics::CONTENT_TYPE)], text).into_response())
 }
