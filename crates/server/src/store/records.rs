@@ -100,8 +100,8 @@ pub struct NewJob {
     pub target: Arc<Vec<f64>>,
     /// `Some` for a batch over many objects.
     pub batch: Option<Batch>,
-    /// A one-off endpoint told of the job's end, as the outbox trigger
-    /// reads it: `{"url": ..., "secret": ...}`.
+    /// A one-off endpoint told of the job's end, as the outbox reads it
+    /// (`store/sql/ended.rs`): `{"url": ..., "secret": ...}`.
     pub webhook: Option<String>,
     /// The submission's `Idempotency-Key`, scoped by tenant: committed
     /// with the job, and at most one job has it.
@@ -187,6 +187,11 @@ pub struct End {
     pub id: String,
     pub attempt: i64,
     pub outcome: Outcome,
+    /// The job's tenant, space and method (its claim gave them), which its
+    /// end's [`JobEvent`] tells.
+    pub tenant: String,
+    pub space_id: String,
+    pub method: String,
 }
 
 /// How an attempt ends.
@@ -306,4 +311,90 @@ pub enum Settled {
     },
     /// Another answer, or none, and no time left to retry.
     Failed { code: Option<i64>, error: String },
+}
+
+/// What a job's end tells its webhook endpoints: openapi.yaml's
+/// `WebhookEvent`, in its order of keys (the body every endpoint of the
+/// event receives, signed).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JobEvent {
+    /// `job.succeeded`, `job.failed` or `job.canceled`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// When the job ended (its `finished_at`).
+    pub timestamp: String,
+    pub data: JobEventData,
+}
+
+/// The ended job, as a [`JobEvent`] carries it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JobEventData {
+    pub id: String,
+    pub space_id: String,
+    pub status: String,
+    pub method: String,
+    pub finished_at: String,
+}
+
+impl JobEvent {
+    /// The event of a job that ended with `status` at `finished_at`.
+    pub fn ended(id: &str, space_id: &str, status: &str, method: &str, finished_at: &str) -> Self {
+        JobEvent {
+            kind: format!("job.{status}"),
+            timestamp: finished_at.to_string(),
+            data: JobEventData {
+                id: id.to_string(),
+                space_id: space_id.to_string(),
+                status: status.to_string(),
+                method: method.to_string(),
+                finished_at: finished_at.to_string(),
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::JobEvent;
+
+    /// The keys of `value` and, one level down, of its objects.
+    fn keys(value: &serde_json::Value) -> Vec<String> {
+        let mut out = vec![];
+        for (k, v) in value.as_object().expect("an object") {
+            out.push(k.clone());
+            if let Some(inner) = v.as_object() {
+                out.extend(inner.keys().map(|i| format!("{k}.{i}")));
+            }
+        }
+        out.sort();
+        out
+    }
+
+    #[test]
+    fn a_job_event_has_the_specs_webhook_event_fields_and_no_others() {
+        let spec: serde_json::Value =
+            serde_yaml::from_str(include_str!("../../../../openapi.yaml")).unwrap();
+        let schema = &spec["components"]["schemas"]["WebhookEvent"];
+        let mut documented = vec![];
+        for (k, v) in schema["properties"].as_object().unwrap() {
+            documented.push(k.clone());
+            if let Some(inner) = v.get("properties").and_then(|p| p.as_object()) {
+                documented.extend(inner.keys().map(|i| format!("{k}.{i}")));
+            }
+        }
+        documented.sort();
+        let event = JobEvent::ended(
+            "j",
+            "s",
+            "succeeded",
+            "least_squares",
+            "2026-12-22T00:00:00Z",
+        );
+        let sent = serde_json::to_value(&event).unwrap();
+        assert_eq!(keys(&sent), documented);
+        assert_eq!(sent["type"], "job.succeeded");
+        assert_eq!(sent["timestamp"], sent["data"]["finished_at"]);
+    }
 }

@@ -344,3 +344,27 @@ async fn a_thousand_concurrent_submissions_mixed_with_reads() {
     assert_eq!(list["total"], 500, "every job accounted for");
     app.assert_queue_counted().await;
 }
+
+/// A job's end and each insert write the counts and the outbox themselves
+/// (`store/sql/ended.rs`): the one trigger left drops the target of a job
+/// that ended, and writes neither an event nor a counter.
+#[tokio::test]
+async fn no_trigger_writes_an_event_or_a_counter() {
+    let app = spawn_app(0).await;
+    let query = if database::is_sqlite(&app.database) {
+        "SELECT name || ': ' || sql FROM sqlite_master WHERE type = 'trigger' ORDER BY name"
+    } else {
+        "SELECT t.tgname || ': ' || pg_get_functiondef(t.tgfoid)
+         FROM pg_trigger t WHERE NOT t.tgisinternal ORDER BY t.tgname"
+    };
+    let triggers = database::sql(&app.database, query, &[]).await;
+    assert_eq!(triggers.len(), 1, "{triggers:?}");
+    assert!(
+        triggers[0].starts_with("jobs_drop_target: "),
+        "{triggers:?}"
+    );
+    for table in ["webhook_events", "deliveries", "tenant_queue"] {
+        assert!(!triggers[0].contains(table), "{triggers:?}");
+    }
+    app.stop().await;
+}

@@ -217,6 +217,9 @@ async fn ends_written_together_are_each_fenced() {
         id: id.clone(),
         attempt,
         outcome,
+        tenant: String::new(),
+        space_id: String::new(),
+        method: "least_squares".into(),
     };
     let took = store
         .finish_many(vec![

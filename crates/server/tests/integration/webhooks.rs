@@ -169,6 +169,9 @@ async fn job_events_arrive_signed_and_a_failed_attempt_is_retried_with_the_same_
             "$",
         )
         .unwrap_or_else(|e| panic!("{e}: {event}"));
+    // And it is the typed event, byte for byte, that the store wrote.
+    let typed: morphspace_server::store::JobEvent = serde_json::from_slice(&b1).unwrap();
+    assert_eq!(serde_json::to_vec(&typed).unwrap(), b1.to_vec());
     assert_eq!(verified(&secret, &h2, &b2), event);
     assert_eq!(h1["webhook-id"], h2["webhook-id"], "one id across retries");
     assert_eq!(

@@ -123,6 +123,9 @@ pub(super) async fn finish(
         id: job.id.clone(),
         attempt: job.attempt,
         outcome,
+        tenant: job.tenant.clone(),
+        space_id: job.space_id.clone(),
+        method: job.spec.method.as_str().to_string(),
     };
     let store = state.store.clone();
     let writer = move || Writer {

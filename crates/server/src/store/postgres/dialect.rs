@@ -32,7 +32,23 @@ pub(super) const EMPTY_BLOB: &str = "''::bytea";
 /// The rows of attempts' ends, `v`, from `$1`, a JSON array of objects
 /// (see `jobs::finish_many`).
 pub(super) const ENDS: &str = "json_to_recordset($1::json)
-    AS v(id text, attempt bigint, status text, progress text, result text, error text)";
+    AS v(id text, tenant text, attempt bigint, status text, progress text, result text, error text,
+         payload text)";
+/// How the writes that follow from ended or inserted jobs (`ended.rs`)
+/// join the statement that ends or inserts them: as its data-modifying
+/// CTEs, one statement.
+pub(super) const WRITES_AS_CTE: bool = true;
+/// The row of `tenant_queue` a connection adds to: its own (its backend's
+/// pid), so that no two transactions in flight update one row and the
+/// counts add no lock waits between replicas; `FOLD_COUNTS` folds the rows
+/// of connections that are gone into shard 0.
+pub(super) const SHARD: &str = "pg_backend_pid()";
+/// Whether the JSON array of event names `{events}` holds `{event}`.
+pub(super) const ASKED: &str = "{events}::jsonb ? {event}";
+/// The text at key `{key}` of the JSON object `{doc}`.
+pub(super) const JSON_TEXT: &str = "{doc}::jsonb ->> '{key}'";
+/// A new delivery's id: a random UUID's 16 bytes.
+pub(super) const NEW_ID: &str = "'msg_' || replace(gen_random_uuid()::text, '-', '')";
 /// The rows of new jobs, `v`, from `$1`, a JSON array of objects (see
 /// `jobs::insert_many`), and the bytes of a row's hexadecimal target.
 pub(super) const NEW_JOBS: &str =

@@ -19,6 +19,9 @@ use super::{Signal, StoreError, StoreResult};
 // The aggregates' SQL is written once (`store/sql/`, with `$n` parameters,
 // which both SQLite and PostgreSQL take) and compiled for each backend with
 // that backend's `dialect.rs`.
+#[path = "../sql/ended.rs"]
+#[allow(clippy::duplicate_mod)] // once per backend, on purpose
+mod ended;
 #[path = "../sql/idempotency.rs"]
 #[allow(clippy::duplicate_mod)] // once per backend, on purpose
 mod idempotency;

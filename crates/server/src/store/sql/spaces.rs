@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use morphspace_core::{Kind, Space};
 
-use super::{Backend, Db, EMPTY_BLOB, TENANT_LOCK};
+use super::{Backend, Db, TENANT_LOCK};
 use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
 use crate::store::format::{
@@ -336,16 +336,42 @@ pub(super) async fn delete(
                     .bind(&id)
                     .execute(&mut *tx)
                     .await?;
-                let canceled: Vec<(String,)> = sqlx::query_as(&format!(
-                    "UPDATE jobs SET status = 'canceled', finished_at = $1, target = {EMPTY_BLOB}, error = $2
-                     WHERE space_id = $3 AND status IN ('enqueued', 'processing') RETURNING id",
-                ))
-                .bind(now())
-                .bind(&error)
+                // Its unfinished jobs end canceled, each with its event; in
+                // this transaction, the set cannot change on SQLite, and on
+                // PostgreSQL the end skips a job that ended meanwhile.
+                let unfinished: Vec<(String, String)> = sqlx::query_as(
+                    "SELECT id, method FROM jobs WHERE space_id = $1 AND status IN ('enqueued', 'processing')",
+                )
                 .bind(&id)
                 .fetch_all(&mut *tx)
                 .await?;
-                Ok(Some(canceled.into_iter().map(|(i,)| i).collect()))
+                if unfinished.is_empty() {
+                    return Ok(Some(vec![]));
+                }
+                let finished_at = now();
+                let ends: Vec<super::ended::Ending> = unfinished
+                    .iter()
+                    .map(|(job, method)| {
+                        super::ended::Ending::new(
+                            job,
+                            &tenant,
+                            &id,
+                            method,
+                            None,
+                            "canceled",
+                            &finished_at,
+                            (None, None, Some(error.clone())),
+                        )
+                    })
+                    .collect();
+                let canceled: Vec<String> = sqlx::query_scalar(&super::ended::ending_sql(false))
+                    .bind(super::ended::ends_json(&ends))
+                    .bind(finished_at)
+                    .bind(crate::clock::unix_now())
+                    .persistent(false)
+                    .fetch_all(&mut *tx)
+                    .await?;
+                Ok(Some(canceled))
             })
         })
         .await

@@ -78,15 +78,45 @@ pub async fn write<T: Send + 'static>(
             Err(e) => Err(e),
         };
         if result.is_err() {
-            match sqlx::query("ROLLBACK").execute(&mut *conn).await {
-                Ok(_) => {}
-                Err(sqlx::Error::Database(d))
-                    if d.message().contains("no transaction is active") => {}
-                Err(e) => {
-                    tracing::warn!(error = %e, "rollback failed; closing the connection");
-                    let _ = conn.close().await;
-                }
-            }
+            roll_back(conn).await;
+        }
+        result
+    });
+    Ok(task
+        .await
+        .map_err(|e| StoreError::Internal(format!("write task ended: {e}")))??)
+}
+
+/// Rolls back whatever transaction `conn` may still hold after an error,
+/// or closes it when that fails for another reason than there being none.
+async fn roll_back(mut conn: sqlx::pool::PoolConnection<Db>) {
+    match sqlx::query("ROLLBACK").execute(&mut *conn).await {
+        Ok(_) => {}
+        Err(sqlx::Error::Database(d)) if d.message().contains("no transaction is active") => {}
+        Err(e) => {
+            tracing::warn!(error = %e, "rollback failed; closing the connection");
+            let _ = conn.close().await;
+        }
+    }
+}
+
+/// Runs `f`, one command that is atomic by itself (a statement, or a batch
+/// that begins and commits its own transaction: `ended.rs`), on a
+/// connection and a task of its own, as [`write`] runs a transaction: a
+/// caller that goes away drops only its wait, and a batch that fails
+/// midway is rolled back before its connection goes back to the pool. It
+/// takes no turn: the command holds the write lock only while the driver
+/// executes it, as any single statement does.
+pub async fn command<T: Send + 'static>(
+    pool: &sqlx::Pool<Db>,
+    f: impl for<'c> FnOnce(&'c mut Conn) -> BoxFuture<'c, Result<T, sqlx::Error>> + Send + 'static,
+) -> StoreResult<T> {
+    let pool = pool.clone();
+    let task = tokio::spawn(async move {
+        let mut conn = pool.acquire().await?;
+        let result = f(&mut conn).await;
+        if result.is_err() {
+            roll_back(conn).await;
         }
         result
     });

@@ -1,7 +1,7 @@
 //! The webhooks aggregate: a tenant's endpoints, and the outbox of
-//! deliveries. The outbox rows are written by the `jobs_outbox` trigger in
-//! the transaction that ends a job (see the migrations): the event once in
-//! `webhook_events`, a delivery row per endpoint. This file leases them to
+//! deliveries. The outbox rows are written by the command that ends a job
+//! (`ended.rs`): the event once in `webhook_events`, a delivery row per
+//! endpoint. This file leases them to
 //! the delivery loop, fairly, records how each attempt ended, and prunes
 //! what was settled long ago.
 

@@ -40,10 +40,26 @@ pub(super) const EMPTY_BLOB: &str = "X''";
 /// The rows of attempts' ends, `v`, from `$1`, a JSON array of objects
 /// (see `jobs::finish_many`).
 pub(super) const ENDS: &str =
-    "(SELECT json_extract(value, '$.id') AS id, json_extract(value, '$.attempt') AS attempt,
+    "(SELECT json_extract(value, '$.id') AS id, json_extract(value, '$.tenant') AS tenant,
+        json_extract(value, '$.attempt') AS attempt,
         json_extract(value, '$.status') AS status, json_extract(value, '$.progress') AS progress,
-        json_extract(value, '$.result') AS result, json_extract(value, '$.error') AS error
+        json_extract(value, '$.result') AS result, json_extract(value, '$.error') AS error,
+        json_extract(value, '$.payload') AS payload
     FROM json_each($1)) AS v";
+/// How the writes that follow from ended or inserted jobs (`ended.rs`)
+/// join the statement that ends or inserts them: SQLite's `RETURNING`
+/// cannot feed another statement, so they are statements of one batch.
+pub(super) const WRITES_AS_CTE: bool = false;
+/// The row of `tenant_queue` a connection adds to: SQLite has one writer,
+/// so one row per tenant.
+pub(super) const SHARD: &str = "0";
+/// Whether the JSON array of event names `{events}` holds `{event}`.
+pub(super) const ASKED: &str =
+    "EXISTS (SELECT 1 FROM json_each({events}) AS asked WHERE asked.value = {event})";
+/// The text at key `{key}` of the JSON object `{doc}`.
+pub(super) const JSON_TEXT: &str = "json_extract({doc}, '$.{key}')";
+/// A new delivery's id: 16 random bytes from SQLite's generator.
+pub(super) const NEW_ID: &str = "'msg_' || lower(hex(randomblob(16)))";
 /// The rows of new jobs, `v`, from `$1`, a JSON array of objects (see
 /// `jobs::insert_many`), and the bytes of a row's hexadecimal target.
 pub(super) const NEW_JOBS: &str = "(SELECT json_extract(value, '$.id') AS id, json_extract(value, '$.space_id') AS space_id,

@@ -1,32 +1,46 @@
 //! A job's end: its outcome (one or a group, in one statement), and
 //! cancellation.
 
+use super::super::ended::{ending_sql, ends_json, Ending};
 use super::*;
 
 /// Only the job's current attempt, still `processing`, can end it: a job
 /// canceled meanwhile keeps its state and a stale attempt (whose lease
-/// expired and was reclaimed) is refused.
+/// expired and was reclaimed) is refused. The job's tenant, space and
+/// method, which its event tells, are read first.
 pub(in super::super) async fn finish(
     pool: &Pool,
     id: &str,
     attempt: i64,
     outcome: Outcome,
 ) -> StoreResult<bool> {
+    let job: Option<(String, String, String)> =
+        sqlx::query_as("SELECT tenant, space_id, method FROM jobs WHERE id = $1")
+            .bind(id)
+            .fetch_optional(pool)
+            .await?;
+    let Some((tenant, space_id, method)) = job else {
+        return Ok(false);
+    };
     let end = End {
         id: id.to_string(),
         attempt,
         outcome,
+        tenant,
+        space_id,
+        method,
     };
     Ok(finish_many(pool, std::slice::from_ref(&end)).await? == [true])
 }
 
-/// Ends `ends` in one statement, each fenced as by [`finish`]. The ends
-/// travel as one JSON array (the backend's `ENDS` reads it as rows), so
-/// the statement's text, and its prepared plan, is the same for any
-/// number of them. Documents travel as JSON strings, stored byte for
-/// byte as they were written.
+/// Ends `ends` in one command, each fenced as by [`finish`], with the
+/// counts and the outbox they write (`ended.rs`). The ends travel as one
+/// JSON array (the backend's `ENDS` reads it as rows), so the command's
+/// text, and its prepared plan, is the same for any number of them.
+/// Documents travel as JSON strings, stored byte for byte as they were
+/// written.
 ///
-/// Two ends of one job in one statement would both match its row and
+/// Two ends of one job in one command would both match its row and
 /// only one be applied; such a list (no worker sends one) is written one
 /// end at a time, in order.
 pub(in super::super) async fn finish_many(pool: &Pool, ends: &[End]) -> StoreResult<Vec<bool>> {
@@ -42,6 +56,34 @@ pub(in super::super) async fn finish_many(pool: &Pool, ends: &[End]) -> StoreRes
     Ok(took)
 }
 
+/// An attempt's end as the row `ended.rs` writes, ended at `finished_at`.
+fn ending(e: &End, finished_at: &str) -> Ending {
+    let (status, documents) = match &e.outcome {
+        Outcome::Succeeded { progress, result } => (
+            JobStatus::Succeeded,
+            (Some(progress.to_string()), Some(result.to_string()), None),
+        ),
+        Outcome::Failed { progress, error } => (
+            JobStatus::Failed,
+            (
+                progress.as_ref().map(|p| p.to_string()),
+                None,
+                Some(problem_doc(error)),
+            ),
+        ),
+    };
+    Ending::new(
+        &e.id,
+        &e.tenant,
+        &e.space_id,
+        &e.method,
+        Some(e.attempt),
+        status.as_str(),
+        finished_at,
+        documents,
+    )
+}
+
 /// The ids of the jobs that `ends`, of distinct jobs, ended.
 pub(super) async fn update_ends(
     pool: &Pool,
@@ -50,66 +92,59 @@ pub(super) async fn update_ends(
     if ends.is_empty() {
         return Ok(Default::default());
     }
-    let rows: Vec<Value> = ends
-        .iter()
-        .map(|e| {
-            let (status, progress, result, error) = match &e.outcome {
-                Outcome::Succeeded { progress, result } => (
-                    JobStatus::Succeeded,
-                    Some(progress.to_string()),
-                    Some(result.to_string()),
-                    None,
-                ),
-                Outcome::Failed { progress, error } => (
-                    JobStatus::Failed,
-                    progress.as_ref().map(|p| p.to_string()),
-                    None,
-                    Some(problem_doc(error)),
-                ),
-            };
-            serde_json::json!({
-                "id": e.id,
-                "attempt": e.attempt,
-                "status": status.as_str(),
-                "progress": progress,
-                "result": result,
-                "error": error,
-            })
-        })
-        .collect();
-    let ended: Vec<String> = sqlx::query_scalar(&format!(
-        "UPDATE jobs SET status = v.status, progress = COALESCE(v.progress, jobs.progress),
-             result = v.result, error = v.error, finished_at = $2,
-             lease_owner = NULL, lease_expires = NULL, target = {EMPTY_BLOB}
-         FROM {ENDS}
-         WHERE jobs.id = v.id AND jobs.attempts = v.attempt AND {PROCESSING}
-         RETURNING jobs.id",
-    ))
-    .bind(Value::Array(rows).to_string())
-    .bind(now())
-    .fetch_all(pool)
-    .await?;
-    Ok(ended.into_iter().collect())
+    let finished_at = now();
+    let rows: Vec<Ending> = ends.iter().map(|e| ending(e, &finished_at)).collect();
+    Ok(end_jobs(pool, rows, finished_at)
+        .await?
+        .into_iter()
+        .collect())
 }
 
+/// Ends `rows` at `finished_at` in one command of its own: the ids of the
+/// jobs it ended.
+async fn end_jobs(pool: &Pool, rows: Vec<Ending>, finished_at: String) -> StoreResult<Vec<String>> {
+    static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    let sql = SQL.get_or_init(|| ending_sql(true));
+    let json = ends_json(&rows);
+    super::super::transaction::command(pool, move |conn| {
+        Box::pin(async move {
+            sqlx::query_scalar(sql)
+                .bind(json)
+                .bind(finished_at)
+                .bind(unix_now())
+                .fetch_all(&mut *conn)
+                .await
+        })
+    })
+    .await
+}
+
+/// Cancels job `id` of `tenant` if it has not ended: the job, and whether
+/// this call ended it. Its space and method, which its event tells, are
+/// read first; a job that ends meanwhile keeps its own end.
 pub(in super::super) async fn cancel(
     pool: &Pool,
     id: &str,
     tenant: &str,
 ) -> StoreResult<Option<(JobRecord, bool)>> {
-    let error = Problem::new(ErrorCode::Canceled, "the job was canceled on request", None);
-    let changed: Option<Row> = sqlx::query_as(&format!(
-        "UPDATE jobs SET status = 'canceled', finished_at = $1, target = {EMPTY_BLOB}, error = $2
-         WHERE id = $3 AND tenant = $4 AND status IN ('enqueued', 'processing') RETURNING {COLUMNS}"
-    ))
-    .bind(now())
-    .bind(problem_doc(&error))
-    .bind(id)
-    .bind(tenant)
-    .fetch_optional(pool)
-    .await?;
-    match record(pool, changed).await? {
-        Some(job) => Ok(Some((job, true))),
-        None => Ok(get(pool, id, tenant).await?.map(|r| (r, false))),
+    let Some(job) = get(pool, id, tenant).await? else {
+        return Ok(None);
+    };
+    if job.status.is_finished() {
+        return Ok(Some((job, false)));
     }
+    let finished_at = now();
+    let error = Problem::new(ErrorCode::Canceled, "the job was canceled on request", None);
+    let row = Ending::new(
+        id,
+        tenant,
+        &job.space_id,
+        job.method.as_str(),
+        None,
+        JobStatus::Canceled.as_str(),
+        &finished_at,
+        (None, None, Some(problem_doc(&error))),
+    );
+    let ended = end_jobs(pool, vec![row], finished_at).await?;
+    Ok(get(pool, id, tenant).await?.map(|r| (r, !ended.is_empty())))
 }

@@ -20,7 +20,7 @@ use serde_json::value::RawValue;
 use serde_json::Value;
 use sqlx::QueryBuilder;
 
-use super::{Db, CLAIM, CLAIM_SHORT, EMPTY_BLOB, ENDS, NEW_JOBS, PROCESSING, TENANT_LOCK, UNHEX};
+use super::{Db, CLAIM, CLAIM_SHORT, NEW_JOBS, TENANT_LOCK, UNHEX};
 
 use crate::clock::{now, unix_now};
 use crate::problem::{ErrorCode, Problem};
@@ -169,10 +169,9 @@ fn problem_doc(p: &Problem) -> String {
 
 /// The unfinished (enqueued or processing) jobs of the tenant `tenant`, an
 /// SQL expression: the sum of the tenant's rows in `tenant_queue`, which
-/// triggers keep on every change of a job's status or tenant (one row on
-/// SQLite; one per writing connection on PostgreSQL, see
-/// migrations/postgres/0009). Counting the jobs instead grew with the
-/// backlog, per submission.
+/// every insert and every end adds to in its own command (`ended.rs`; one
+/// row on SQLite, one per writing connection on PostgreSQL). Counting the
+/// jobs instead grew with the backlog, per submission.
 fn unfinished(tenant: &str) -> String {
     format!("(SELECT COALESCE(SUM(unfinished), 0) FROM tenant_queue WHERE tenant = {tenant})")
 }

@@ -1,6 +1,7 @@
 //! Submitting jobs: one or a group, under the queue bound, at most one per
 //! idempotency key.
 
+use super::super::ended::inserting_sql;
 use super::*;
 
 /// A job whose Idempotency-Key another job has is not inserted: the
@@ -22,18 +23,39 @@ where
     row.map(JobRecord::try_from).transpose()
 }
 
-/// The insert, if the tenant has fewer than `$8` jobs unfinished.
-pub(super) fn insert_below() -> &'static str {
-    static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    SQL.get_or_init(|| {
-        format!(
+/// The insert of job `$1`, if the tenant has fewer than `$8` jobs
+/// unfinished, with its count (`ended.rs`): on its own (`alone`), or in a
+/// transaction.
+pub(super) fn insert_below(alone: bool) -> &'static str {
+    static SQL: [std::sync::OnceLock<String>; 2] = [const { std::sync::OnceLock::new() }; 2];
+    SQL[usize::from(alone)].get_or_init(|| {
+        let insert = format!(
             "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook, idempotency_key)
          SELECT $1, $2, 'enqueued', $3, $4, $5, $6, $7, $9, $10, $11, $12
          WHERE {} < $8
          {ON_KEY}
          RETURNING {COLUMNS}",
             unfinished("$7")
-        )
+        );
+        inserting_sql(&insert, COLUMNS, "$1", alone)
+    })
+}
+
+/// The insert of the jobs of `$1` (the backend's `NEW_JOBS`) whose tenants
+/// have fewer than `$3` unfinished, with their counts, on its own.
+fn insert_many_below() -> &'static str {
+    static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    SQL.get_or_init(|| {
+        let insert = format!(
+            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook, idempotency_key)
+             SELECT v.id, v.space_id, 'enqueued', v.method, v.options, {UNHEX}, $2, v.tenant, v.batch_total, v.batch_invalid, v.webhook, v.idempotency_key
+             FROM {NEW_JOBS}
+             WHERE {} < $3
+             {ON_KEY}
+             RETURNING {COLUMNS}",
+            unfinished("v.tenant")
+        );
+        inserting_sql(&insert, COLUMNS, &format!("SELECT v.id FROM {NEW_JOBS}"), true)
     })
 }
 
@@ -98,7 +120,6 @@ pub(in super::super) async fn insert(
                 .bind(job.idempotency_key.clone())
                 .persistent(job.target.len() <= CACHED_TARGET)
         };
-    let sql = insert_below();
     // A big target goes in its own table, in the job's transaction, in the
     // smallest exact form (encoded off the runtime: a pass over MBs).
     let stored = if apart(&job.target) {
@@ -112,14 +133,20 @@ pub(in super::super) async fn insert(
         None
     };
     if limit > super::super::transaction::RACING && !apart(&job.target) {
-        if let Some(row) = bind(
-            sqlx::query_as(sql),
-            &job,
-            limit - super::super::transaction::RACING,
-        )
-        .fetch_optional(pool)
-        .await?
-        {
+        let fast = job.clone();
+        let row = super::super::transaction::command(pool, move |conn| {
+            let below = limit - super::super::transaction::RACING;
+            Box::pin(async move {
+                // Every row, so that a batch runs to its end (a fetch of
+                // one row would stop it after its first statement's).
+                let rows = bind(sqlx::query_as(insert_below(true)), &fast, below)
+                    .fetch_all(&mut *conn)
+                    .await?;
+                Ok(rows.into_iter().next())
+            })
+        })
+        .await?;
+        if let Some(row) = row {
             return Ok(Some(row.try_into()?));
         }
     }
@@ -132,9 +159,11 @@ pub(in super::super) async fn insert(
                     .execute(&mut *tx)
                     .await?;
             }
-            let row = bind(sqlx::query_as(sql), &job, limit)
-                .fetch_optional(&mut *tx)
-                .await?;
+            let row = bind(sqlx::query_as(insert_below(false)), &job, limit)
+                .fetch_all(&mut *tx)
+                .await?
+                .into_iter()
+                .next();
             if let (Some(_), Some((data, encoding))) = (&row, stored) {
                 sqlx::query("INSERT INTO job_targets (job_id, data, encoding) VALUES ($1, $2, $3)")
                     .bind(&job.id)
@@ -202,21 +231,19 @@ pub(in super::super) async fn insert_many(
                 })
             })
             .collect();
-        let inserted: StoreResult<Vec<Row>> = sqlx::query_as(&format!(
-            "INSERT INTO jobs (id, space_id, status, method, options, target, enqueued_at, tenant, batch_total, batch_invalid, webhook, idempotency_key)
-             SELECT v.id, v.space_id, 'enqueued', v.method, v.options, {UNHEX}, $2, v.tenant, v.batch_total, v.batch_invalid, v.webhook, v.idempotency_key
-             FROM {NEW_JOBS}
-             WHERE {} < $3
-             {ON_KEY}
-             RETURNING {COLUMNS}",
-            unfinished("v.tenant")
-        ))
-        .bind(Value::Array(rows).to_string())
-        .bind(now())
-        .bind(limit - racing)
-        .fetch_all(pool)
-        .await
-        .map_err(StoreError::from);
+        let rows = Value::Array(rows).to_string();
+        let inserted: StoreResult<Vec<Row>> =
+            super::super::transaction::command(pool, move |conn| {
+                Box::pin(async move {
+                    sqlx::query_as(insert_many_below())
+                        .bind(rows)
+                        .bind(now())
+                        .bind(limit - racing)
+                        .fetch_all(&mut *conn)
+                        .await
+                })
+            })
+            .await;
         match inserted {
             Ok(rows) => {
                 let mut by_id: std::collections::HashMap<String, Row> =
