@@ -150,40 +150,64 @@ fn counted(e: &str, sign: &str) -> String {
 /// its own (SQLite's batch then begins and commits its transaction), not
 /// inside a transaction.
 pub fn ending_sql(alone: bool) -> String {
-    let update = format!(
-        "UPDATE jobs SET status = v.status, progress = COALESCE(v.progress, jobs.progress),
-             result = v.result, error = v.error, finished_at = $2,
-             lease_owner = NULL, lease_expires = NULL, target = {}
-         FROM {ENDS}
-         WHERE {}",
-        super::EMPTY_BLOB,
-        guard(),
-    );
     if WRITES_AS_CTE {
+        let update = format!(
+            "UPDATE jobs SET status = v.status, progress = COALESCE(v.progress, jobs.progress),
+                 result = v.result, error = v.error, finished_at = $2,
+                 lease_owner = NULL, lease_expires = NULL, target = {}
+             FROM {ENDS}
+             WHERE {}",
+            super::EMPTY_BLOB,
+            guard(),
+        );
         let writes = outbox("ended AS e");
-        format!(
+        return format!(
             "WITH ended AS ({update}
                  RETURNING jobs.id, jobs.tenant, jobs.webhook, 'job.' || jobs.status AS event, v.payload, jobs.finished_at),
              {}
              SELECT id FROM ended",
             ctes(&writes)
-        )
-    } else {
-        // Before the update, under the write lock its batch holds: the
-        // same rows it is about to end.
-        let ending = format!(
-            "(SELECT jobs.id, jobs.tenant, jobs.webhook, 'job.' || v.status AS event, v.payload,
-                     $2 AS finished_at
-              FROM {ENDS} JOIN jobs ON {}) AS e",
-            guard()
         );
-        batch(
-            alone,
-            &outbox(&ending),
-            &format!("{update} RETURNING jobs.id"),
-            &[],
-        )
     }
+    // The ends that will take, read once into a table of this connection
+    // before the update, under the write lock its batch holds: the same
+    // rows the update then ends. Once, because SQLite evaluates `ENDS` (a
+    // `json_extract` per field of every row) in full for each statement
+    // that reads it, and a reading per statement made an end cost two
+    // thirds more than the update alone. The table has no index, so that
+    // the update reads it and finds each job by id (with one, SQLite's
+    // planner scanned every job and looked each up in it).
+    let mut before = vec![
+        "CREATE TEMP TABLE IF NOT EXISTS ending (id TEXT, tenant TEXT, webhook TEXT,
+             event TEXT, payload TEXT, finished_at TEXT, status TEXT, progress TEXT, result TEXT,
+             error TEXT)"
+            .to_string(),
+        format!(
+            "INSERT INTO temp.ending (id, tenant, webhook, event, payload, finished_at, status,
+                 progress, result, error)
+             SELECT jobs.id, jobs.tenant, jobs.webhook, 'job.' || v.status, v.payload, $2,
+                 v.status, v.progress, v.result, v.error
+             FROM {ENDS} JOIN jobs ON {}",
+            guard()
+        ),
+    ];
+    before.extend(outbox("temp.ending AS e"));
+    let update = format!(
+        "UPDATE jobs SET status = e.status, progress = COALESCE(e.progress, jobs.progress),
+             result = e.result, error = e.error, finished_at = e.finished_at,
+             lease_owner = NULL, lease_expires = NULL, target = {}
+         FROM temp.ending AS e WHERE jobs.id = e.id
+         RETURNING jobs.id",
+        super::EMPTY_BLOB
+    );
+    // Emptied inside the transaction, so that a batch that fails midway
+    // rolls it back empty as well.
+    batch(
+        alone,
+        &before,
+        &update,
+        &["DELETE FROM temp.ending".to_string()],
+    )
 }
 
 /// `insert` (an `INSERT INTO jobs ... RETURNING {columns}` of new ids,
@@ -230,4 +254,20 @@ fn batch(alone: bool, before: &[String], main: &str, after: &[String]) -> String
         statements.push("COMMIT");
     }
     statements.join(";\n")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn an_end_is_one_command_that_commits_itself_only_when_alone() {
+        let (alone, inside) = (super::ending_sql(true), super::ending_sql(false));
+        if super::WRITES_AS_CTE {
+            assert!(alone.starts_with("WITH ended AS (UPDATE jobs"), "{alone}");
+            assert_eq!(alone, inside);
+        } else {
+            assert!(alone.starts_with("BEGIN IMMEDIATE;\n"), "{alone}");
+            assert!(alone.ends_with(";\nCOMMIT"), "{alone}");
+            assert!(!inside.contains("BEGIN") && !inside.contains("COMMIT"));
+        }
+    }
 }

@@ -77,8 +77,8 @@ pub async fn write<T: Send + 'static>(
             Ok(v) => sqlx::query("COMMIT").execute(&mut *conn).await.map(|_| v),
             Err(e) => Err(e),
         };
-        if result.is_err() {
-            roll_back(conn).await;
+        if result.is_err() && !roll_back(&mut conn).await {
+            let _ = conn.close().await;
         }
         result
     });
@@ -87,40 +87,50 @@ pub async fn write<T: Send + 'static>(
         .map_err(|e| StoreError::Internal(format!("write task ended: {e}")))??)
 }
 
-/// Rolls back whatever transaction `conn` may still hold after an error,
-/// or closes it when that fails for another reason than there being none.
-async fn roll_back(mut conn: sqlx::pool::PoolConnection<Db>) {
+/// Rolls back whatever transaction `conn` may still hold after an error:
+/// whether it is clean (a rollback, or there was none to roll back).
+async fn roll_back(conn: &mut Conn) -> bool {
     match sqlx::query("ROLLBACK").execute(&mut *conn).await {
-        Ok(_) => {}
-        Err(sqlx::Error::Database(d)) if d.message().contains("no transaction is active") => {}
+        Ok(_) => true,
+        Err(sqlx::Error::Database(d)) if d.message().contains("no transaction is active") => true,
         Err(e) => {
             tracing::warn!(error = %e, "rollback failed; closing the connection");
-            let _ = conn.close().await;
+            false
+        }
+    }
+}
+
+/// A pooled connection that is closed, not pooled, unless its user
+/// disarms it: a command dropped midway (its caller went away) may leave a
+/// transaction open on it, and closing the connection rolls that back.
+struct Armed(Option<sqlx::pool::PoolConnection<Db>>);
+
+impl Drop for Armed {
+    fn drop(&mut self) {
+        if let Some(mut conn) = self.0.take() {
+            conn.close_on_drop();
         }
     }
 }
 
 /// Runs `f`, one command that is atomic by itself (a statement, or a batch
-/// that begins and commits its own transaction: `ended.rs`), on a
-/// connection and a task of its own, as [`write`] runs a transaction: a
-/// caller that goes away drops only its wait, and a batch that fails
-/// midway is rolled back before its connection goes back to the pool. It
-/// takes no turn: the command holds the write lock only while the driver
-/// executes it, as any single statement does.
-pub async fn command<T: Send + 'static>(
+/// that begins and commits its own transaction: `ended.rs`). A batch that
+/// fails midway is rolled back before its connection goes back to the
+/// pool, and one whose caller goes away midway closes its connection,
+/// which rolls it back. It takes no turn and no task of its own: the
+/// command holds the write lock only while the driver executes it, as any
+/// single statement does, and a task hop per command cost the queue a
+/// tenth of its submissions.
+pub async fn command<T>(
     pool: &sqlx::Pool<Db>,
-    f: impl for<'c> FnOnce(&'c mut Conn) -> BoxFuture<'c, Result<T, sqlx::Error>> + Send + 'static,
+    f: impl for<'c> FnOnce(&'c mut Conn) -> BoxFuture<'c, Result<T, sqlx::Error>>,
 ) -> StoreResult<T> {
-    let pool = pool.clone();
-    let task = tokio::spawn(async move {
-        let mut conn = pool.acquire().await?;
-        let result = f(&mut conn).await;
-        if result.is_err() {
-            roll_back(conn).await;
-        }
-        result
-    });
-    Ok(task
-        .await
-        .map_err(|e| StoreError::Internal(format!("write task ended: {e}")))??)
+    let mut armed = Armed(Some(pool.acquire().await?));
+    let conn = armed.0.as_mut().expect("armed until the end");
+    let result = f(conn).await;
+    if result.is_ok() || roll_back(conn).await {
+        // Clean: back to the pool.
+        drop(armed.0.take());
+    }
+    Ok(result?)
 }
