@@ -1,21 +1,59 @@
-//! PNG images to and from flat values in 0..1.
+//! PNG images to and from flat values in 0..1, through the `png` crate
+//! (the decoder and encoder the `image` crate wraps; its colour
+//! conversions, management and other formats are not needed here, and
+//! were a sixth of a cold build).
 
-use image::{DynamicImage, ImageFormat};
 use morphspace_core::{Object, Shape};
 
-/// Decodes a PNG: grey to 1 channel, grey+alpha and RGBA to 4, RGB to 3,
-/// scaled to 0..1 through 16 bits so that 8- and 16-bit files are exact.
+/// Bytes a decode may allocate for its pixels: the `image` crate's
+/// default, which this service decoded with before (the bounds on values
+/// are checked before, from the header: [`header_values`]).
+const DECODE_BYTES_MOST: usize = 512 * 1024 * 1024;
+
+/// Decodes a PNG: grey to 1 channel, grey+alpha and RGBA to 4, RGB (and a
+/// palette without transparency) to 3, scaled to 0..1 through 16 bits so
+/// that 8- and 16-bit files are exact. Bit depths below 8 are expanded to
+/// 8 and palettes to their colours (the decoder's `EXPAND`).
 pub fn decode(bytes: &[u8]) -> Result<Object, String> {
-    let img = image::load_from_memory_with_format(bytes, ImageFormat::Png)
-        .map_err(|e| format!("not a PNG image: {e}"))?;
-    let (w, h) = (img.width() as usize, img.height() as usize);
-    let color = img.color();
-    let (channels, raw): (usize, Vec<u16>) = if color.has_alpha() {
-        (4, img.to_rgba16().into_raw())
-    } else if color.has_color() {
-        (3, img.to_rgb16().into_raw())
-    } else {
-        (1, img.to_luma16().into_raw())
+    let bad = |e: ::png::DecodingError| format!("not a PNG image: {e}");
+    let mut decoder = ::png::Decoder::new_with_limits(
+        std::io::Cursor::new(bytes),
+        ::png::Limits {
+            bytes: DECODE_BYTES_MOST,
+        },
+    );
+    decoder.set_transformations(::png::Transformations::EXPAND);
+    let mut reader = decoder.read_info().map_err(bad)?;
+    let size = reader
+        .output_buffer_size()
+        .ok_or("not a PNG image: its size overflows")?;
+    let mut buf = vec![0u8; size];
+    let frame = reader.next_frame(&mut buf).map_err(bad)?;
+    buf.truncate(frame.buffer_size());
+    let (w, h) = (frame.width as usize, frame.height as usize);
+    // Samples as 16-bit levels: an 8-bit one x is x * 257, exactly.
+    let levels: Vec<u16> = match frame.bit_depth {
+        ::png::BitDepth::Sixteen => buf
+            .chunks_exact(2)
+            .map(|b| u16::from_be_bytes([b[0], b[1]]))
+            .collect(),
+        ::png::BitDepth::Eight => buf.iter().map(|&x| u16::from(x) * 257).collect(),
+        d => return Err(format!("not a PNG image: bit depth {d:?} after expansion")),
+    };
+    use ::png::ColorType::*;
+    let (channels, raw): (usize, Vec<u16>) = match frame.color_type {
+        Grayscale => (1, levels),
+        Rgb => (3, levels),
+        Rgba => (4, levels),
+        // Grey and alpha as RGBA: the grey in each colour channel.
+        GrayscaleAlpha => (
+            4,
+            levels
+                .chunks_exact(2)
+                .flat_map(|ga| [ga[0], ga[0], ga[0], ga[1]])
+                .collect(),
+        ),
+        Indexed => return Err("not a PNG image: its palette did not expand".into()),
     };
     let pixels = raw.into_iter().map(|x| x as f64 / 65535.0).collect();
     Object::image(w, h, channels, pixels).map_err(|e| e.to_string())
@@ -64,20 +102,33 @@ fn to_bytes(values: &[f64]) -> Vec<u8> {
         .collect()
 }
 
-/// Encodes flat values of an image shape as an 8-bit PNG.
+/// Encodes flat values of an image shape as an 8-bit PNG, with the fast
+/// compression and adaptive filters (the `image` crate's defaults, which
+/// encoded for this service before: the same bytes).
 pub fn encode(shape: &Shape, values: &[f64]) -> Result<Vec<u8>, String> {
     let (w, h, channels, pixels) = dims(shape)?;
     let bytes = to_bytes(&values[..pixels]);
-    let img = match channels {
-        1 => image::GrayImage::from_raw(w, h, bytes).map(DynamicImage::ImageLuma8),
-        3 => image::RgbImage::from_raw(w, h, bytes).map(DynamicImage::ImageRgb8),
-        _ => image::RgbaImage::from_raw(w, h, bytes).map(DynamicImage::ImageRgba8),
+    let mut out = Vec::new();
+    {
+        let mut enc = ::png::Encoder::new(&mut out, w, h);
+        enc.set_color(color(channels));
+        enc.set_depth(::png::BitDepth::Eight);
+        enc.set_compression(::png::Compression::Fast);
+        enc.set_filter(::png::Filter::Adaptive);
+        let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+        writer.write_image_data(&bytes).map_err(|e| e.to_string())?;
+        writer.finish().map_err(|e| e.to_string())?;
     }
-    .ok_or("pixel count does not match the image size")?;
-    let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, ImageFormat::Png)
-        .map_err(|e| e.to_string())?;
-    Ok(out.into_inner())
+    Ok(out)
+}
+
+/// The PNG colour type of `channels` values per pixel.
+fn color(channels: usize) -> ::png::ColorType {
+    match channels {
+        1 => ::png::ColorType::Grayscale,
+        3 => ::png::ColorType::Rgb,
+        _ => ::png::ColorType::Rgba,
+    }
 }
 
 /// An animated PNG (APNG) of image frames shown at `times` (seconds), looping.
@@ -92,11 +143,7 @@ pub fn encode_animation(
     let mut out = Vec::new();
     {
         let mut enc = ::png::Encoder::new(&mut out, w, h);
-        enc.set_color(match channels {
-            1 => ::png::ColorType::Grayscale,
-            3 => ::png::ColorType::Rgb,
-            _ => ::png::ColorType::Rgba,
-        });
+        enc.set_color(color(channels));
         enc.set_depth(::png::BitDepth::Eight);
         enc.set_animated(frames.len() as u32, 0)
             .map_err(|e| e.to_string())?;
@@ -123,6 +170,113 @@ pub fn encode_animation(
 #[cfg(test)]
 mod tests {
     use super::to_bytes;
+
+    /// A PNG of `w` x 2 pixels of `color` at `depth`, written by the `png`
+    /// crate from `data` (and a palette and transparency, if given).
+    fn file(
+        w: u32,
+        color: png::ColorType,
+        depth: png::BitDepth,
+        data: &[u8],
+        palette: Option<(&[u8], &[u8])>,
+    ) -> Vec<u8> {
+        let mut out = Vec::new();
+        let mut enc = png::Encoder::new(&mut out, w, 2);
+        enc.set_color(color);
+        enc.set_depth(depth);
+        if let Some((rgb, alpha)) = palette {
+            enc.set_palette(rgb.to_vec());
+            enc.set_trns(alpha.to_vec());
+        }
+        let mut writer = enc.write_header().unwrap();
+        writer.write_image_data(data).unwrap();
+        writer.finish().unwrap();
+        out
+    }
+
+    /// What the `image` crate (which decoded for this service before, and
+    /// wraps the same decoder) makes of `bytes`, as `decode` lays it out.
+    fn images(bytes: &[u8]) -> (usize, Vec<f64>) {
+        let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png).unwrap();
+        let color = img.color();
+        let (channels, raw) = if color.has_alpha() {
+            (4, img.to_rgba16().into_raw())
+        } else if color.has_color() {
+            (3, img.to_rgb16().into_raw())
+        } else {
+            (1, img.to_luma16().into_raw())
+        };
+        (
+            channels,
+            raw.into_iter().map(|x| x as f64 / 65535.0).collect(),
+        )
+    }
+
+    #[test]
+    fn decodes_every_colour_type_and_depth_as_the_image_crate_does() {
+        use png::{BitDepth::*, ColorType::*};
+        let ramp = |n: usize| -> Vec<u8> { (0..n).map(|k| (k * 37 % 256) as u8).collect() };
+        let cases: Vec<Vec<u8>> = vec![
+            file(3, Grayscale, Eight, &ramp(6), None),
+            file(3, Grayscale, Sixteen, &ramp(12), None),
+            file(8, Grayscale, One, &[0b1011_0010, 0b0100_1101], None),
+            file(4, Grayscale, Four, &[0x1f, 0xa5, 0x3c, 0x70], None),
+            file(3, GrayscaleAlpha, Eight, &ramp(12), None),
+            file(3, GrayscaleAlpha, Sixteen, &ramp(24), None),
+            file(3, Rgb, Eight, &ramp(18), None),
+            file(3, Rgb, Sixteen, &ramp(36), None),
+            file(3, Rgba, Eight, &ramp(24), None),
+            file(3, Rgba, Sixteen, &ramp(48), None),
+            file(
+                3,
+                Indexed,
+                Eight,
+                &[0, 1, 2, 2, 1, 0],
+                Some((&ramp(9), &[255, 128, 0])),
+            ),
+            file(
+                3,
+                Indexed,
+                Eight,
+                &[0, 1, 2, 2, 1, 0],
+                Some((&ramp(9), &[])),
+            ),
+        ];
+        for (k, bytes) in cases.iter().enumerate() {
+            let ours = super::decode(bytes).unwrap();
+            let (channels, values) = images(bytes);
+            let ((w, h, c), pixels) = ours.shape().pixels().unwrap();
+            assert_eq!((c, h, w * h * c), (channels, 2, values.len()), "case {k}");
+            assert_eq!(&ours.values()[..pixels], &values[..], "case {k}");
+        }
+    }
+
+    #[test]
+    fn encodes_the_bytes_the_image_crate_wrote() {
+        for channels in [1usize, 3, 4] {
+            let (w, h) = (5usize, 3usize);
+            let values: Vec<f64> = (0..w * h * channels)
+                .map(|k| (k as f64 * 0.173) % 1.0)
+                .collect();
+            let object = morphspace_core::Object::image(w, h, channels, values.clone()).unwrap();
+            let ours = super::encode(object.shape(), &values).unwrap();
+            let bytes = to_bytes(&values);
+            let img = match channels {
+                1 => image::DynamicImage::ImageLuma8(
+                    image::GrayImage::from_raw(w as u32, h as u32, bytes).unwrap(),
+                ),
+                3 => image::DynamicImage::ImageRgb8(
+                    image::RgbImage::from_raw(w as u32, h as u32, bytes).unwrap(),
+                ),
+                _ => image::DynamicImage::ImageRgba8(
+                    image::RgbaImage::from_raw(w as u32, h as u32, bytes).unwrap(),
+                ),
+            };
+            let mut theirs = std::io::Cursor::new(Vec::new());
+            img.write_to(&mut theirs, image::ImageFormat::Png).unwrap();
+            assert_eq!(ours, theirs.into_inner(), "{channels} channels");
+        }
+    }
 
     #[test]
     fn samples_round_half_to_even_and_clamp() {
