@@ -194,87 +194,128 @@ mod tests {
         out
     }
 
-    /// What the `image` crate (which decoded for this service before, and
-    /// wraps the same decoder) makes of `bytes`, as `decode` lays it out.
-    fn images(bytes: &[u8]) -> (usize, Vec<f64>) {
-        let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png).unwrap();
-        let color = img.color();
-        let (channels, raw) = if color.has_alpha() {
-            (4, img.to_rgba16().into_raw())
-        } else if color.has_color() {
-            (3, img.to_rgb16().into_raw())
-        } else {
-            (1, img.to_luma16().into_raw())
-        };
-        (
-            channels,
-            raw.into_iter().map(|x| x as f64 / 65535.0).collect(),
+    /// 16-bit levels as `decode` gives them.
+    fn of16(levels: &[u16]) -> Vec<f64> {
+        levels.iter().map(|&x| x as f64 / 65535.0).collect()
+    }
+
+    /// 8-bit samples as `decode` gives them: through 16 bits (x * 257).
+    fn of8(samples: &[u8]) -> Vec<f64> {
+        of16(
+            &samples
+                .iter()
+                .map(|&x| u16::from(x) * 257)
+                .collect::<Vec<_>>(),
         )
     }
 
     #[test]
-    fn decodes_every_colour_type_and_depth_as_the_image_crate_does() {
+    fn decodes_every_colour_type_and_depth_to_its_levels() {
         use png::{BitDepth::*, ColorType::*};
         let ramp = |n: usize| -> Vec<u8> { (0..n).map(|k| (k * 37 % 256) as u8).collect() };
-        let cases: Vec<Vec<u8>> = vec![
-            file(3, Grayscale, Eight, &ramp(6), None),
-            file(3, Grayscale, Sixteen, &ramp(12), None),
-            file(8, Grayscale, One, &[0b1011_0010, 0b0100_1101], None),
-            file(4, Grayscale, Four, &[0x1f, 0xa5, 0x3c, 0x70], None),
-            file(3, GrayscaleAlpha, Eight, &ramp(12), None),
-            file(3, GrayscaleAlpha, Sixteen, &ramp(24), None),
-            file(3, Rgb, Eight, &ramp(18), None),
-            file(3, Rgb, Sixteen, &ramp(36), None),
-            file(3, Rgba, Eight, &ramp(24), None),
-            file(3, Rgba, Sixteen, &ramp(48), None),
-            file(
-                3,
-                Indexed,
-                Eight,
-                &[0, 1, 2, 2, 1, 0],
-                Some((&ramp(9), &[255, 128, 0])),
+        let be16 = |b: &[u8]| -> Vec<u16> {
+            b.chunks(2)
+                .map(|p| u16::from_be_bytes([p[0], p[1]]))
+                .collect()
+        };
+        // Grey and alpha: the grey in each colour channel, then the alpha.
+        let grey_alpha = |levels: Vec<u16>| -> Vec<u16> {
+            levels
+                .chunks(2)
+                .flat_map(|p| [p[0], p[0], p[0], p[1]])
+                .collect()
+        };
+        let widen =
+            |b: Vec<u8>| -> Vec<u16> { b.into_iter().map(|x| u16::from(x) * 257).collect() };
+        let palette = ramp(9);
+        let index = [0u8, 1, 2, 2, 1, 0];
+        let colours = |alpha: Option<[u8; 3]>| -> Vec<u8> {
+            index
+                .iter()
+                .flat_map(|&i| {
+                    let i = i as usize;
+                    let rgb = palette[3 * i..3 * i + 3].to_vec();
+                    match alpha {
+                        Some(a) => [rgb, vec![a[i]]].concat(),
+                        None => rgb,
+                    }
+                })
+                .collect()
+        };
+        // (file, channels, the values decode must give)
+        let cases: Vec<(Vec<u8>, usize, Vec<f64>)> = vec![
+            (file(3, Grayscale, Eight, &ramp(6), None), 1, of8(&ramp(6))),
+            (
+                file(3, Grayscale, Sixteen, &ramp(12), None),
+                1,
+                of16(&be16(&ramp(12))),
             ),
-            file(
+            (
+                file(8, Grayscale, One, &[0b1011_0010, 0b0100_1101], None),
+                1,
+                of8(&[1, 0, 1, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 1, 0, 1].map(|b| b * 255)),
+            ),
+            (
+                file(4, Grayscale, Four, &[0x1f, 0xa5, 0x3c, 0x70], None),
+                1,
+                of8(&[0x1, 0xf, 0xa, 0x5, 0x3, 0xc, 0x7, 0x0].map(|v| v * 17)),
+            ),
+            (
+                file(3, GrayscaleAlpha, Eight, &ramp(12), None),
+                4,
+                of16(&grey_alpha(widen(ramp(12)))),
+            ),
+            (
+                file(3, GrayscaleAlpha, Sixteen, &ramp(24), None),
+                4,
+                of16(&grey_alpha(be16(&ramp(24)))),
+            ),
+            (file(3, Rgb, Eight, &ramp(18), None), 3, of8(&ramp(18))),
+            (
+                file(3, Rgb, Sixteen, &ramp(36), None),
                 3,
-                Indexed,
-                Eight,
-                &[0, 1, 2, 2, 1, 0],
-                Some((&ramp(9), &[])),
+                of16(&be16(&ramp(36))),
+            ),
+            (file(3, Rgba, Eight, &ramp(24), None), 4, of8(&ramp(24))),
+            (
+                file(3, Rgba, Sixteen, &ramp(48), None),
+                4,
+                of16(&be16(&ramp(48))),
+            ),
+            (
+                file(3, Indexed, Eight, &index, Some((&palette, &[255, 128, 0]))),
+                4,
+                of8(&colours(Some([255, 128, 0]))),
+            ),
+            (
+                file(3, Indexed, Eight, &index, Some((&palette, &[]))),
+                3,
+                of8(&colours(None)),
             ),
         ];
-        for (k, bytes) in cases.iter().enumerate() {
+        for (k, (bytes, channels, want)) in cases.iter().enumerate() {
             let ours = super::decode(bytes).unwrap();
-            let (channels, values) = images(bytes);
             let ((w, h, c), pixels) = ours.shape().pixels().unwrap();
-            assert_eq!((c, h, w * h * c), (channels, 2, values.len()), "case {k}");
-            assert_eq!(&ours.values()[..pixels], &values[..], "case {k}");
+            assert_eq!((c, h, w * h * c), (*channels, 2, want.len()), "case {k}");
+            assert_eq!(&ours.values()[..pixels], &want[..], "case {k}");
         }
     }
 
     #[test]
-    fn encodes_the_bytes_the_image_crate_wrote() {
+    fn encodes_what_decodes_to_its_8_bit_levels() {
         for channels in [1usize, 3, 4] {
             let (w, h) = (5usize, 3usize);
             let values: Vec<f64> = (0..w * h * channels)
                 .map(|k| (k as f64 * 0.173) % 1.0)
                 .collect();
             let object = morphspace_core::Object::image(w, h, channels, values.clone()).unwrap();
-            let ours = super::encode(object.shape(), &values).unwrap();
-            let bytes = to_bytes(&values);
-            let img = match channels {
-                1 => image::DynamicImage::ImageLuma8(
-                    image::GrayImage::from_raw(w as u32, h as u32, bytes).unwrap(),
-                ),
-                3 => image::DynamicImage::ImageRgb8(
-                    image::RgbImage::from_raw(w as u32, h as u32, bytes).unwrap(),
-                ),
-                _ => image::DynamicImage::ImageRgba8(
-                    image::RgbaImage::from_raw(w as u32, h as u32, bytes).unwrap(),
-                ),
-            };
-            let mut theirs = std::io::Cursor::new(Vec::new());
-            img.write_to(&mut theirs, image::ImageFormat::Png).unwrap();
-            assert_eq!(ours, theirs.into_inner(), "{channels} channels");
+            let file = super::encode(object.shape(), &values).unwrap();
+            let back = super::decode(&file).unwrap();
+            assert_eq!(
+                back.values(),
+                &of8(&to_bytes(&values))[..],
+                "{channels} channels"
+            );
         }
     }
 

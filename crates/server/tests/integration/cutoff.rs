@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use crate::common::{spawn_with, temp_database, vector};
+use crate::common::{png_file, spawn_with, temp_database, vector};
 use base64::Engine;
 use rand::{Rng, SeedableRng};
 use serde_json::{json, Value};
@@ -13,13 +13,16 @@ use serde_json::{json, Value};
 /// (compressible, so the request is small while its values are many).
 fn big_png(k: u32) -> String {
     let (w, h) = (1024u32, 512u32);
-    let img = image::ImageBuffer::<image::Rgba<u16>, Vec<u16>>::from_fn(w, h, |x, y| {
-        let v = |a: u32| ((x * a + y * (k + 1)) % 65536) as u16;
-        image::Rgba([v(3), v(5), v(7), 65535])
-    });
-    let mut buf = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut buf, image::ImageFormat::Png).unwrap();
-    base64::engine::general_purpose::STANDARD.encode(buf.into_inner())
+    let data: Vec<u8> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .flat_map(|(x, y)| {
+            let v = |a: u32| ((x * a + y * (k + 1)) % 65536) as u16;
+            [v(3), v(5), v(7), 65535]
+        })
+        .flat_map(u16::to_be_bytes)
+        .collect();
+    let png = png_file(w, h, png::ColorType::Rgba, png::BitDepth::Sixteen, &data);
+    base64::engine::general_purpose::STANDARD.encode(png)
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

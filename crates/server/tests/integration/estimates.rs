@@ -165,15 +165,13 @@ async fn the_modes_stay_within_their_estimate() {
 fn image_space(side: u32) -> Value {
     use base64::Engine;
     let base = |k: u32| {
-        let img = image::RgbImage::from_fn(side, side, |x, y| {
-            image::Rgb([(x % 256) as u8, (y % 256) as u8, ((x ^ y ^ k) % 256) as u8])
+        let png = crate::common::rgb_png(side, side, |x, y| {
+            [(x % 256) as u8, (y % 256) as u8, ((x ^ y ^ k) % 256) as u8]
         });
-        let mut png = std::io::Cursor::new(Vec::new());
-        img.write_to(&mut png, image::ImageFormat::Png).unwrap();
         let s = side as f64;
         let inner = s * (0.4 + 0.1 * k as f64);
         json!({
-            "png": base64::engine::general_purpose::STANDARD.encode(png.into_inner()),
+            "png": base64::engine::general_purpose::STANDARD.encode(png),
             "landmarks": [[0.2 * s, 0.3 * s], [0.7 * s, 0.2 * s], [0.3 * s, 0.8 * s], [inner, inner + 0.1 * s]],
         })
     };

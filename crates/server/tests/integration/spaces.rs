@@ -111,12 +111,8 @@ async fn register_synthesize_and_analyse_a_vector_space() {
 async fn images_meshes_and_polygons_in_their_formats() {
     let app = spawn_app(1).await;
     // Images: two RGB PNGs in, a PNG out.
-    let png = |rgb: [u8; 3]| {
-        let img = image::RgbImage::from_pixel(4, 3, image::Rgb(rgb));
-        let mut buf = std::io::Cursor::new(Vec::new());
-        img.write_to(&mut buf, image::ImageFormat::Png).unwrap();
-        base64::engine::general_purpose::STANDARD.encode(buf.into_inner())
-    };
+    let png =
+        |rgb: [u8; 3]| base64::engine::general_purpose::STANDARD.encode(rgb_png(4, 3, |_, _| rgb));
     let space = app
         .create_space(json!({"kind": "image", "bases": [{"png": png([0, 0, 0])}, {"png": png([255, 102, 0])}]}))
         .await;
@@ -131,11 +127,10 @@ async fn images_meshes_and_polygons_in_their_formats() {
         .unwrap();
     assert_eq!(r.status(), 200);
     assert_eq!(r.headers()["content-type"], "image/png");
-    let img = image::load_from_memory(&r.bytes().await.unwrap())
-        .unwrap()
-        .to_rgb8();
-    assert_eq!(img.dimensions(), (4, 3));
-    assert_eq!(img.get_pixel(2, 1).0, [128, 51, 0]);
+    let (w, h, color, samples) = png_pixels(&r.bytes().await.unwrap());
+    assert_eq!((w, h, color), (4, 3, png::ColorType::Rgb));
+    let at = 3 * (1 * 4 + 2) as usize; // pixel (2, 1)
+    assert_eq!(samples[at..at + 3], [128, 51, 0]);
     let (_, syn) = app
         .post(
             "/v1/spaces/{id}/synthesize",

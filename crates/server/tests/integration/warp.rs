@@ -5,7 +5,7 @@
 use morphspace_server::demo;
 use serde_json::{json, Value};
 
-use crate::common::{floats, spawn_app, TestApp};
+use crate::common::{floats, png_file, png_pixels, spawn_app, TestApp};
 
 fn landmarks(object: &Value) -> Vec<[f64; 2]> {
     object["landmarks"]
@@ -72,8 +72,8 @@ async fn the_average_face_has_the_mean_landmarks_and_analysis_finds_a_face() {
         )
         .await;
     assert_eq!((s, ctype.as_str()), (200, "image/png"));
-    let img = image::load_from_memory(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (64, 64));
+    let (w, h, _, _) = png_pixels(&png);
+    assert_eq!((w, h), (64, 64));
 
     // Analysis through the black-box morph finds the weights of a face of
     // the space; the landmarks, linear in the weights, pin them down.
@@ -119,15 +119,11 @@ async fn the_warp_morph_keeps_its_ends_and_bad_landmarks_are_named() {
         assert_eq!(landmarks(&v["object"]), landmarks(want));
     }
     // A PNG with landmarks beside it: the PNG's pixels and those landmarks.
-    let mut png = Vec::new();
     let bytes: Vec<u8> = floats(&a["pixels"])
         .iter()
         .map(|x| (x * 255.0).round() as u8)
         .collect();
-    image::RgbImage::from_raw(64, 64, bytes.clone())
-        .unwrap()
-        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .unwrap();
+    let png = png_file(64, 64, png::ColorType::Rgb, png::BitDepth::Eight, &bytes);
     use base64::Engine;
     let png = json!({"png": base64::engine::general_purpose::STANDARD.encode(&png), "landmarks": a["landmarks"]});
     let (s, v) = app

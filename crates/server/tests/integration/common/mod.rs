@@ -6,6 +6,8 @@
 //! PostgreSQL (see [`database`]): the whole suite runs on either backend.
 
 pub mod database;
+mod png_files;
+pub use png_files::*;
 pub mod spec;
 pub mod tls_cluster;
 
