@@ -129,7 +129,8 @@ async fn images_meshes_and_polygons_in_their_formats() {
     assert_eq!(r.headers()["content-type"], "image/png");
     let (w, h, color, samples) = png_pixels(&r.bytes().await.unwrap());
     assert_eq!((w, h, color), (4, 3, png::ColorType::Rgb));
-    let at = 3 * (1 * 4 + 2) as usize; // pixel (2, 1)
+    let (x, y, width) = (2usize, 1usize, 4usize);
+    let at = 3 * (y * width + x);
     assert_eq!(samples[at..at + 3], [128, 51, 0]);
     let (_, syn) = app
         .post(
