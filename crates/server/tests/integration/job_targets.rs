@@ -88,13 +88,7 @@ async fn a_big_target_is_kept_apart_from_its_job_row_handed_over_and_dropped_aft
     let done = app.wait_job(job["id"].as_str().unwrap()).await;
     assert_eq!(&done["result"], now, "the hand-off holds the same target");
     dropped().await;
-    let metrics = app
-        .server
-        .as_ref()
-        .unwrap()
-        .state
-        .metrics
-        .render(&Default::default());
+    let metrics = app.metrics_text();
     for (source, n) in [("database", 2), ("handoff", 1)] {
         let line = format!("morphspace_job_targets_total{{source=\"{source}\"}} {n}\n");
         assert!(metrics.contains(&line), "{line} in\n{metrics}");

@@ -470,13 +470,7 @@ async fn a_target_of_levels_gets_one_analysis_whichever_way_it_comes() {
     let job = app.submit(&sid, body.clone()).await;
     let handed = app.wait_job(job["id"].as_str().unwrap()).await;
     assert_eq!(handed["result"], now, "handed over, as /analyze reads it");
-    let metrics = app
-        .server
-        .as_ref()
-        .unwrap()
-        .state
-        .metrics
-        .render(&Default::default());
+    let metrics = app.metrics_text();
     assert!(metrics.contains("morphspace_job_targets_total{source=\"handoff\"} 1\n"));
     // The analysis of the values: the core's f64 pass agrees to rounding.
     let core = Space::new(

@@ -159,6 +159,13 @@ pub async fn spawn_with(
 }
 
 impl TestApp {
+    /// The in-process server's `/metrics` text, counters only (no gauges
+    /// read from the store).
+    pub fn metrics_text(&self) -> String {
+        let server = self.server.as_ref().expect("an in-process server");
+        server.state.metrics.render(&Default::default())
+    }
+
     /// Stops the app and hands back its directory and database for a restart.
     pub async fn stop(mut self) -> (Scratch, String) {
         if let Some(s) = self.server.take() {
