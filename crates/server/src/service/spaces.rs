@@ -4,7 +4,7 @@
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use morphspace_core::align::pca_align;
+use morphspace_core::align::pca_align_all;
 use morphspace_core::{CoreError, Kind, Space};
 use serde::Deserialize;
 use serde_json::Value;
@@ -197,13 +197,7 @@ pub async fn register(
                 objects.push(o);
             }
             let alignment = if align == Align::Pca {
-                let mut transforms = Vec::with_capacity(objects.len());
-                for o in objects.iter_mut() {
-                    let (aligned, t) = pca_align(o)?;
-                    *o = aligned;
-                    transforms.push(t);
-                }
-                Some(transforms)
+                Some(pca_align_all(&mut objects)?)
             } else {
                 None
             };

@@ -210,3 +210,62 @@ async fn polygon_spaces_with_arap_and_intrinsic_and_pca_alignment() {
         "{p}"
     );
 }
+
+/// Eight rotated copies of an outline symmetric about its minor axis (a
+/// half-ellipse on its flat side), whose third moment cannot choose the
+/// sign of its major axis: with `align: pca` every base takes base 0's pose,
+/// so the space has no spread but the one it was given.
+#[tokio::test]
+async fn pca_alignment_gives_rotated_copies_of_a_symmetric_outline_one_pose() {
+    let app = spawn_app(0).await;
+    let mut outline: Vec<[f64; 2]> = (0..=20)
+        .map(|k| {
+            let t = std::f64::consts::PI * k as f64 / 20.0;
+            [3.0 * t.cos(), t.sin()]
+        })
+        .collect();
+    outline.extend((1..10).map(|k| [-3.0 + 0.6 * k as f64, 0.0]));
+    let bases: Vec<serde_json::Value> = (0..8)
+        .map(|k| {
+            let th = 0.7 * k as f64 + 0.2;
+            let points: Vec<[f64; 2]> = outline
+                .iter()
+                .map(|p| {
+                    [
+                        th.cos() * p[0] - th.sin() * p[1] + k as f64,
+                        th.sin() * p[0] + th.cos() * p[1] - 2.0,
+                    ]
+                })
+                .collect();
+            json!({ "points": points })
+        })
+        .collect();
+    let space = app
+        .create_space(json!({"kind": "polygon", "align": "pca", "bases": bases}))
+        .await;
+    let id = space["id"].as_str().unwrap();
+    let mut poses = vec![];
+    for i in 0..8 {
+        let (_, base) = app
+            .get(
+                "/v1/spaces/{id}/bases/{index}",
+                &format!("/v1/spaces/{id}/bases/{i}"),
+            )
+            .await;
+        let points: Vec<f64> = base["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(floats)
+            .collect();
+        poses.push(points);
+    }
+    for (i, pose) in poses.iter().enumerate() {
+        let off = pose
+            .iter()
+            .zip(&poses[0])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(off < 1e-9, "base {i} is {off} from base 0's pose");
+    }
+}
