@@ -72,14 +72,55 @@ impl Ending {
     }
 }
 
-/// The ends as the `$1` of [`ending_sql`].
-pub fn ends_json(ends: &[Ending]) -> String {
-    Value::Array(
+impl Ending {
+    /// The cancel of job `id`: at whichever attempt, if it is unfinished,
+    /// with `error`, a problem document.
+    pub fn canceled(
+        id: &str,
+        tenant: &str,
+        space_id: &str,
+        method: &str,
+        finished_at: &str,
+        error: String,
+    ) -> Ending {
+        let status = crate::store::JobStatus::Canceled.as_str();
+        let documents = (None, None, Some(error));
+        Ending::new(
+            id,
+            tenant,
+            space_id,
+            method,
+            None,
+            status,
+            finished_at,
+            documents,
+        )
+    }
+}
+
+/// Ends `ends` at `finished_at` on `conn`, with the writes that follow
+/// ([`ending_sql`]): the ids of the jobs it ended. `alone`: `conn` is in no
+/// transaction (a caller that holds one passes `false`).
+pub async fn end(
+    conn: &mut super::transaction::Conn,
+    ends: &[Ending],
+    finished_at: String,
+    alone: bool,
+) -> Result<Vec<String>, sqlx::Error> {
+    static SQL: [std::sync::OnceLock<String>; 2] = [const { std::sync::OnceLock::new() }; 2];
+    let sql = SQL[usize::from(alone)].get_or_init(|| ending_sql(alone));
+    let json = Value::Array(
         ends.iter()
             .map(|e| serde_json::to_value(e).expect("an end serialises"))
             .collect(),
     )
-    .to_string()
+    .to_string();
+    sqlx::query_scalar(sql)
+        .bind(json)
+        .bind(finished_at)
+        .bind(crate::clock::unix_now())
+        .fetch_all(conn)
+        .await
 }
 
 /// Which jobs an end in `v` ends: its own job, of its tenant, at the
@@ -144,12 +185,12 @@ fn counted(e: &str, sign: &str) -> String {
     )
 }
 
-/// What ends the jobs of `$1` (see [`ends_json`]) at `$2` (RFC 3339) and
+/// What ends the jobs of `$1` (the [`Ending`]s as JSON) at `$2` (RFC 3339) and
 /// `$3` (Unix seconds), with the writes that follow: one statement or
 /// batch, whose rows are the ids of the jobs it ended. `alone`: it runs on
 /// its own (SQLite's batch then begins and commits its transaction), not
 /// inside a transaction.
-pub fn ending_sql(alone: bool) -> String {
+fn ending_sql(alone: bool) -> String {
     if WRITES_AS_CTE {
         let update = format!(
             "UPDATE jobs SET status = v.status, progress = COALESCE(v.progress, jobs.progress),

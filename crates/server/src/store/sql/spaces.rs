@@ -352,25 +352,17 @@ pub(super) async fn delete(
                 let ends: Vec<super::ended::Ending> = unfinished
                     .iter()
                     .map(|(job, method)| {
-                        super::ended::Ending::new(
+                        super::ended::Ending::canceled(
                             job,
                             &tenant,
                             &id,
                             method,
-                            None,
-                            "canceled",
                             &finished_at,
-                            (None, None, Some(error.clone())),
+                            error.clone(),
                         )
                     })
                     .collect();
-                let canceled: Vec<String> = sqlx::query_scalar(&super::ended::ending_sql(false))
-                    .bind(super::ended::ends_json(&ends))
-                    .bind(finished_at)
-                    .bind(crate::clock::unix_now())
-                    .persistent(false)
-                    .fetch_all(&mut *tx)
-                    .await?;
+                let canceled = super::ended::end(tx, &ends, finished_at, false).await?;
                 Ok(Some(canceled))
             })
         })

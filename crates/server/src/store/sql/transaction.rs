@@ -119,8 +119,7 @@ impl Drop for Armed {
 /// pool, and one whose caller goes away midway closes its connection,
 /// which rolls it back. It takes no turn and no task of its own: the
 /// command holds the write lock only while the driver executes it, as any
-/// single statement does, and a task hop per command cost the queue a
-/// tenth of its submissions.
+/// single statement does.
 pub async fn command<T>(
     pool: &sqlx::Pool<Db>,
     f: impl for<'c> FnOnce(&'c mut Conn) -> BoxFuture<'c, Result<T, sqlx::Error>>,

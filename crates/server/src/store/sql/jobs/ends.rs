@@ -1,7 +1,7 @@
 //! A job's end: its outcome (one or a group, in one statement), and
 //! cancellation.
 
-use super::super::ended::{ending_sql, ends_json, Ending};
+use super::super::ended::Ending;
 use super::*;
 
 /// Only the job's current attempt, still `processing`, can end it: a job
@@ -103,18 +103,8 @@ pub(super) async fn update_ends(
 /// Ends `rows` at `finished_at` in one command of its own: the ids of the
 /// jobs it ended.
 async fn end_jobs(pool: &Pool, rows: Vec<Ending>, finished_at: String) -> StoreResult<Vec<String>> {
-    static SQL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    let sql = SQL.get_or_init(|| ending_sql(true));
-    let json = ends_json(&rows);
     super::super::transaction::command(pool, move |conn| {
-        Box::pin(async move {
-            sqlx::query_scalar(sql)
-                .bind(json)
-                .bind(finished_at)
-                .bind(unix_now())
-                .fetch_all(&mut *conn)
-                .await
-        })
+        Box::pin(async move { super::super::ended::end(conn, &rows, finished_at, true).await })
     })
     .await
 }
@@ -135,15 +125,13 @@ pub(in super::super) async fn cancel(
     }
     let finished_at = now();
     let error = Problem::new(ErrorCode::Canceled, "the job was canceled on request", None);
-    let row = Ending::new(
+    let row = Ending::canceled(
         id,
         tenant,
         &job.space_id,
         job.method.as_str(),
-        None,
-        JobStatus::Canceled.as_str(),
         &finished_at,
-        (None, None, Some(problem_doc(&error))),
+        problem_doc(&error),
     );
     let ended = end_jobs(pool, vec![row], finished_at).await?;
     Ok(get(pool, id, tenant).await?.map(|r| (r, !ended.is_empty())))
